@@ -1,0 +1,52 @@
+# mbtopo: one command per job, the same locally and in CI.
+#   make demo   set up everything, then run the main job into ./out/
+#   make test   set up everything, then run the whole test suite
+#   make bench  set up everything, then run the benchmarks (figures in docs/benchmarks.md)
+#   make dev    editable build that recompiles only what changed (docs/development.md)
+
+PYTHON ?= python3
+VENV   ?= .venv
+VPY    := $(VENV)/bin/python
+STAMP  := $(VENV)/.mbtopo-installed
+CGAL_HEADER := /usr/include/CGAL/Segment_Delaunay_graph_2.h
+PYTEST_ARGS ?=
+
+.PHONY: all demo test bench dev system-deps clean
+
+all: test
+
+system-deps:
+	@if [ -f $(CGAL_HEADER) ]; then :; \
+	elif [ "$$(id -u)" = "0" ]; then \
+	  echo "mbtopo: installing CGAL (libcgal-dev) with apt-get"; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libcgal-dev libgmp-dev libmpfr-dev >/dev/null; \
+	else \
+	  echo "mbtopo needs CGAL. Run:  sudo apt-get update && sudo apt-get install -y libcgal-dev libgmp-dev libmpfr-dev"; \
+	  exit 1; \
+	fi
+
+$(VPY):
+	$(PYTHON) -m venv $(VENV)
+	$(VPY) -m pip install -q --upgrade pip
+
+# The package is installed editable, rebuilt on import when a C++ file changed; build deps
+# live in the venv so the build is not isolated (and therefore incremental).
+$(STAMP): pyproject.toml CMakeLists.txt | system-deps $(VPY)
+	$(VPY) -m pip install -q "scikit-build-core>=0.10" "pybind11>=2.10" cmake ninja
+	$(VPY) -m pip install -q --no-build-isolation -Ceditable.rebuild=true -e ".[test]"
+	@touch $(STAMP)
+
+dev: $(STAMP)
+	@echo "mbtopo: editable build ready; run $(VPY) -m pytest"
+
+demo: $(STAMP)
+	$(VPY) -m mbtopo demo --out out
+
+test: $(STAMP)
+	$(VPY) -m pytest $(PYTEST_ARGS)
+
+bench: $(STAMP)
+	$(VPY) benchmarks/run_all.py
+
+clean:
+	rm -rf build $(VENV) out .pytest_cache

@@ -1,0 +1,59 @@
+"""mbtopo: automatic multiblock structured-grid topology generation and processing.
+
+The pipeline, one topic module per stage::
+
+    mbtopo.geometry   aerofoil files, NACA sections, far fields -> Domain
+    mbtopo.topology   block topology model, validation, JSON format
+    mbtopo.plot       figures of domains and topologies
+
+Example
+-------
+>>> import mbtopo as mt
+>>> loop = mt.geometry.naca("0012", n=60)
+>>> loop.is_clockwise
+True
+"""
+
+from __future__ import annotations
+
+from . import errors, geometry, topology
+from ._version import __version__
+from .errors import InvalidGeometryError, MbtopoError, MedialAxisError, TopologyError
+
+__all__ = [
+    "__version__",
+    "build_info",
+    "errors",
+    "geometry",
+    "topology",
+    "MbtopoError",
+    "InvalidGeometryError",
+    "TopologyError",
+    "MedialAxisError",
+]
+
+
+def build_info() -> dict[str, str]:
+    """How the C++ core was built.
+
+    Returns
+    -------
+    dict
+        ``version`` (package), ``core_version``, ``cgal_version``, ``compiler`` and
+        ``build_type`` (CMake).
+
+    Examples
+    --------
+    >>> info = build_info()
+    >>> sorted(info)
+    ['build_type', 'cgal_version', 'compiler', 'core_version', 'version']
+    """
+    from . import _core
+
+    return {
+        "version": __version__,
+        "core_version": _core.core_version(),
+        "cgal_version": _core.cgal_version(),
+        "compiler": _core.compiler(),
+        "build_type": _core.build_type(),
+    }

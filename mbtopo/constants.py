@@ -1,0 +1,29 @@
+"""Tolerances, in one place, each with the reason for its value.
+
+Functions that use one take an explicit ``tol=`` override; these are only the defaults.
+All lengths are relative to a reference length stated per constant.
+"""
+
+from __future__ import annotations
+
+#: Two consecutive loop points closer than this fraction of the loop's bounding-box diagonal
+#: are one point. Aerofoil files are printed with 5-16 decimals; 1e-12 keeps every distinct
+#: printed point while removing exact repeats and the repeated closing point.
+DUPLICATE_POINT_REL = 1e-12
+
+#: A loop vertex whose two edges turn by less than this angle (radians) is collinear and is
+#: removed, unless it is a feature vertex. 1e-9 rad only catches numerically straight runs,
+#: never a real (if small) change of slope in a dense aerofoil file.
+COLLINEAR_ANGLE = 1e-9
+
+#: A vertex whose edges turn by more than this (radians, i.e. interior angle below 180-60=120
+#: degrees seen from the solid) is a sharp feature: a trailing-edge corner or a cusp.
+FEATURE_TURN_ANGLE = 1.0471975511965976  # 60 degrees
+
+#: Relative tolerance of the tiling check: block areas must sum to the domain area to this.
+AREA_SUM_REL = 1e-9
+
+#: A block vertex within this fraction of the domain's bounding-box diagonal from a loop lies
+#: on that loop. Hand-made topologies give vertices to 6+ digits; 1e-7 accepts those and
+#: rejects vertices that are visibly off the wall.
+ON_LOOP_REL = 1e-7
