@@ -27,3 +27,32 @@ AREA_SUM_REL = 1e-9
 #: on that loop. Hand-made topologies give vertices to 6+ digits; 1e-7 accepts those and
 #: rejects vertices that are visibly off the wall.
 ON_LOOP_REL = 1e-7
+
+#: Two segments whose closest approach is below this fraction of the reference length (the
+#: domain's, or a lone loop's, bounding-box diagonal) touch. 1e-10 is well above the rounding
+#: of the orientation predicate in float64 for coordinates of order the diagonal (~1e-16 relative,
+#: times a few operations) and far below the 5-decimal print precision of aerofoil files (1e-5).
+SEGMENT_TOUCH_REL = 1e-10
+
+#: A blunt trailing edge's base (the segment joining the two corner vertices) is at most this
+#: fraction of the chord. Blunt bases in practice are 0.1-2 % of chord; 5 % leaves margin and
+#: stays well below any real surface panel between two sharp corners elsewhere (a cove step).
+BLUNT_TE_MAX_REL = 0.05
+
+#: Each corner of a blunt trailing-edge base turns by at least this (radians; 30 degrees). A
+#: base square to the surfaces turns ~90 degrees at each corner; skewed bases (30P-30N flap:
+#: 104 + 58 degrees) stay well above 30, while the smooth neighbours of a sharp edge turn a few.
+BLUNT_TE_CORNER_MIN_TURN = 0.5235987755982988  # 30 degrees
+
+#: A trailing edge turns (in total over its one or two corner vertices) by more than this
+#: (radians; 150 degrees). A sharp trailing edge of wedge angle below 30 degrees qualifies, and
+#: so does a blunt base whose two ~90-degree corners add up to ~180 degrees.
+TRAILING_EDGE_MIN_TURN = 2.6179938779914944  # 150 degrees
+
+#: Points per full circle on a circular far field (and pro rata on the C-shaped one's arc), so
+#: that neighbouring far-field segments turn by 360/256 = 1.4 degrees, far from a feature.
+FARFIELD_CIRCLE_POINTS = 256
+
+#: Numerical tolerance of the gap solve in :func:`mbtopo.geometry.assembly.deploy`, relative to the
+#: main element's chord. brentq converges to this; the tests ask for 1e-9 absolute at chord 1.
+DEPLOY_XTOL_REL = 1e-13
