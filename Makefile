@@ -11,7 +11,7 @@ STAMP  := $(VENV)/.mbtopo-installed
 CGAL_HEADER := /usr/include/CGAL/Segment_Delaunay_graph_2.h
 PYTEST_ARGS ?=
 
-.PHONY: all demo test bench dev system-deps clean
+.PHONY: all demo test cpp-test bench dev system-deps clean
 
 all: test
 
@@ -42,7 +42,14 @@ dev: $(STAMP)
 demo: $(STAMP)
 	$(VPY) -m mbtopo demo --out out
 
-test: $(STAMP)
+# The C++ core also builds and is tested without Python (ctest), then the pytest suite runs.
+cpp-test: $(STAMP)
+	$(VENV)/bin/cmake -S . -B build/cpp -G Ninja -DCMAKE_MAKE_PROGRAM=$(abspath $(VENV))/bin/ninja \
+	  -DMBTOPO_BUILD_PYTHON=OFF -DMBTOPO_BUILD_TESTS=ON >/dev/null
+	$(VENV)/bin/cmake --build build/cpp
+	$(VENV)/bin/ctest --test-dir build/cpp --output-on-failure
+
+test: cpp-test
 	$(VPY) -m pytest $(PYTEST_ARGS)
 
 bench: $(STAMP)
