@@ -56,3 +56,33 @@ FARFIELD_CIRCLE_POINTS = 256
 #: Numerical tolerance of the gap solve in :func:`mbtopo.geometry.assembly.deploy`, relative to the
 #: main element's chord. brentq converges to this; the tests ask for 1e-9 absolute at chord 1.
 DEPLOY_XTOL_REL = 1e-13
+
+# --- grid generation (mbtopo.grid) ---------------------------------------------------------
+
+#: Vinokur stretching falls back to the identity map u = xi when |B - 1| is below this, where
+#: B = 1/(N sqrt(s0 s1)). Below it the root of sinh(y)/y = B is y < 2.5e-6, and the end
+#: spacings of the identity differ from the requested ones by under 1e-12 relative.
+VINOKUR_UNIFORM_TOL = 1e-12
+
+#: Absolute tolerance on the root y of sinh(y)/y = B (or sin(y)/y = B) in Vinokur's stretching.
+#: End spacings depend on y smoothly, so a root to 1e-15 gives them to ~1e-13 relative.
+VINOKUR_ROOT_XTOL = 1e-15
+
+#: Relative tolerance to which :func:`mbtopo.grid.distribution.cluster` matches the ACTUAL
+#: first and last interval lengths (not the end derivatives) to the requested ones. 1e-10 is
+#: far inside the 5 % the wall spacing must be kept to, and reached in under 20 iterations.
+CLUSTER_SPACING_RTOL = 1e-10
+
+#: Samples per processed-polyline segment used to measure the arclength of an interior curve's
+#: spline (for placing nodes by arclength). 16 gives the arclength to ~1e-7 relative on the
+#: gently curved curves of a processed topology, far finer than any cell.
+SPLINE_ARCLENGTH_SAMPLES = 16
+
+#: Elliptic smoothing stops when the largest node move of a sweep, relative to the local cell
+#: size, falls below this (ALGORITHMS.md 6.3 recommends 1e-6).
+SMOOTH_TOL = 1e-6
+
+#: Relative tolerance for matching interface nodes of a MultiBlockGrid (fraction of the grid's
+#: bounding-box diagonal). Shared nodes are copied, so they agree bit for bit; 1e-12 only
+#: absorbs a save/load through text formats.
+INTERFACE_MATCH_REL = 1e-12

@@ -1,0 +1,277 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Elliptic smoothing on the unstructured view of a multiblock grid. See elliptic.hpp.
+#include "mbtopo/elliptic.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "mbtopo/errors.hpp"
+
+namespace mbtopo {
+namespace {
+
+struct Corner {  // one cell seen from one of its nodes, counter-clockwise: c -> a -> d -> b
+  int64_t a, d, b;
+};
+
+inline double cross(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
+
+// Derivatives of the point update at one free node, from its 8 neighbours.
+struct Local {
+  double xe, ye, xw, yw, xn, yn, xs, ys, xxe, yxe;  // xxe, yxe: cross derivative x_xieta
+};
+
+inline Local gather(const double* xy, const int64_t* s) {
+  Local l;
+  l.xe = xy[2 * s[0]];
+  l.ye = xy[2 * s[0] + 1];
+  l.xn = xy[2 * s[2]];
+  l.yn = xy[2 * s[2] + 1];
+  l.xw = xy[2 * s[4]];
+  l.yw = xy[2 * s[4] + 1];
+  l.xs = xy[2 * s[6]];
+  l.ys = xy[2 * s[6] + 1];
+  l.xxe = 0.25 * (xy[2 * s[1]] - xy[2 * s[7]] - xy[2 * s[3]] + xy[2 * s[5]]);
+  l.yxe = 0.25 * (xy[2 * s[1] + 1] - xy[2 * s[7] + 1] - xy[2 * s[3] + 1] + xy[2 * s[5] + 1]);
+  return l;
+}
+
+// The TTM point update with J^2 P = alpha phi, J^2 Q = gamma psi (Thomas-Middlecoff form).
+// Writes the target position (before relaxation) and the local length scale squared.
+inline void target(const Local& l, double phi, double psi, double& tx, double& ty, double& h2) {
+  const double x_xi = 0.5 * (l.xe - l.xw), y_xi = 0.5 * (l.ye - l.yw);
+  const double x_eta = 0.5 * (l.xn - l.xs), y_eta = 0.5 * (l.yn - l.ys);
+  const double alpha = x_eta * x_eta + y_eta * y_eta;
+  const double beta = x_xi * x_eta + y_xi * y_eta;
+  const double gamma = x_xi * x_xi + y_xi * y_xi;
+  const double den = 2.0 * (alpha + gamma);
+  tx = (alpha * (l.xe + l.xw + phi * x_xi) + gamma * (l.xn + l.xs + psi * x_eta) -
+        2.0 * beta * l.xxe) / den;
+  ty = (alpha * (l.ye + l.yw + phi * y_xi) + gamma * (l.yn + l.ys + psi * y_eta) -
+        2.0 * beta * l.yxe) / den;
+  h2 = std::min(alpha, gamma);
+}
+// From alpha (xe - 2x + xw + phi x_xi) + gamma (xn - 2x + xs + psi x_eta) - 2 beta x_xieta = 0.
+
+// Corner Jacobians of the 4 cells around the free node c that change when c moves: in cell
+// (c, p, q, r) (counter-clockwise) the corners at c, p and r (the corner at q does not use c).
+// Cells: (c,E,NE,N), (c,N,NW,W), (c,W,SW,S), (c,S,SE,E).
+struct CornerCheck {
+  double min_j;      // smallest corner cross product
+  double min_s2sgn;  // smallest signed sin^2 of a corner (sign of the cross product)
+};
+
+inline void corner(double px, double py, double ax, double ay, double bx, double by,
+                   double& mj, double& ms) {
+  // corner at p between edges p->a and p->b (a is the next node counter-clockwise).
+  const double ux = ax - px, uy = ay - py, vx = bx - px, vy = by - py;
+  const double c = cross(ux, uy, vx, vy);
+  const double q = (ux * ux + uy * uy) * (vx * vx + vy * vy);
+  mj = std::min(mj, c);
+  const double s2 = q > 0 ? (c >= 0 ? c * c / q : -c * c / q) : -1.0;
+  ms = std::min(ms, s2);
+}
+
+inline CornerCheck check(const double* xy, const int64_t* s, double cx, double cy) {
+  double mj = std::numeric_limits<double>::infinity();
+  double ms = std::numeric_limits<double>::infinity();
+  static const int cyc[4][3] = {{0, 1, 2}, {2, 3, 4}, {4, 5, 6}, {6, 7, 0}};
+  for (const auto& k : cyc) {
+    const double px = xy[2 * s[k[0]]], py = xy[2 * s[k[0]] + 1];
+    const double qx = xy[2 * s[k[1]]], qy = xy[2 * s[k[1]] + 1];
+    const double rx = xy[2 * s[k[2]]], ry = xy[2 * s[k[2]] + 1];
+    corner(cx, cy, px, py, rx, ry, mj, ms);  // at c: c->p and c->r
+    corner(px, py, qx, qy, cx, cy, mj, ms);  // at p: p->q and p->c
+    corner(rx, ry, cx, cy, qx, qy, mj, ms);  // at r: r->c and r->q
+  }
+  return {mj, ms};
+}
+
+void check_stencil(const Stencil& st, int64_t n_nodes) {
+  if (st.nbr.size() != 8 * st.free_nodes.size())
+    throw ContractError("elliptic: stencil must have 8 neighbours per free node");
+  for (int64_t v : st.nbr)
+    if (v < 0 || v >= n_nodes) throw ContractError("elliptic: stencil node id out of range");
+  for (int64_t v : st.free_nodes)
+    if (v < 0 || v >= n_nodes) throw ContractError("elliptic: free node id out of range");
+}
+
+}  // namespace
+
+Stencil build_stencil(const int64_t* cells, int64_t n_cells, int64_t n_nodes,
+                      const uint8_t* fixed) {
+  if (n_cells < 0 || n_nodes < 0) throw ContractError("build_stencil: negative sizes");
+  std::vector<int64_t> count(n_nodes + 1, 0);
+  for (int64_t c = 0; c < 4 * n_cells; ++c) {
+    const int64_t v = cells[c];
+    if (v < 0 || v >= n_nodes)
+      throw ContractError("build_stencil: cell " + std::to_string(c / 4) + " has node id " +
+                          std::to_string(v) + " outside 0.." + std::to_string(n_nodes - 1));
+    ++count[v + 1];
+  }
+  for (int64_t v = 0; v < n_nodes; ++v) count[v + 1] += count[v];
+  std::vector<Corner> around(4 * n_cells);
+  std::vector<int64_t> fill(count.begin(), count.end() - 1);
+  for (int64_t c = 0; c < n_cells; ++c) {
+    const int64_t* q = cells + 4 * c;
+    for (int k = 0; k < 4; ++k)
+      around[fill[q[k]]++] = Corner{q[(k + 1) % 4], q[(k + 2) % 4], q[(k + 3) % 4]};
+  }
+  Stencil st;
+  for (int64_t v = 0; v < n_nodes; ++v) {
+    if (fixed[v]) continue;
+    const int64_t b = count[v], e = count[v + 1];
+    bool ok = (e - b == 4);
+    int64_t nb[8];
+    if (ok) {
+      // Chain the cells counter-clockwise: a cell (v, a, d, b) is followed by the one whose
+      // a is this one's b.
+      bool used[4] = {false, false, false, false};
+      int cur = 0;
+      used[0] = true;
+      for (int step = 0; step < 4 && ok; ++step) {
+        const Corner& cc = around[b + cur];
+        nb[2 * step] = cc.a;
+        nb[2 * step + 1] = cc.d;
+        if (step == 3) {
+          ok = (cc.b == around[b].a);
+          break;
+        }
+        int next = -1;
+        for (int k = 0; k < 4; ++k)
+          if (!used[k] && around[b + k].a == cc.b) next = k;
+        if (next < 0) ok = false;
+        else {
+          used[next] = true;
+          cur = next;
+        }
+      }
+    }
+    if (!ok) {
+      st.irregular.push_back(v);
+      continue;
+    }
+    st.free_nodes.push_back(v);
+    st.nbr.insert(st.nbr.end(), nb, nb + 8);
+  }
+  return st;
+}
+
+void control_functions(const double* xy, const Stencil& st, double clip, double* phi,
+                       double* psi) {
+  const int64_t m = static_cast<int64_t>(st.free_nodes.size());
+  for (int64_t i = 0; i < m; ++i) {
+    const int64_t* s = st.nbr.data() + 8 * i;
+    const int64_t c = st.free_nodes[i];
+    const Local l = gather(xy, s);
+    const double x = xy[2 * c], y = xy[2 * c + 1];
+    const double x_xi = 0.5 * (l.xe - l.xw), y_xi = 0.5 * (l.ye - l.yw);
+    const double x_eta = 0.5 * (l.xn - l.xs), y_eta = 0.5 * (l.yn - l.ys);
+    const double x_xixi = l.xe - 2 * x + l.xw, y_xixi = l.ye - 2 * y + l.yw;
+    const double x_ee = l.xn - 2 * x + l.xs, y_ee = l.yn - 2 * y + l.ys;
+    const double g = x_xi * x_xi + y_xi * y_xi, a = x_eta * x_eta + y_eta * y_eta;
+    double p = g > 0 ? -(x_xi * x_xixi + y_xi * y_xixi) / g : 0.0;
+    double q = a > 0 ? -(x_eta * x_ee + y_eta * y_ee) / a : 0.0;
+    phi[i] = std::clamp(p, -clip, clip);
+    psi[i] = std::clamp(q, -clip, clip);
+  }
+}
+
+// The guard. Let Jmin and Smin be the smallest corner cross product and corner sine over the
+// cells around free nodes before smoothing. If Jmin > 0 (a valid grid), a node move is accepted
+// only if every corner it changes keeps J >= Jmin and sin >= Smin: neither minimum can then
+// decrease, and no cell can invert. If the starting grid is already tangled (Jmin <= 0), a move
+// is accepted if no corner it changes gets a smaller cross product than the smallest of the
+// corners before the move, or crosses zero from positive. A rejected move is retried with half
+// and a quarter of the step, then dropped for this sweep.
+SmoothResult smooth(double* xy, int64_t n_nodes, const Stencil& st, const double* phi,
+                    const double* psi, const SmoothOptions& opt) {
+  check_stencil(st, n_nodes);
+  if (!(opt.omega > 0.0 && opt.omega < 2.0))
+    throw ContractError("smooth: omega must lie in (0, 2)");
+  SmoothResult res;
+  const int64_t m = static_cast<int64_t>(st.free_nodes.size());
+  double jmin = std::numeric_limits<double>::infinity();
+  double smin = std::numeric_limits<double>::infinity();
+  for (int64_t i = 0; i < m; ++i) {
+    const int64_t c = st.free_nodes[i];
+    const CornerCheck k = check(xy, st.nbr.data() + 8 * i, xy[2 * c], xy[2 * c + 1]);
+    jmin = std::min(jmin, k.min_j);
+    smin = std::min(smin, k.min_s2sgn);
+  }
+  if (m == 0) {
+    res.converged = true;
+    return res;
+  }
+  res.floor_jacobian = jmin;
+  res.floor_scaled = smin >= 0 ? std::sqrt(smin) : -std::sqrt(-smin);
+  const bool valid = jmin > 0;
+  for (int sweep = 0; sweep < opt.max_sweeps; ++sweep) {
+    double change2 = 0.0;
+    for (int64_t i = 0; i < m; ++i) {
+      const int64_t* s = st.nbr.data() + 8 * i;
+      const int64_t c = st.free_nodes[i];
+      const Local l = gather(xy, s);
+      double tx, ty, h2;
+      target(l, phi ? phi[i] : 0.0, psi ? psi[i] : 0.0, tx, ty, h2);
+      const double x0 = xy[2 * c], y0 = xy[2 * c + 1];
+      double dx = opt.omega * (tx - x0), dy = opt.omega * (ty - y0);
+      if (!std::isfinite(dx) || !std::isfinite(dy)) continue;
+      if (opt.guard) {
+        double floor_j = jmin, floor_s = smin;
+        if (!valid) {
+          const CornerCheck before = check(xy, s, x0, y0);
+          floor_j = std::min(before.min_j, 0.0);
+          floor_s = -std::numeric_limits<double>::infinity();
+        }
+        int tries = 0;
+        for (; tries < 3; ++tries) {
+          const CornerCheck after = check(xy, s, x0 + dx, y0 + dy);
+          const bool ok = valid ? (after.min_j >= floor_j && after.min_s2sgn >= floor_s)
+                                : (after.min_j >= floor_j && (floor_j < 0 || after.min_j > 0));
+          if (ok) break;
+          dx *= 0.5;
+          dy *= 0.5;
+        }
+        if (tries == 3) {
+          ++res.rejected;
+          continue;
+        }
+        if (tries > 0) ++res.halved;
+      }
+      xy[2 * c] = x0 + dx;
+      xy[2 * c + 1] = y0 + dy;
+      if (h2 > 0) change2 = std::max(change2, (dx * dx + dy * dy) / h2);
+    }
+    res.sweeps = sweep + 1;
+    res.last_change = std::sqrt(change2);
+    if (res.last_change < opt.tol) {
+      res.converged = true;
+      break;
+    }
+  }
+  return res;
+}
+
+double jacobi_sweep(const double* xy_in, double* xy_out, int64_t n_nodes, const Stencil& st,
+                    const double* phi, const double* psi, double omega) {
+  check_stencil(st, n_nodes);
+  std::copy(xy_in, xy_in + 2 * n_nodes, xy_out);
+  const int64_t m = static_cast<int64_t>(st.free_nodes.size());
+  double change2 = 0.0;
+  for (int64_t i = 0; i < m; ++i) {
+    const int64_t c = st.free_nodes[i];
+    const Local l = gather(xy_in, st.nbr.data() + 8 * i);
+    double tx, ty, h2;
+    target(l, phi ? phi[i] : 0.0, psi ? psi[i] : 0.0, tx, ty, h2);
+    const double dx = omega * (tx - xy_in[2 * c]), dy = omega * (ty - xy_in[2 * c + 1]);
+    xy_out[2 * c] = xy_in[2 * c] + dx;
+    xy_out[2 * c + 1] = xy_in[2 * c + 1] + dy;
+    if (h2 > 0) change2 = std::max(change2, (dx * dx + dy * dy) / h2);
+  }
+  return std::sqrt(change2);
+}
+
+}  // namespace mbtopo

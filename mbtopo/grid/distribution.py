@@ -1,0 +1,262 @@
+"""Point distributions on an edge: uniform and Vinokur (1983) one- and two-sided stretching.
+
+Every function returns the normalised arclength ``t`` of the ``n + 1`` nodes of ``n`` intervals,
+increasing from exactly 0 to exactly 1 (ALGORITHMS.md section 6.1).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.optimize import brentq
+
+from .. import constants
+from ..errors import GridError
+
+__all__ = ["uniform", "vinokur", "vinokur_map", "cluster", "end_spacings"]
+
+
+def _check_n(n: int) -> int:
+    if int(n) != n or n < 1:
+        raise GridError(f"a distribution needs a whole number of intervals >= 1, got {n!r}")
+    return int(n)
+
+
+def _check_spacing(name: str, s: float | None) -> float | None:
+    if s is None:
+        return None
+    s = float(s)
+    if not math.isfinite(s) or not 0.0 < s < 1.0:
+        raise GridError(f"normalised end spacing {name} must lie in (0, 1), got {s!r}")
+    return s
+
+
+def uniform(n: int) -> np.ndarray:
+    """Equally spaced nodes.
+
+    Parameters
+    ----------
+    n : int
+        Number of intervals.
+
+    Returns
+    -------
+    ndarray, shape (n + 1,)
+
+    Examples
+    --------
+    >>> uniform(4).tolist()
+    [0.0, 0.25, 0.5, 0.75, 1.0]
+    """
+    n = _check_n(n)
+    t = np.arange(n + 1, dtype=np.float64) / n
+    t[-1] = 1.0
+    return t
+
+
+def _log_sinhc(y: float) -> float:
+    """log(sinh(y)/y), without overflow for large y."""
+    if y < 1e-4:
+        return y * y / 6.0 - y ** 4 / 180.0
+    return y + math.log1p(-math.exp(-2.0 * y)) - math.log(2.0) - math.log(y)
+
+
+def _solve_sinhc(b: float) -> float:
+    """Root y > 0 of sinh(y)/y = b, for b > 1."""
+    lb = math.log(b)
+    hi = 1.0
+    while _log_sinhc(hi) < lb:
+        hi *= 2.0
+    return float(brentq(lambda y: _log_sinhc(y) - lb, 0.0, hi, xtol=constants.VINOKUR_ROOT_XTOL,
+                        rtol=4 * np.finfo(float).eps, maxiter=500))
+
+
+def _solve_sinc(b: float) -> float:
+    """Root y in (0, pi) of sin(y)/y = b, for 0 < b < 1."""
+    def f(y: float) -> float:
+        return (math.sin(y) / y if y > 0 else 1.0) - b
+    return float(brentq(f, 0.0, math.pi, xtol=constants.VINOKUR_ROOT_XTOL,
+                        rtol=4 * np.finfo(float).eps, maxiter=500))
+
+
+def _stretch_sym(xi: np.ndarray, b: float) -> np.ndarray:
+    """Vinokur's symmetric two-sided map u(xi) with end slopes u'(0) = u'(1) = 1/b."""
+    if abs(b - 1.0) < constants.VINOKUR_UNIFORM_TOL:
+        return xi.copy()
+    if b > 1.0:
+        y = _solve_sinhc(b)
+        return 0.5 * (1.0 + np.tanh(y * (xi - 0.5)) / math.tanh(0.5 * y))
+    y = _solve_sinc(b)
+    return 0.5 * (1.0 + np.tan(y * (xi - 0.5)) / math.tan(0.5 * y))
+
+
+def _stretch_one(xi: np.ndarray, b: float) -> np.ndarray:
+    """Vinokur's one-sided map with slope t'(0) = 1/b, clustered at xi = 0 when b > 1."""
+    if abs(b - 1.0) < constants.VINOKUR_UNIFORM_TOL:
+        return xi.copy()
+    if b > 1.0:
+        y = _solve_sinhc(b)
+        return 1.0 + np.tanh(0.5 * y * (xi - 1.0)) / math.tanh(0.5 * y)
+    y = _solve_sinc(b)
+    return 1.0 + np.tan(0.5 * y * (xi - 1.0)) / math.tan(0.5 * y)
+
+
+def vinokur_map(xi: np.ndarray | float, n: int, s0: float | None = None,
+                s1: float | None = None) -> np.ndarray:
+    """The continuous Vinokur map t(xi) behind :func:`vinokur` (defined for any real xi).
+
+    Parameters
+    ----------
+    xi : array_like
+        Computational coordinate; 0 and 1 are the ends.
+    n, s0, s1
+        As for :func:`vinokur`.
+
+    Returns
+    -------
+    ndarray
+        t(xi), with t'(0)/n = s0 and t'(1)/n = s1.
+
+    Examples
+    --------
+    >>> h = 1e-6
+    >>> d = (vinokur_map(h, 10, 0.02, 0.05) - vinokur_map(-h, 10, 0.02, 0.05)) / (2 * h) / 10
+    >>> round(float(d), 8)
+    0.02
+    """
+    n = _check_n(n)
+    s0 = _check_spacing("s0", s0)
+    s1 = _check_spacing("s1", s1)
+    xi = np.asarray(xi, dtype=np.float64)
+    if s0 is None and s1 is None:
+        return xi.copy()
+    if s0 is not None and s1 is not None:
+        a = math.sqrt(s1 / s0)
+        b = 1.0 / (n * math.sqrt(s0 * s1))
+        u = _stretch_sym(xi, b)
+        return np.asarray(u / (a + (1.0 - a) * u), dtype=np.float64)
+    one = s0 if s0 is not None else s1
+    assert one is not None
+    b = 1.0 / (n * one)
+    if s0 is not None:
+        return _stretch_one(xi, b)
+    return 1.0 - _stretch_one(1.0 - xi, b)
+
+
+def vinokur(n: int, s0: float | None = None, s1: float | None = None) -> np.ndarray:
+    """Vinokur's stretching with prescribed end SLOPES.
+
+    The nodes are ``t(i/n)`` of a smooth map ``t`` with ``t'(0)/n = s0`` and ``t'(1)/n = s1``:
+    ``s0`` and ``s1`` are the normalised end spacings in the limit of fine grids. Give both for
+    two-sided, one for one-sided (the other end free), none for uniform.
+
+    Parameters
+    ----------
+    n : int
+        Number of intervals.
+    s0, s1 : float, optional
+        Normalised end spacings at t = 0 and t = 1, in (0, 1).
+
+    Returns
+    -------
+    ndarray, shape (n + 1,)
+        Strictly increasing, from exactly 0 to exactly 1.
+
+    Raises
+    ------
+    GridError
+        ``n`` is not a whole number >= 1, or a spacing is outside (0, 1), or (one-sided) the
+        nodes would not be strictly increasing in float64.
+
+    Notes
+    -----
+    Two-sided (ALGORITHMS.md 6.1): A = sqrt(s1/s0), B = 1/(n sqrt(s0 s1)); solve
+    sinh(y)/y = B (B > 1) or sin(y)/y = B (B < 1); u = (1 + tanh(y(xi - 1/2))/tanh(y/2))/2
+    (tan for B < 1); t = u/(A + (1 - A)u). One-sided at t = 0: sinh(y)/y = 1/(n s0),
+    t = 1 + tanh(y(xi - 1)/2)/tanh(y/2); at t = 1 the mirror image.
+
+    Examples
+    --------
+    >>> t = vinokur(10, 0.01, 0.05)
+    >>> bool(np.all(np.diff(t) > 0)), float(t[0]), float(t[-1])
+    (True, 0.0, 1.0)
+    """
+    n = _check_n(n)
+    xi = np.arange(n + 1, dtype=np.float64) / n
+    xi[-1] = 1.0
+    t = vinokur_map(xi, n, s0, s1)
+    t[0], t[-1] = 0.0, 1.0
+    if not np.all(np.diff(t) > 0):
+        raise GridError(f"Vinokur distribution with n={n}, s0={s0}, s1={s1} is not increasing "
+                        "in float64 (spacing below rounding); use fewer intervals or larger spacing")
+    return t
+
+
+def end_spacings(t: np.ndarray) -> tuple[float, float]:
+    """First and last interval of a distribution.
+
+    Examples
+    --------
+    >>> end_spacings(uniform(4))
+    (0.25, 0.25)
+    """
+    return float(t[1] - t[0]), float(t[-1] - t[-2])
+
+
+def cluster(n: int, d0: float | None = None, d1: float | None = None, *,
+            rtol: float = constants.CLUSTER_SPACING_RTOL) -> np.ndarray:
+    """Vinokur stretching whose ACTUAL first and last intervals are ``d0`` and ``d1``.
+
+    :func:`vinokur` prescribes end slopes; with strong stretching the first interval differs
+    from the slope by several per cent. This iterates the slopes (a secant-free fixed point,
+    s <- s * d/actual) until the first and last intervals match to ``rtol``.
+
+    Parameters
+    ----------
+    n : int
+        Number of intervals.
+    d0, d1 : float, optional
+        Wanted first and last interval, as fractions of the length; ``None`` leaves an end free.
+    rtol : float
+        Relative tolerance on the intervals.
+
+    Returns
+    -------
+    ndarray, shape (n + 1,)
+
+    Raises
+    ------
+    GridError
+        The spacings cannot be met with ``n`` intervals (``d0 + d1 >= 1``, or a spacing outside
+        (0, 1)), or the iteration does not converge.
+
+    Examples
+    --------
+    >>> t = cluster(40, 1e-4)
+    >>> abs((t[1] - t[0]) / 1e-4 - 1) < 1e-9
+    True
+    """
+    n = _check_n(n)
+    d0 = _check_spacing("d0", d0)
+    d1 = _check_spacing("d1", d1)
+    if d0 is not None and d1 is not None and d0 + d1 >= 1.0 and n > 1:
+        raise GridError(f"end spacings {d0:.6g} + {d1:.6g} leave no room for {n} intervals")
+    if n == 1 or (d0 is None and d1 is None):
+        return uniform(n)
+    s0, s1 = d0, d1
+    t = vinokur(n, s0, s1)
+    for _ in range(200):
+        a0, a1 = end_spacings(t)
+        e0 = 0.0 if d0 is None else abs(a0 / d0 - 1.0)
+        e1 = 0.0 if d1 is None else abs(a1 / d1 - 1.0)
+        if max(e0, e1) < rtol:
+            return t
+        if s0 is not None and d0 is not None:
+            s0 = min(max(s0 * d0 / a0, 1e-300), 0.999)
+        if s1 is not None and d1 is not None:
+            s1 = min(max(s1 * d1 / a1, 1e-300), 0.999)
+        t = vinokur(n, s0, s1)
+    a0, a1 = end_spacings(t)
+    raise GridError(f"cannot reach end spacings d0={d0}, d1={d1} with {n} intervals "
+                    f"(reached {a0:.6g}, {a1:.6g})")

@@ -1,0 +1,163 @@
+"""Interval assignment: one cell count per chord class (ALGORITHMS.md 4.7)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..errors import TopologyError
+
+if TYPE_CHECKING:
+    from ..topology import Topology
+
+__all__ = ["curve_lengths", "assign_intervals", "total_cells"]
+
+
+def curve_lengths(topo: Topology) -> np.ndarray:
+    """Length of every curve: the ORIGINAL loop arc for exterior curves, the polyline otherwise.
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import two_block_shape
+    >>> L = curve_lengths(two_block_shape(p=5))
+    >>> L.shape, bool((L > 0).all())
+    ((7,), True)
+    """
+    out = np.empty(topo.n_curves)
+    loops = topo.domain.loops
+    for c in range(topo.n_curves):
+        lp = topo.curve_loop(c)
+        if lp is None:
+            pts = topo.points_of(c)
+            out[c] = float(np.hypot(*np.diff(pts, axis=0).T).sum())
+        else:
+            li, s0, s1 = lp
+            out[c] = loops[li].arc_length(s0, s1)
+    return out
+
+
+def _classes(topo: Topology) -> np.ndarray:
+    return np.array([topo.curve_chord(c) for c in range(topo.n_curves)], dtype=np.int64)
+
+
+def total_cells(topo: Topology, counts: np.ndarray) -> int:
+    """Number of cells of a grid with per-curve ``counts``.
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import two_block_shape
+    >>> t = two_block_shape(p=5)
+    >>> total_cells(t, assign_intervals(t, spacing=0.1)) > 0
+    True
+    """
+    n = 0
+    for b in range(topo.n_blocks):
+        sides = topo.block_sides(b)
+        n += int(counts[sides[0][0]]) * int(counts[sides[1][0]])
+    return n
+
+
+def _hard(topo: Topology, classes: np.ndarray, counts: Mapping[int, int] | None) -> dict[int, tuple[int, int]]:
+    """Chord class -> (count, curve that set it), checking conflicts."""
+    hard: dict[int, tuple[int, int]] = {}
+    for c, n in (counts or {}).items():
+        c = int(c)
+        if not 0 <= c < topo.n_curves:
+            raise TopologyError(f"hard cell count given for curve {c}, but the topology has "
+                                f"curves 0..{topo.n_curves - 1}")
+        if int(n) != n or n < 1:
+            raise TopologyError(f"hard cell count for curve {c} must be a whole number >= 1, got {n!r}")
+        k = int(classes[c])
+        if k in hard and hard[k][0] != int(n):
+            other = hard[k][1]
+            raise TopologyError(
+                f"conflicting hard cell counts: curve {other} was given {hard[k][0]} and curve {c} "
+                f"{int(n)}, but they are in one chord class (opposite sides of blocks must match); "
+                "give only one of them")
+        hard[k] = (int(n), c)
+    return hard
+
+
+def assign_intervals(topo: Topology, *, spacing: float | None = None,
+                     max_cells: int | None = None, counts: Mapping[int, int] | None = None,
+                     n_min: int = 2) -> np.ndarray:
+    """Cell count of every curve, equal across each chord class.
+
+    Parameters
+    ----------
+    topo : Topology
+    spacing : float, optional
+        Target cell size: a class gets ``ceil(max length / spacing)`` cells.
+    max_cells : int, optional
+        Total cell budget instead: the largest uniform ``spacing`` is searched for whose grid
+        has at most ``max_cells`` cells (and is as close to it as the integer counts allow).
+        Exactly one of ``spacing`` and ``max_cells`` must be given.
+    counts : mapping of curve id to int, optional
+        Hard counts; each fixes its curve's class.
+    n_min : int
+        Smallest count of a class without a hard count.
+
+    Returns
+    -------
+    ndarray of int64, shape (n_curves,)
+
+    Raises
+    ------
+    TopologyError
+        Two hard counts conflict in one class (both curves are named), a hard count is for a
+        curve that does not exist, or ``max_cells`` is below what the hard counts and ``n_min``
+        already need.
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import o8_naca0012
+    >>> t = o8_naca0012(p=5)
+    >>> n = assign_intervals(t, max_cells=2000)
+    >>> all(n[t.block_sides(b)[0][0]] == n[t.block_sides(b)[2][0]] for b in range(t.n_blocks))
+    True
+    """
+    if (spacing is None) == (max_cells is None):
+        raise TopologyError("give exactly one of spacing= and max_cells= for interval assignment")
+    if int(n_min) != n_min or n_min < 1:
+        raise TopologyError(f"n_min must be a whole number >= 1, got {n_min!r}")
+    classes = _classes(topo)
+    nk = int(classes.max()) + 1 if len(classes) else 0
+    hard = _hard(topo, classes, counts)
+    lengths = curve_lengths(topo)
+    lmax = np.zeros(nk)
+    np.maximum.at(lmax, classes, lengths)
+
+    def at(h: float) -> np.ndarray:
+        with np.errstate(over="ignore"):
+            kc = np.maximum(n_min, np.ceil(lmax / h - 1e-9)).astype(np.int64)
+        for k, (n, _) in hard.items():
+            kc[k] = n
+        return kc[classes]
+
+    if spacing is not None:
+        if not (math.isfinite(spacing) and spacing > 0):
+            raise TopologyError(f"spacing must be a positive length, got {spacing!r}")
+        return at(float(spacing))
+    assert max_cells is not None
+    if int(max_cells) != max_cells or max_cells < 1:
+        raise TopologyError(f"max_cells must be a whole number >= 1, got {max_cells!r}")
+    hi = float(lmax.max()) * 2.0 + 1.0  # every free class at n_min
+    least = total_cells(topo, at(hi))
+    if least > max_cells:
+        raise TopologyError(f"max_cells={max_cells} is below the {least} cells that the hard "
+                            f"counts and n_min={n_min} already need")
+    lo = hi * 1e-9
+    if total_cells(topo, at(lo)) <= max_cells:
+        return at(lo)
+    for _ in range(200):  # bisection in log h; total_cells(at(h)) decreases with h
+        mid = math.sqrt(lo * hi)
+        if total_cells(topo, at(mid)) <= max_cells:
+            hi = mid
+        else:
+            lo = mid
+        if hi / lo < 1 + 1e-12:
+            break
+    return at(hi)
