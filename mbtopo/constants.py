@@ -56,3 +56,13 @@ FARFIELD_CIRCLE_POINTS = 256
 #: Numerical tolerance of the gap solve in :func:`mbtopo.geometry.assembly.deploy`, relative to the
 #: main element's chord. brentq converges to this; the tests ask for 1e-9 absolute at chord 1.
 DEPLOY_XTOL_REL = 1e-13
+
+#: Given interior curve points (``interior_points`` of ``Topology.from_blocks``) must start and
+#: end within this fraction of the domain diagonal of the curve's two vertices; they are then
+#: moved onto the vertices exactly. Same reasoning and value as ON_LOOP_REL.
+CURVE_END_REL = 1e-7
+
+#: Grid cell size of the segment-crossing search, as a multiple of the median segment length.
+#: Around 2 keeps most cells to a handful of segments while long far-field segments cover few
+#: cells; it changes only speed, never the answer.
+CROSSING_GRID_FACTOR = 2.0

@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..errors import InvalidGeometryError
 from .loop import Loop
+
+if TYPE_CHECKING:
+    from .farfield import FarField
 
 __all__ = ["Domain"]
 
@@ -21,6 +26,11 @@ class Domain:
         The far-field boundary (stored counter-clockwise).
     elements : sequence of Loop
         The bodies (stored clockwise), with distinct names.
+
+    Raises
+    ------
+    InvalidGeometryError
+        Repeated loop names, or anything :meth:`validate` finds.
 
     Examples
     --------
@@ -43,6 +53,110 @@ class Domain:
             raise InvalidGeometryError(f"loop names must be unique; repeated: {', '.join(dup)}")
         self._outer = outer
         self._elements = tuple(els)
+        self.validate()
+
+    def validate(self) -> None:
+        """Check the domain: no loop intersects itself, elements neither overlap nor touch, every
+        element lies strictly inside the far field. Called by the constructor.
+
+        Raises
+        ------
+        InvalidGeometryError
+            Naming the loops, the segment and point indices and the coordinates where they meet.
+
+        Examples
+        --------
+        >>> from mbtopo.geometry import Loop
+        >>> box = Loop("farfield", [[-2, -2], [3, -2], [3, 2], [-2, 2]], kind="outer")
+        >>> Domain(box, [Loop("body", [[0, 0], [4, 0], [4, 0.1], [0, 0.1]])])
+        Traceback (most recent call last):
+        ...
+        mbtopo.errors.InvalidGeometryError: element 'body' crosses the far field 'farfield' at (3, 0.1): segment 0 (points 0-1) of 'body', segment 1 (points 1-2) of 'farfield'; make the far field larger
+        """
+        from .validate import validate_loops
+
+        validate_loops(self._outer, self._elements)
+
+    @classmethod
+    def from_files(cls, paths: Sequence[str | os.PathLike[str]], farfield: FarField | str | None = None,
+                   names: Sequence[str] | None = None) -> Domain:
+        """Read each aerofoil file as an element and surround them with a far field.
+
+        Parameters
+        ----------
+        paths : sequence of path-like
+            Aerofoil files (see :func:`mbtopo.geometry.readers.read_airfoil`).
+        farfield : FarField or str, optional
+            A :class:`~mbtopo.geometry.farfield.FarField` or its CLI text (``"box:20"``);
+            default ``box(chords=20)``.
+        names : sequence of str, optional
+            Element names; default the file stems.
+
+        Examples
+        --------
+        >>> import tempfile, pathlib
+        >>> from mbtopo.geometry import naca
+        >>> d = pathlib.Path(tempfile.mkdtemp())
+        >>> _ = (d / "wing.dat").write_text("\\n".join(f"{x} {y}" for x, y in naca("0012", 30).points))
+        >>> Domain.from_files([d / "wing.dat"], farfield="circle:10")
+        Domain(outer='farfield', elements=['wing'])
+        """
+        from .readers import read_airfoil
+
+        paths = list(paths)
+        if not paths:
+            raise InvalidGeometryError("Domain.from_files: no files given")
+        if names is not None and len(names) != len(paths):
+            raise InvalidGeometryError(f"Domain.from_files: {len(names)} names for {len(paths)} files")
+        elements = [read_airfoil(p, None if names is None else names[k]) for k, p in enumerate(paths)]
+        return cls.with_farfield(elements, farfield)
+
+    @classmethod
+    def with_farfield(cls, elements: Sequence[Loop], farfield: FarField | str | None = None) -> Domain:
+        """The elements inside a far field built for them (default ``box(chords=20)``).
+
+        Examples
+        --------
+        >>> from mbtopo.geometry import naca
+        >>> Domain.with_farfield([naca("0012", 30)], "box:5").bbox
+        (-4.5, -5.0, 5.5, 5.0)
+        """
+        from .farfield import FarField, box, parse_farfield
+
+        if farfield is None:
+            ff = box(chords=20)
+        elif isinstance(farfield, FarField):
+            ff = farfield
+        elif isinstance(farfield, str):
+            ff = parse_farfield(farfield)
+        else:
+            raise InvalidGeometryError(f"farfield must be a FarField or text such as 'box:20', not {farfield!r}")
+        names = [e.name for e in elements]
+        if "farfield" in names:
+            raise InvalidGeometryError("an element may not be called 'farfield' (the outer loop's name)")
+        return cls(ff.build(elements), elements)
+
+    @classmethod
+    def from_mesh_section(cls, path: str | os.PathLike[str], plane_origin: Sequence[float],
+                          plane_normal: Sequence[float], farfield: FarField | str | None = None,
+                          names: Sequence[str] | None = None) -> Domain:
+        """Slice a 3-D surface mesh (STL, OBJ, PLY) with a plane; each section polygon is an element.
+
+        See :func:`mbtopo.geometry.section.mesh_section` for the in-plane coordinates.
+
+        Examples
+        --------
+        >>> import tempfile, pathlib
+        >>> from mbtopo.geometry import naca
+        >>> from mbtopo.geometry.section import extrude
+        >>> f = pathlib.Path(tempfile.mkdtemp()) / "wing.stl"
+        >>> _ = extrude(naca("0012", 30), span=2.0).export(f)
+        >>> Domain.from_mesh_section(f, (0, 0, 0.5), (0, 0, 1), farfield="box:10").elements[0].name
+        'wing'
+        """
+        from .section import mesh_section
+
+        return cls.with_farfield(mesh_section(path, plane_origin, plane_normal, names=names), farfield)
 
     @property
     def outer(self) -> Loop:

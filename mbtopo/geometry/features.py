@@ -56,8 +56,9 @@ def trailing_edge(loop: Loop) -> TrailingEdge:
     Examples
     --------
     >>> from mbtopo.geometry import naca
-    >>> trailing_edge(naca("0012", 40)).vertices
-    (0,)
+    >>> te = trailing_edge(naca("0012", 40))
+    >>> te.blunt, te.point.tolist(), round(float(np.degrees(te.turn)), 1)
+    (False, [1.0, 0.0], -163.5)
     >>> te = trailing_edge(naca("0012", 40, sharp_te=False))
     >>> te.blunt, [round(float(v), 4) for v in te.point]
     (True, [1.0, 0.0])

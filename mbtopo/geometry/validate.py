@@ -285,7 +285,7 @@ def validate_loops(outer: Loop | None, elements: Sequence[Loop], tol: float | No
     >>> validate_loops(None, [a, b])
     Traceback (most recent call last):
     ...
-    mbtopo.errors.InvalidGeometryError: elements 'a' and 'b' overlap: segment 1 (points 1-2) of 'a' crosses segment 3 (points 3-0) of 'b' at (1, 0.5)
+    mbtopo.errors.InvalidGeometryError: elements 'a' and 'b' overlap: segment 0 (points 0-1) of 'a' crosses segment 3 (points 3-0) of 'b' at (0.5, 1)
     """
     loops: list[Loop] = list(elements) + ([outer] if outer is not None else [])
     if not loops:
