@@ -7,8 +7,9 @@
 * **plain**: numbers only (2 or 3 columns; the third, e.g. a pressure coefficient, is ignored),
   one point sequence, implicitly closed.
 
-Everywhere: whitespace or commas between numbers, ``#`` starts a comment, text lines before the
-first number are header lines. The counts line is recognised by content, not by the file name:
+Everywhere: whitespace or commas between numbers, ``#`` starts a comment, and the lines before
+the first line of 2 or 3 numbers are header lines (so a name line such as ``0012`` or ``NaN``
+is a header). The counts line is recognised by content, not by the file name:
 two integral numbers of at least 2, followed by a first point that lies at the leading-edge end
 of the file's x range (a Selig file's second point is at the trailing edge).
 """
@@ -130,6 +131,9 @@ def parse_airfoil(path: str | os.PathLike[str]) -> AirfoilFile:
                 blank_after.add(len(rows) - 1)
             continue
         nums = _numbers(tokens)
+        if not rows and (nums is None or len(nums) < 2):
+            header.append(raw.strip())  # a name line, even one that reads as a number ("0012", "NaN")
+            continue
         if nums is None:
             if rows:
                 raise InvalidGeometryError(
