@@ -1,0 +1,337 @@
+"""Validity checks of a Topology and run diagnostics (crossings, hairpins, block areas).
+
+The crossing search bins all curve segments into a uniform grid and tests candidate pairs in
+one vectorised pass, so that validating ~100 blocks at p = 40 costs milliseconds.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .. import constants
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .model import Topology
+
+__all__ = ["topology_errors", "diagnostics", "block_areas", "block_exact_areas", "find_crossings",
+           "count_hairpins", "euler_sums"]
+
+_MAX_LISTED = 5
+
+
+def _cross_sum(pts: np.ndarray) -> np.ndarray:
+    """Half the sum of x_i y_{i+1} - x_{i+1} y_i along each polyline of ``pts`` (..., m, 2)."""
+    x, y = pts[..., 0], pts[..., 1]
+    return 0.5 * (x[..., :-1] * y[..., 1:] - x[..., 1:] * y[..., :-1]).sum(axis=-1)
+
+
+def _signed_side_sums(topo: Topology, per_curve: np.ndarray) -> np.ndarray:
+    sides = topo._st.block_sides
+    sign = np.where(sides[:, :, 1] == 1, -1.0, 1.0)
+    return (per_curve[sides[:, :, 0]] * sign).sum(axis=1)
+
+
+def block_areas(topo: Topology) -> np.ndarray:
+    """(nb,) signed area of each block polygon (its four side polylines concatenated).
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import two_block_shape
+    >>> block_areas(two_block_shape(p=5, amp=0.0)).tolist()
+    [1.0, 1.0]
+    """
+    return _signed_side_sums(topo, _cross_sum(topo.curve_points))
+
+
+def block_exact_areas(topo: Topology) -> np.ndarray:
+    """(nb,) signed block areas with exterior sides replaced by the original loop geometry.
+
+    An exterior side contributes its loop arc with every original loop point, so the areas of a
+    valid tiling sum to the domain area up to rounding, whatever ``p``.
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import o8_naca0012
+    >>> t = o8_naca0012(p=6, n=30)
+    >>> bool(abs(block_exact_areas(t).sum() - t.domain.area) < 1e-12 * t.domain.area)
+    True
+    """
+    per_curve = _cross_sum(topo.curve_points)
+    for c in range(topo.n_curves):
+        ref = topo.curve_loop(c)
+        if ref is None:
+            continue
+        li, s0, s1 = ref
+        arc = topo.domain.loops[li].arc(s0, s1)
+        v0, v1 = topo.curve_ends(c)
+        arc[0], arc[-1] = topo.vertices[v0], topo.vertices[v1]
+        per_curve[c] = _cross_sum(arc)
+    return _signed_side_sums(topo, per_curve)
+
+
+def _segments(topo: Topology) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    pts = topo.curve_points
+    nc, p = pts.shape[0], pts.shape[1]
+    a = pts[:, :-1].reshape(-1, 2)
+    b = pts[:, 1:].reshape(-1, 2)
+    curve = np.repeat(np.arange(nc), p - 1)
+    k = np.tile(np.arange(p - 1), nc)
+    return np.stack([a, b], axis=1), curve, k
+
+
+def _candidate_pairs(seg: np.ndarray) -> np.ndarray:
+    """Pairs (i < j) of segments whose bounding boxes share a grid cell."""
+    ns = len(seg)
+    lo, hi = seg.min(axis=1), seg.max(axis=1)
+    length = np.hypot(*(seg[:, 1] - seg[:, 0]).T)
+    pos = length[length > 0]
+    span = float(np.max(hi.max(axis=0) - lo.min(axis=0)))
+    h = constants.CROSSING_GRID_FACTOR * float(np.median(pos)) if len(pos) else 1.0
+    h = max(h, span / 4096.0, np.finfo(float).tiny)
+    origin = lo.min(axis=0)
+    i0 = np.floor((lo - origin) / h).astype(np.int64)
+    i1 = np.floor((hi - origin) / h).astype(np.int64)
+    w = i1[:, 0] - i0[:, 0] + 1
+    cnt = w * (i1[:, 1] - i0[:, 1] + 1)
+    owner = np.repeat(np.arange(ns), cnt)
+    local = np.arange(int(cnt.sum())) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+    cx = i0[owner, 0] + local % w[owner]
+    cy = i0[owner, 1] + local // w[owner]
+    key = cx * (int(i1[:, 1].max()) + 2) + cy
+    order = np.lexsort((owner, key))
+    key, owner = key[order], owner[order]
+    out = []
+    d = 1
+    while d < len(key):
+        same = key[:-d] == key[d:]
+        if not same.any():
+            break
+        out.append(np.stack([owner[:-d][same], owner[d:][same]], axis=1))
+        d += 1
+    if not out:
+        return np.zeros((0, 2), dtype=np.int64)
+    pairs = np.concatenate(out)
+    pairs = pairs[pairs[:, 0] != pairs[:, 1]]
+    pairs = np.sort(pairs, axis=1)
+    return np.unique(pairs, axis=0)
+
+
+def _orient(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
+    return (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+
+
+def _on_segment(a: np.ndarray, b: np.ndarray, q: np.ndarray) -> np.ndarray:
+    return ((np.minimum(a, b) <= q) & (q <= np.maximum(a, b))).all(axis=1)
+
+
+def find_crossings(topo: Topology) -> list[tuple[int, int, int, int, tuple[float, float]]]:
+    """All pairs of curve segments that cross or touch where they should not.
+
+    Segments may meet only where consecutive segments of one curve join and where curves end
+    at a shared vertex (and even there they must not overlap along a line).
+
+    Returns
+    -------
+    list of (curve_a, segment_a, curve_b, segment_b, (x, y))
+        With ``(x, y)`` a point near the contact.
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import c3_naca0012
+    >>> find_crossings(c3_naca0012(p=10, n=30))
+    []
+    """
+    seg, curve, k = _segments(topo)
+    if len(seg) < 2:
+        return []
+    pairs = _candidate_pairs(seg)
+    if len(pairs) == 0:
+        return []
+    i, j = pairs[:, 0], pairs[:, 1]
+    a1, b1, a2, b2 = seg[i, 0], seg[i, 1], seg[j, 0], seg[j, 1]
+    o1, o2 = _orient(a1, b1, a2), _orient(a1, b1, b2)
+    o3, o4 = _orient(a2, b2, a1), _orient(a2, b2, b1)
+    hit = (np.sign(o1) * np.sign(o2) < 0) & (np.sign(o3) * np.sign(o4) < 0)
+    hit |= (o1 == 0) & _on_segment(a1, b1, a2)
+    hit |= (o2 == 0) & _on_segment(a1, b1, b2)
+    hit |= (o3 == 0) & _on_segment(a2, b2, a1)
+    hit |= (o4 == 0) & _on_segment(a2, b2, b1)
+
+    # Legitimate contacts: the joint of consecutive segments, and shared curve-end vertices.
+    last = topo.p - 2
+    ends = topo._st.curve_ends
+    closed = ends[:, 0] == ends[:, 1]
+    ci, cj, ki, kj = curve[i], curve[j], k[i], k[j]
+    eq = lambda u, v: (u == v).all(axis=1)  # noqa: E731
+    shared_pt = np.full((len(i), 2), np.nan)
+    legit = np.zeros(len(i), dtype=bool)
+    same = ci == cj
+    consec = same & ((kj - ki == 1) | (closed[ci] & (ki == 0) & (kj == last)))
+    # For consecutive segments the joint is b1 == a2 (or a1 == b2 across a closed curve's seam).
+    joint_fwd = consec & (kj - ki == 1)
+    joint_wrap = consec & ~joint_fwd
+    shared_pt[joint_fwd] = b1[joint_fwd]
+    shared_pt[joint_wrap] = a1[joint_wrap]
+    legit |= consec
+    diff = ~same
+    for ei, pi in ((ki == 0, a1), (ki == last, b1)):
+        for ej, pj in ((kj == 0, a2), (kj == last, b2)):
+            m = diff & ei & ej & eq(pi, pj) & ~legit
+            shared_pt[m] = pi[m]
+            legit |= m
+    # A legitimate contact is still a crossing if the two segments overlap along a line.
+    if legit.any():
+        q = shared_pt[legit]
+        u = np.where(eq(a1[legit], q)[:, None], b1[legit], a1[legit]) - q
+        v = np.where(eq(a2[legit], q)[:, None], b2[legit], a2[legit]) - q
+        overlap = (u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0] == 0) & ((u * v).sum(axis=1) > 0)
+        lh = hit[legit]
+        lh[:] = overlap
+        hit[legit] = lh
+    out = []
+    for m in np.flatnonzero(hit):
+        where = 0.25 * (a1[m] + b1[m] + a2[m] + b2[m])
+        out.append((int(ci[m]), int(ki[m]), int(cj[m]), int(kj[m]), (float(where[0]), float(where[1]))))
+    return out
+
+
+def count_hairpins(topo: Topology) -> int:
+    """Number of consecutive segment pairs, over all curves, whose directions have a negative dot product.
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import o8_naca0012
+    >>> count_hairpins(o8_naca0012(p=10, n=30))
+    0
+    """
+    d = np.diff(topo.curve_points, axis=1)
+    return int(((d[:, :-1] * d[:, 1:]).sum(axis=2) < 0).sum())
+
+
+def euler_sums(topo: Topology) -> dict[str, int]:
+    """The two Euler counts of ALGORITHMS.md §4.6 and what they should equal.
+
+    ``singularity`` is sum over free vertices of (4 - valence) plus sum over fixed (boundary)
+    vertices of (2 - block corners there, with multiplicity); it must equal ``4 * chi``.
+    ``v_e_f`` is V - E + F; it must equal ``chi = 1 - number of elements``.
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import two_block_shape
+    >>> euler_sums(two_block_shape(p=4))
+    {'singularity': 4, 'v_e_f': 1, 'chi': 1}
+    """
+    d, k, fixed = topo.vertex_valence, topo.vertex_corner_count, topo.vertex_fixed
+    sing = int((4 - d[~fixed]).sum() + (2 - k[fixed]).sum())
+    chi = 1 - len(topo.domain.elements)
+    return {"singularity": sing, "v_e_f": topo.n_vertices - topo.n_curves + topo.n_blocks, "chi": chi}
+
+
+def _corner_errors(topo: Topology) -> list[str]:
+    errs = []
+    closed_ext = [topo.curve_kind(c) == "exterior" and len(set(topo.curve_ends(c))) == 1
+                  for c in range(topo.n_curves)]
+    for b, corners in enumerate(topo.blocks.tolist()):
+        sides = topo.block_sides(b)
+        for m in range(4):
+            for n in range(m + 1, 4):
+                if corners[m] != corners[n]:
+                    continue
+                side = m if n == m + 1 else (3 if (m, n) == (0, 3) else None)
+                if side is not None and closed_ext[sides[side][0]]:
+                    continue
+                why = ("corners that are not neighbours" if side is None else
+                       f"and side {side} between them is not a closed exterior curve (a whole loop with "
+                       f"only this vertex on it)")
+                errs.append(f"block {b}: corner {m} and corner {n} are the same vertex {corners[m]}, {why}")
+    return errs
+
+
+def _usage_errors(topo: Topology) -> list[str]:
+    errs = []
+    for c in range(topo.n_curves):
+        uses = topo.curve_blocks(c)
+        kind = topo.curve_kind(c)
+        want = 2 if kind == "interior" else 1
+        if len(uses) != want:
+            v0, v1 = topo.curve_ends(c)
+            listed = ", ".join(f"block {b} side {s}" for b, s in uses)
+            hint = " (a gap: the blocks do not close round it)" if kind == "interior" and len(uses) == 1 else ""
+            errs.append(f"{kind} curve {c} (vertices {v0} -> {v1}) lies in {len(uses)} block sides ({listed}); "
+                        f"an {kind} curve must lie in exactly {want}{hint}")
+    return errs
+
+
+def topology_errors(topo: Topology) -> list[str]:
+    """Every validity problem of a topology, as messages naming blocks, curves and vertices.
+
+    Checks, in this order: repeated corners (allowed only across a closed exterior side),
+    curve use counts (interior 2, exterior 1), positive block polygon areas, crossings and
+    self-crossings of curves, tiling (block areas on the original geometry sum to the domain
+    area within ``constants.AREA_SUM_REL``), every loop carrying a vertex, and the Euler
+    identities (:func:`euler_sums`).
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import two_block_shape
+    >>> topology_errors(two_block_shape())
+    []
+    """
+    errs = _corner_errors(topo) + _usage_errors(topo)
+    for b, a in enumerate(block_areas(topo)):
+        if not a > 0:
+            errs.append(f"block {b} has signed area {a:.6g} <= 0: its corners are not counter-clockwise or "
+                        f"its sides fold over")
+    crossings = find_crossings(topo)
+    for ca, ka, cb, kb, (x, y) in crossings[:_MAX_LISTED]:
+        what = f"curve {ca} crosses itself" if ca == cb else f"curves {ca} and {cb} cross"
+        errs.append(f"{what} (segments {ka} and {kb}) near ({x:.6g}, {y:.6g})")
+    if len(crossings) > _MAX_LISTED:
+        errs.append(f"... {len(crossings) - _MAX_LISTED} more crossing segment pairs")
+    total, dom = float(block_exact_areas(topo).sum()), topo.domain.area
+    rel = abs(total - dom) / dom
+    if not rel <= constants.AREA_SUM_REL:
+        errs.append(f"blocks do not tile the domain: block areas sum to {total:.12g}, the domain area is "
+                    f"{dom:.12g} (relative difference {rel:.3g} > {constants.AREA_SUM_REL:g})")
+    for li, lp in enumerate(topo.domain.loops):
+        if not (topo.vertex_loop == li).any():
+            errs.append(f"loop {lp.name!r} has no topology vertex on it; every loop needs at least one")
+    e = euler_sums(topo)
+    unused = np.flatnonzero(topo.vertex_corner_count == 0).tolist()
+    hint = f" (vertices {unused} are corners of no block)" if unused else ""
+    if e["singularity"] != 4 * e["chi"]:
+        errs.append(f"Euler identity fails: sum of (4 - valence) over interior vertices plus (2 - blocks) over "
+                    f"boundary vertices is {e['singularity']}, expected 4*chi = {4 * e['chi']}{hint}")
+    if e["v_e_f"] != e["chi"]:
+        errs.append(f"Euler characteristic fails: V - E + F = {topo.n_vertices} - {topo.n_curves} + "
+                    f"{topo.n_blocks} = {e['v_e_f']}, expected chi = {e['chi']}{hint}")
+    return errs
+
+
+def diagnostics(topo: Topology) -> dict[str, float | int]:
+    """Run diagnostics: crossings, hairpins, block areas.
+
+    Returns
+    -------
+    dict
+        ``crossings`` (segment pairs that cross), ``hairpins`` (consecutive segments with a
+        negative dot product), ``min_block_area`` and ``min_area_block`` (signed polyline
+        areas), ``negative_blocks`` (blocks with area <= 0).
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import two_block_shape
+    >>> d = diagnostics(two_block_shape(p=5, amp=0.0))
+    >>> d["crossings"], d["hairpins"], d["min_block_area"]
+    (0, 0, 1.0)
+    """
+    areas = block_areas(topo)
+    return {
+        "crossings": len(find_crossings(topo)),
+        "hairpins": count_hairpins(topo),
+        "min_block_area": float(areas.min()),
+        "min_area_block": int(areas.argmin()),
+        "negative_blocks": int((areas <= 0).sum()),
+    }
