@@ -45,11 +45,31 @@ def overall_chord(elements: Sequence[Loop]) -> float:
         raise InvalidGeometryError("a far field needs at least one element to size it")
     pts = np.concatenate([e.points for e in elements])
     try:
-        hull = pts[ConvexHull(pts).vertices]
-    except QhullError:  # all points on one line: the extreme points are enough
-        hull = pts
-    d = hull[:, None, :] - hull[None, :, :]
-    return float(np.sqrt(np.max(np.einsum("ijk,ijk->ij", d, d))))
+        hull = pts[ConvexHull(pts).vertices]  # counter-clockwise in 2-D
+    except QhullError:  # all points on one line: the extreme points along it are the answer
+        k = int(np.argmax(np.ptp(pts, axis=0)))
+        return float(np.hypot(*(pts[np.argmax(pts[:, k])] - pts[np.argmin(pts[:, k])])))
+    return _diameter(hull)
+
+
+def _diameter(H: np.ndarray) -> float:
+    """Diameter of a convex polygon (counter-clockwise vertices) by rotating calipers, O(h)."""
+    h = len(H)
+    if h <= 3:
+        d = H[:, None, :] - H[None, :, :]
+        return float(np.sqrt(np.max(np.einsum("ijk,ijk->ij", d, d))))
+
+    def area2(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> float:
+        return abs(float((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])))
+
+    best, j = 0.0, 1
+    for i in range(h):
+        a, b = H[i], H[(i + 1) % h]
+        # Advance to the vertex farthest from edge a-b (the antipodal vertex).
+        while area2(a, b, H[(j + 1) % h]) > area2(a, b, H[j]):
+            j = (j + 1) % h
+        best = max(best, float(np.hypot(*(H[j] - a))), float(np.hypot(*(H[j] - b))))
+    return best
 
 
 def _centre(elements: Sequence[Loop]) -> np.ndarray:
