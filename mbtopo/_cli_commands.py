@@ -49,3 +49,65 @@ def _domain(args: argparse.Namespace) -> int:
             print(f"  {d['name']:24s} {d['kind']:7s} {d['points']:6d} points  {len(d['features']):3d} features "
                   f"(at {d['features'][:6]}{' ...' if len(d['features']) > 6 else ''})  area {d['area']:.6g}")
     return 0
+
+
+@command("check", "validate a topology JSON file and print its summary (exit 0 valid, 1 invalid, 2 unreadable)")
+def _check_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("file", metavar="FILE", help="topology file (mbtopo-topology JSON)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+@_check_args.run
+def _check(args: argparse.Namespace) -> int:
+    from .topology import load
+    from .topology.report import check_report
+
+    rep = check_report(load(args.file))
+    if args.json:
+        print(json.dumps(rep))
+    else:
+        ang = rep["corner_angles_deg"]
+        print(f"{args.file}: {'valid' if rep['valid'] else 'INVALID'}: {rep['n_blocks']} blocks, "
+              f"{rep['n_curves']} curves, {rep['n_vertices']} vertices ({rep['n_free_vertices']} free), p = {rep['p']}")
+        print(f"  corner angles {ang['min']:.2f} .. {ang['max']:.2f} deg, mean |90 - angle| "
+              f"{ang['mean_abs_dev_from_90']:.2f}, max {ang['max_abs_dev_from_90']:.2f}")
+        print(f"  valences {rep['valence_histogram']}, chord classes {rep['n_chord_classes']}")
+        for e in rep["errors"]:
+            print(f"  error: {e}")
+    return 0 if rep["valid"] else 1
+
+
+@command("plot", "draw a topology JSON file as PNG or SVG")
+def _plot_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("file", metavar="FILE", help="topology file (mbtopo-topology JSON)")
+    p.add_argument("-o", "--out", metavar="OUT", help="output .png or .svg (default: FILE with .png)")
+    p.add_argument("--before", metavar="FILE0", help="overlay this earlier topology, dashed")
+    p.add_argument("--angles", action="store_true", help="label block corner angles")
+    p.add_argument("--labels", action="store_true", help="label block, curve and vertex ids")
+    p.add_argument("--no-shade", action="store_true", help="do not fill the blocks")
+    p.add_argument("--view", metavar="X0,Y0,X1,Y1", help="show only this window")
+
+
+@_plot_args.run
+def _plot(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from . import plot
+    from .errors import ExportError
+    from .topology import load
+
+    topo = load(args.file)
+    if args.before:
+        fig = plot.overlay(load(args.before), topo)
+    else:
+        fig = plot.topology(topo, show_angles=args.angles, shade=not args.no_shade, labels=args.labels)
+    if args.view:
+        try:
+            x0, y0, x1, y1 = (float(v) for v in args.view.split(","))
+        except ValueError as exc:
+            raise ExportError(f"--view {args.view!r}: expected four numbers X0,Y0,X1,Y1") from exc
+        fig.axes[0].set_xlim(x0, x1)
+        fig.axes[0].set_ylim(y0, y1)
+    out = plot.save(fig, args.out or Path(args.file).with_suffix(".png"))
+    print(out)
+    return 0
