@@ -86,3 +86,13 @@ SMOOTH_TOL = 1e-6
 #: bounding-box diagonal). Shared nodes are copied, so they agree bit for bit; 1e-12 only
 #: absorbs a save/load through text formats.
 INTERFACE_MATCH_REL = 1e-12
+
+#: Given interior curve points (``interior_points`` of ``Topology.from_blocks``) must start and
+#: end within this fraction of the domain diagonal of the curve's two vertices; they are then
+#: moved onto the vertices exactly. Same reasoning and value as ON_LOOP_REL.
+CURVE_END_REL = 1e-7
+
+#: Grid cell size of the segment-crossing search, as a multiple of the median segment length.
+#: Around 2 keeps most cells to a handful of segments while long far-field segments cover few
+#: cells; it changes only speed, never the answer.
+CROSSING_GRID_FACTOR = 2.0
