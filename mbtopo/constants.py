@@ -96,3 +96,8 @@ CURVE_END_REL = 1e-7
 #: Around 2 keeps most cells to a handful of segments while long far-field segments cover few
 #: cells; it changes only speed, never the answer.
 CROSSING_GRID_FACTOR = 2.0
+
+#: Control functions phi, psi taken from the algebraic grid are clipped to [-CONTROL_CLIP,
+#: CONTROL_CLIP]. |phi| < 2 keeps every neighbour weight of the point update positive; a
+#: geometric stretching of ratio r gives |phi| = 2|r - 1|/(r + 1), so 1.9 passes ratios up to 39.
+CONTROL_CLIP = 1.9

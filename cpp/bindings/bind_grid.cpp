@@ -104,8 +104,16 @@ void bind_grid(py::module_& m) {
   m.def(
       "smooth",
       [](const Points& xy, const Stencil& st, const py::object& phi, const py::object& psi,
-         int max_sweeps, double omega, double tol, bool guard) {
+         const py::object& anchor, int max_sweeps, double omega, double tol, bool guard) {
         check_points(xy, "smooth");
+        Index ka;
+        const std::int64_t* an = nullptr;
+        if (!anchor.is_none()) {
+          ka = anchor.cast<Index>();
+          if (ka.ndim() != 1 || static_cast<std::size_t>(ka.shape(0)) != st.free_nodes.size())
+            throw ContractError("smooth: anchor must have one id per free node");
+          an = ka.data();
+        }
         Values kp, kq;
         const double* p = optional_values(phi, st.free_nodes.size(), kp, "phi");
         const double* q = optional_values(psi, st.free_nodes.size(), kq, "psi");
@@ -117,11 +125,12 @@ void bind_grid(py::module_& m) {
         SmoothResult r;
         {
           py::gil_scoped_release release;
-          r = smooth(o, n, st, p, q, opt);
+          r = smooth(o, n, st, p, q, an, opt);
         }
         return py::make_tuple(out, r);
       },
-      py::arg("xy"), py::arg("stencil"), py::arg("phi"), py::arg("psi"), py::arg("max_sweeps"),
+      py::arg("xy"), py::arg("stencil"), py::arg("phi"), py::arg("psi"), py::arg("anchor"),
+      py::arg("max_sweeps"),
       py::arg("omega"), py::arg("tol"), py::arg("guard"));
 
   m.def(

@@ -187,8 +187,17 @@ void control_functions(const double* xy, const Stencil& st, double clip, double*
 // corners before the move, or crosses zero from positive. A rejected move is retried with half
 // and a quarter of the step, then dropped for this sweep.
 SmoothResult smooth(double* xy, int64_t n_nodes, const Stencil& st, const double* phi,
-                    const double* psi, const SmoothOptions& opt) {
+                    const double* psi, const int64_t* anchor, const SmoothOptions& opt) {
   check_stencil(st, n_nodes);
+  std::vector<double> radius;
+  if (anchor) {
+    radius.resize(st.free_nodes.size());
+    for (std::size_t i = 0; i < st.free_nodes.size(); ++i) {
+      const int64_t a = anchor[i], c = st.free_nodes[i];
+      if (a >= n_nodes) throw ContractError("smooth: anchor node id out of range");
+      radius[i] = a < 0 ? 0.0 : std::hypot(xy[2 * c] - xy[2 * a], xy[2 * c + 1] - xy[2 * a + 1]);
+    }
+  }
   if (!(opt.omega > 0.0 && opt.omega < 2.0))
     throw ContractError("smooth: omega must lie in (0, 2)");
   SmoothResult res;
@@ -217,30 +226,40 @@ SmoothResult smooth(double* xy, int64_t n_nodes, const Stencil& st, const double
       double tx, ty, h2;
       target(l, phi ? phi[i] : 0.0, psi ? psi[i] : 0.0, tx, ty, h2);
       const double x0 = xy[2 * c], y0 = xy[2 * c + 1];
-      double dx = opt.omega * (tx - x0), dy = opt.omega * (ty - y0);
-      if (!std::isfinite(dx) || !std::isfinite(dy)) continue;
-      if (opt.guard) {
-        double floor_j = jmin, floor_s = smin;
-        if (!valid) {
+      const double rx = opt.omega * (tx - x0), ry = opt.omega * (ty - y0);
+      if (!std::isfinite(rx) || !std::isfinite(ry)) continue;
+      const int64_t a = anchor ? anchor[i] : -1;
+      double dx = 0.0, dy = 0.0;
+      int tries = 0;
+      for (double f = 1.0; tries < 3; ++tries, f *= 0.5) {
+        double px = x0 + f * rx, py = y0 + f * ry;
+        if (a >= 0) {  // back onto the circle of the starting radius about the anchor
+          const double vx = px - xy[2 * a], vy = py - xy[2 * a + 1];
+          const double lv = std::hypot(vx, vy);
+          if (lv > 0) {
+            px = xy[2 * a] + radius[i] * vx / lv;
+            py = xy[2 * a + 1] + radius[i] * vy / lv;
+          }
+        }
+        dx = px - x0;
+        dy = py - y0;
+        if (!opt.guard) break;
+        const CornerCheck after = check(xy, s, px, py);
+        bool ok;
+        if (valid) {
+          ok = after.min_j >= jmin && after.min_s2sgn >= smin;
+        } else {
           const CornerCheck before = check(xy, s, x0, y0);
-          floor_j = std::min(before.min_j, 0.0);
-          floor_s = -std::numeric_limits<double>::infinity();
+          const double floor_j = std::min(before.min_j, 0.0);
+          ok = after.min_j >= floor_j && (floor_j < 0 || after.min_j > 0);
         }
-        int tries = 0;
-        for (; tries < 3; ++tries) {
-          const CornerCheck after = check(xy, s, x0 + dx, y0 + dy);
-          const bool ok = valid ? (after.min_j >= floor_j && after.min_s2sgn >= floor_s)
-                                : (after.min_j >= floor_j && (floor_j < 0 || after.min_j > 0));
-          if (ok) break;
-          dx *= 0.5;
-          dy *= 0.5;
-        }
-        if (tries == 3) {
-          ++res.rejected;
-          continue;
-        }
-        if (tries > 0) ++res.halved;
+        if (ok) break;
       }
+      if (tries == 3) {
+        ++res.rejected;
+        continue;
+      }
+      if (tries > 0) ++res.halved;
       xy[2 * c] = x0 + dx;
       xy[2 * c + 1] = y0 + dy;
       if (h2 > 0) change2 = std::max(change2, (dx * dx + dy * dy) / h2);

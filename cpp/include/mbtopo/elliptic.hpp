@@ -53,8 +53,11 @@ struct SmoothResult {
 };
 
 // Gauss-Seidel/SOR sweeps over the free nodes, in place on xy. phi/psi may be null (Winslow).
+// anchor (may be null): per free node, a node id or -1. An anchored node keeps its starting
+// distance from its anchor (it may only turn about it): with the wall node below a first-layer
+// node as anchor, the first-cell height is kept exactly while the line may turn orthogonal.
 SmoothResult smooth(double* xy, int64_t n_nodes, const Stencil& st, const double* phi,
-                    const double* psi, const SmoothOptions& opt);
+                    const double* psi, const int64_t* anchor, const SmoothOptions& opt);
 
 // Same equations, one Jacobi sweep (all updates from the old positions), no guard: the
 // reference the benchmark compares a numpy sweep against. Returns max |dx|/h.

@@ -1,0 +1,144 @@
+"""From a Topology to a MultiBlockGrid: intervals, edge nodes, TFI, elliptic smoothing."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..errors import GridError
+from .edges import curve_nodes
+from .intervals import assign_intervals
+from .multiblock import Interface, MultiBlockGrid, Patch, side_slice
+from .spacing import curve_distributions
+from .tfi import tfi
+from .walllayer import enforce_wall_spacing
+
+if TYPE_CHECKING:
+    from ..topology import Topology
+
+__all__ = ["generate", "algebraic_grid"]
+
+
+def algebraic_grid(topo: Topology, counts: np.ndarray, wall_spacing: float | None) -> MultiBlockGrid:
+    """The TFI grid of a topology with per-curve cell ``counts`` (no smoothing).
+
+    Each curve's nodes are computed once and copied into every block that uses it, so the
+    nodes of an interface coincide bit for bit.
+
+    Raises
+    ------
+    GridError
+        Counts that differ on opposite block sides (naming the block), or a curve that cannot
+        carry its spacings.
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import two_block_shape
+    >>> t = two_block_shape(p=5)
+    >>> g = algebraic_grid(t, assign_intervals(t, spacing=0.25), None)
+    >>> [b.shape for b in g.blocks]
+    [(5, 5, 2), (5, 5, 2)]
+    """
+    counts = np.asarray(counts, dtype=np.int64)
+    if counts.shape != (topo.n_curves,):
+        raise GridError(f"need one cell count per curve ({topo.n_curves}), got shape {counts.shape}")
+    dists = curve_distributions(topo, counts, wall_spacing)
+    nodes = [curve_nodes(topo, c, dists[c]) for c in range(topo.n_curves)]
+    nv = topo.n_vertices
+    curve_ids = []
+    nxt = nv
+    for c in range(topo.n_curves):
+        v0, v1 = topo.curve_ends(c)
+        m = int(counts[c]) - 1
+        curve_ids.append(np.concatenate([[v0], np.arange(nxt, nxt + m), [v1]]).astype(np.int64))
+        nxt += m
+    blocks, ids = [], []
+    for b in range(topo.n_blocks):
+        sides = topo.block_sides(b)
+        ni = int(counts[sides[0][0]]) + 1
+        nj = int(counts[sides[1][0]]) + 1
+        if counts[sides[2][0]] + 1 != ni or counts[sides[3][0]] + 1 != nj:
+            raise GridError(f"block {b}: opposite sides have different cell counts "
+                            f"({[int(counts[c]) for c, _ in sides]} on curves "
+                            f"{[c for c, _ in sides]}); assign counts per chord class")
+        xyz = [nodes[c][::-1] if rev else nodes[c] for c, rev in sides]
+        nid = np.empty((ni, nj), dtype=np.int64)
+        nid[1:-1, 1:-1] = np.arange(nxt, nxt + (ni - 2) * (nj - 2)).reshape(ni - 2, nj - 2)
+        nxt += (ni - 2) * (nj - 2)
+        for s, (c, rev) in enumerate(sides):
+            side_slice(nid, s)[...] = curve_ids[c][::-1] if rev else curve_ids[c]
+        x = tfi(xyz[0], xyz[1], xyz[2][::-1], xyz[3][::-1])
+        blocks.append(x)
+        ids.append(nid)
+    interfaces, patches = [], []
+    for c in range(topo.n_curves):
+        uses = topo.curve_blocks(c)
+        lp = topo.curve_loop(c)
+        if lp is not None:
+            loop = topo.domain.loops[lp[0]]
+            kind = "wall" if loop.kind == "element" else "farfield"
+            patches += [Patch(loop.name, kind, b, s, c) for b, s in uses]
+        if len(uses) == 2:
+            (b1, s1), (b2, s2) = uses
+            r1 = topo.block_sides(b1)[s1][1]
+            r2 = topo.block_sides(b2)[s2][1]
+            interfaces.append(Interface(b1, s1, b2, s2, r1 != r2, c))
+    return MultiBlockGrid(blocks, ids, interfaces, patches)
+
+
+def generate(topology: Topology, wall_spacing: float | None = 1e-5, max_cells: int | None = None,
+             spacing: float | None = None, smooth: bool = True, *,
+             counts: Mapping[int, int] | None = None, n_min: int = 2, sweeps: int = 200,
+             omega: float = 1.0) -> MultiBlockGrid:
+    """Generate the multiblock grid of a topology.
+
+    Parameters
+    ----------
+    topology : Topology
+    wall_spacing : float or None
+        First-cell height on every wall-normal grid line (absolute length, e.g. 1e-5 for
+        1e-5 chord on a unit-chord aerofoil). ``None``: no wall clustering.
+    max_cells : int, optional
+        Total cell budget (default 20 000 when ``spacing`` is not given).
+    spacing : float, optional
+        Target cell size instead of a budget.
+    smooth : bool
+        Elliptic smoothing after TFI (:func:`mbtopo.grid.smooth.smooth_grid`).
+    counts : mapping of curve id to int, optional
+        Hard cell counts for chosen curves.
+    n_min : int
+        Least cells per chord class.
+    sweeps, omega
+        Smoothing sweep limit and relaxation factor.
+
+    Returns
+    -------
+    MultiBlockGrid
+
+    Raises
+    ------
+    TopologyError
+        Interval assignment conflicts (naming the curves).
+    GridError
+        A curve cannot carry the spacings asked for, or smoothing input is invalid.
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import o8_naca0012
+    >>> g = generate(o8_naca0012(p=10), wall_spacing=1e-4, max_cells=3000)
+    >>> g.n_blocks, g.n_cells <= 3000
+    (8, True)
+    """
+    if spacing is None and max_cells is None:
+        max_cells = 20_000
+    n = assign_intervals(topology, spacing=spacing, max_cells=max_cells, counts=counts, n_min=n_min)
+    grid = algebraic_grid(topology, n, wall_spacing)
+    if wall_spacing is not None:
+        grid = enforce_wall_spacing(grid, wall_spacing)
+    if smooth:
+        from .smooth import smooth_grid
+
+        grid, _ = smooth_grid(grid, sweeps=sweeps, omega=omega)
+    return grid

@@ -1,0 +1,144 @@
+"""Elliptic smoothing of a whole MultiBlockGrid as one unstructured quad mesh (ALGORITHMS.md 6.3).
+
+Every node not on a boundary patch is free, interface nodes included, so the smoothing runs
+across block interfaces. Block vertices whose valence is not 4 (and any other node without
+exactly four incident cells closing round it) are kept where the topology put them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import _core, constants
+from ..errors import GridError
+from .multiblock import MultiBlockGrid, side_slice
+from .quality import _inner
+
+__all__ = ["SmoothReport", "smooth_nodes", "smooth_grid"]
+
+
+@dataclass(frozen=True)
+class SmoothReport:
+    """What a smoothing run did.
+
+    ``floor_jacobian`` and ``floor_scaled`` are the minimum corner Jacobian and minimum scaled
+    Jacobian (corner sine) over the cells that touch free nodes before smoothing; the guard
+    keeps both minima from decreasing.
+    """
+
+    sweeps: int
+    converged: bool
+    last_change: float
+    rejected: int
+    halved: int
+    n_free: int
+    n_irregular: int
+    floor_jacobian: float
+    floor_scaled: float
+
+
+def smooth_nodes(xy: np.ndarray, cells: np.ndarray, fixed: np.ndarray, *, control: bool = True,
+                 sweeps: int = 200, omega: float = 1.0, tol: float = constants.SMOOTH_TOL,
+                 guard: bool = True, anchor: np.ndarray | None = None) -> tuple[np.ndarray, SmoothReport]:
+    """Smooth a quad mesh given by node coordinates and counter-clockwise cells.
+
+    Parameters
+    ----------
+    xy : ndarray, shape (n, 2)
+    cells : ndarray of int, shape (m, 4)
+    fixed : ndarray of bool, shape (n,)
+        Dirichlet nodes.
+    control : bool
+        Control functions from the starting grid (keep its clustering) instead of Winslow.
+    sweeps, omega, tol
+        Gauss-Seidel sweep limit, relaxation factor in (0, 2), and stop tolerance on
+        max |dx|/h.
+    guard : bool
+        Reject node moves that would lower the minimum corner Jacobian or scaled Jacobian.
+    anchor : ndarray of int, shape (n,), optional
+        Per node, a node id it must keep its starting distance from (it may only turn about
+        it), or -1. :func:`smooth_grid` anchors every first-layer node to the wall node below
+        it, which keeps the first-cell height exactly.
+
+    Returns
+    -------
+    xy : ndarray, shape (n, 2)
+    report : SmoothReport
+
+    Raises
+    ------
+    GridError
+        Bad shapes, node ids out of range, omega outside (0, 2) or non-finite coordinates.
+
+    Examples
+    --------
+    >>> x, y = np.meshgrid(np.linspace(0, 1, 5), np.linspace(0, 1, 5), indexing="ij")
+    >>> xy = np.column_stack([x.ravel(), y.ravel()]); xy[12] += 0.1    # disturb the centre
+    >>> ids = np.arange(25).reshape(5, 5)
+    >>> cells = np.stack([ids[:-1, :-1], ids[1:, :-1], ids[1:, 1:], ids[:-1, 1:]], -1).reshape(-1, 4)
+    >>> fixed = np.ones(25, bool); fixed[ids[1:-1, 1:-1].ravel()] = False
+    >>> out, rep = smooth_nodes(xy, cells, fixed, control=False)
+    >>> rep.converged, np.round(out[12], 6).tolist()
+    (True, [0.5, 0.5])
+    """
+    xy = np.ascontiguousarray(xy, dtype=np.float64)
+    cells = np.ascontiguousarray(cells, dtype=np.int64)
+    fixed = np.ascontiguousarray(fixed, dtype=bool)
+    if xy.ndim != 2 or xy.shape[1] != 2:
+        raise GridError(f"smoothing needs (n, 2) node coordinates, got {xy.shape}")
+    if cells.ndim != 2 or cells.shape[1] != 4:
+        raise GridError(f"smoothing needs (m, 4) cells, got {cells.shape}")
+    if fixed.shape != (len(xy),):
+        raise GridError(f"fixed must have one flag per node ({len(xy)}), got {fixed.shape}")
+    if cells.size and (cells.min() < 0 or cells.max() >= len(xy)):
+        raise GridError(f"cell node ids must lie in 0..{len(xy) - 1}")
+    if not np.isfinite(xy).all():
+        raise GridError("smoothing input has non-finite node coordinates")
+    if not 0.0 < omega < 2.0:
+        raise GridError(f"omega must lie in (0, 2), got {omega!r}")
+    st = _core.build_stencil(cells, len(xy), fixed.astype(np.uint8))
+    phi = psi = None
+    if control:
+        phi, psi = _core.control_functions(xy, st, constants.CONTROL_CLIP)
+    anc = None
+    if anchor is not None:
+        anchor = np.ascontiguousarray(anchor, dtype=np.int64)
+        if anchor.shape != (len(xy),) or anchor.max(initial=-1) >= len(xy) or anchor.min(initial=-1) < -1:
+            raise GridError(f"anchor must hold one node id (or -1) per node ({len(xy)})")
+        anc = anchor[st.free_nodes]
+    out, r = _core.smooth(xy, st, phi, psi, anc, int(sweeps), float(omega), float(tol), bool(guard))
+    rep = SmoothReport(r.sweeps, r.converged, r.last_change, r.rejected, r.halved,
+                       len(st.free_nodes), len(st.irregular), r.floor_jacobian, r.floor_scaled)
+    return out, rep
+
+
+def smooth_grid(grid: MultiBlockGrid, **kwargs: object) -> tuple[MultiBlockGrid, SmoothReport]:
+    """Smooth a whole multiblock grid; boundary-patch nodes stay fixed.
+
+    Nodes one step off a wall keep their distance from the wall node below them (see
+    ``anchor`` in :func:`smooth_nodes`), so the first-cell height survives smoothing.
+
+    Keyword arguments are those of :func:`smooth_nodes`.
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import two_block_shape
+    >>> from mbtopo.grid import generate
+    >>> g0 = generate(two_block_shape(p=5), max_cells=200, smooth=False)
+    >>> g1, rep = smooth_grid(g0)
+    >>> rep.n_free > 0 and g1.interface_mismatch() == 0.0
+    True
+    """
+    fixed = np.zeros(grid.n_nodes, dtype=bool)
+    fixed[grid.boundary_nodes()] = True
+    anchor = np.full(grid.n_nodes, -1, dtype=np.int64)
+    for p in grid.patches:
+        if p.kind == "wall":
+            ids = grid.node_ids[p.block]
+            anchor[_inner(ids, p.side)] = side_slice(ids, p.side)
+    anchor[fixed] = -1
+    kwargs.setdefault("anchor", anchor)
+    xy, rep = smooth_nodes(grid.nodes(), grid.cells(), fixed, **kwargs)  # type: ignore[arg-type]
+    return grid.with_nodes(xy), rep

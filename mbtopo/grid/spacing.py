@@ -1,0 +1,152 @@
+"""End spacings of every curve: wall spacing on wall-normal lines, matching across vertices.
+
+A curve has ONE distribution, shared by the blocks on both sides of it, so interfaces match
+point to point. The end spacing at each end of a curve is chosen by these rules (in order):
+
+1. Wall-normal line: an interior curve whose end is on a wall (an ``"element"`` loop) gets
+   ``wall_spacing`` (an absolute length: the first-cell height) there, and keeps it.
+2. Continuation: at a vertex, the curve that shares no block with this one continues the same
+   grid line through the vertex (unique at a regular vertex). A free end starts from the
+   continuation's spacing; then, for ``passes`` rounds, every end that is not a wall-normal end
+   moves to the geometric mean of its own and its continuation's actual end interval, so the
+   spacing on the two sides of a vertex approach each other.
+3. Exterior curves with no continuation start from the geometric mean of ``length/cells`` of
+   the curves of the same loop that meet at the vertex.
+4. Any other end is free (one-sided stretching from the other end, or uniform).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..errors import GridError
+from .distribution import cluster
+from .intervals import curve_lengths
+
+if TYPE_CHECKING:
+    from ..topology import Topology
+
+__all__ = ["continuations", "curve_distributions"]
+
+#: Largest end interval, as a multiple of the uniform interval 1/n, an end may be given.
+_MAX_END_FACTOR = 2.0
+
+
+def continuations(topo: Topology) -> dict[tuple[int, int], tuple[int, int]]:
+    """For each curve end ``(curve, end)`` (end 0 = v0, 1 = v1), the end continuing its line.
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import o8_naca0012
+    >>> cont = continuations(o8_naca0012(p=5))
+    >>> all(cont[cont[k]] == k for k in cont)
+    True
+    """
+    at: dict[int, list[tuple[int, int]]] = {}
+    blocks_of = [set(b for b, _ in topo.curve_blocks(c)) for c in range(topo.n_curves)]
+    for c in range(topo.n_curves):
+        for e, v in enumerate(topo.curve_ends(c)):
+            at.setdefault(v, []).append((c, e))
+    out: dict[tuple[int, int], tuple[int, int]] = {}
+    for ends in at.values():
+        for c, e in ends:
+            cand = [(c2, e2) for c2, e2 in ends if c2 != c and not (blocks_of[c] & blocks_of[c2])]
+            if len(cand) == 1:
+                out[(c, e)] = cand[0]
+    return out
+
+
+def _is_wall_vertex(topo: Topology, v: int) -> bool:
+    li = int(topo.vertex_loop[v])
+    return li >= 0 and topo.domain.loops[li].kind == "element"
+
+
+def curve_distributions(topo: Topology, counts: np.ndarray, wall_spacing: float | None, *,
+                        passes: int = 4) -> list[np.ndarray]:
+    """Normalised distribution of every curve (in its own v0 -> v1 direction).
+
+    Parameters
+    ----------
+    topo : Topology
+    counts : ndarray of int, shape (n_curves,)
+        Cells per curve (from :func:`mbtopo.grid.intervals.assign_intervals`).
+    wall_spacing : float or None
+        First-cell height on wall-normal lines (absolute length); ``None`` for no wall rule.
+    passes : int
+        Rounds of spacing matching across vertices (rule 2 of the module docstring).
+
+    Returns
+    -------
+    list of ndarray
+        ``counts[c] + 1`` values from 0 to 1 per curve.
+
+    Raises
+    ------
+    GridError
+        A wall spacing that is not a positive length, or spacings that a curve cannot carry
+        (the message names the curve).
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import o8_naca0012
+    >>> from mbtopo.grid.intervals import assign_intervals
+    >>> t = o8_naca0012(p=5)
+    >>> d = curve_distributions(t, assign_intervals(t, max_cells=2000), 1e-5)
+    >>> len(d) == t.n_curves
+    True
+    """
+    if wall_spacing is not None and not (math.isfinite(wall_spacing) and wall_spacing > 0):
+        raise GridError(f"wall_spacing must be a positive length, got {wall_spacing!r}")
+    lengths = curve_lengths(topo)
+    nc = topo.n_curves
+    target = np.full((nc, 2), np.nan)  # absolute end spacing, nan = free
+    locked = np.zeros((nc, 2), dtype=bool)
+    cont = continuations(topo)
+    for c in range(nc):
+        interior = topo.curve_kind(c) == "interior"
+        for e, v in enumerate(topo.curve_ends(c)):
+            if interior and wall_spacing is not None and _is_wall_vertex(topo, v):
+                target[c, e] = wall_spacing
+                locked[c, e] = True
+    # Rule 3: exterior ends without a continuation.
+    for c in range(nc):
+        lp = topo.curve_loop(c)
+        if lp is None:
+            continue
+        for e, v in enumerate(topo.curve_ends(c)):
+            if (c, e) in cont:
+                continue
+            hs = [lengths[c2] / counts[c2] for c2 in range(nc)
+                  for v2 in topo.curve_ends(c2) if v2 == v
+                  and (topo.curve_loop(c2) or (-1,))[0] == lp[0]]
+            target[c, e] = float(np.exp(np.mean(np.log(hs))))
+
+    def build(c: int) -> np.ndarray:
+        n = int(counts[c])
+        cap = min(0.45, _MAX_END_FACTOR / n)
+        d = [None if np.isnan(target[c, e]) else min(target[c, e] / lengths[c], cap) for e in (0, 1)]
+        try:
+            return cluster(n, d[0], d[1])
+        except GridError as exc:
+            raise GridError(f"curve {c} (length {lengths[c]:.6g}, {n} cells): {exc}") from exc
+
+    dist = [build(c) for c in range(nc)]
+
+    def actual(c: int, e: int) -> float:
+        t = dist[c]
+        return float((t[1] - t[0]) if e == 0 else (t[-1] - t[-2])) * lengths[c]
+
+    for _ in range(max(0, passes)):
+        new = target.copy()
+        for (c, e), (c2, e2) in cont.items():
+            if locked[c, e]:
+                continue
+            other = actual(c2, e2)
+            own = target[c, e] if not np.isnan(target[c, e]) else other
+            new[c, e] = math.sqrt(own * other)
+        target = new
+        dist = [build(c) for c in range(nc)]
+    return dist
