@@ -1,0 +1,96 @@
+"""Grids of the hand-made topologies: positive Jacobians, matched interfaces, wall spacing, I/O."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mbtopo.errors import ExportError, GridError
+from mbtopo.grid import MultiBlockGrid, generate, quality
+from mbtopo.grid.multiblock import side_slice
+from mbtopo.grid.quality import corner_jacobians, first_layer_heights
+from mbtopo.topology.examples import c3_naca0012, o8_naca0012, two_block_shape
+
+WALL = 1e-5
+EXAMPLES = {"two_block": lambda: two_block_shape(p=10), "o8": lambda: o8_naca0012(p=20),
+            "c3": lambda: c3_naca0012(p=20), "c3_lean": lambda: c3_naca0012(p=20, lean_deg=17.0)}
+
+
+@pytest.fixture(scope="module", params=list(EXAMPLES))
+def grids(request: pytest.FixtureRequest) -> tuple[str, MultiBlockGrid, MultiBlockGrid]:
+    t = EXAMPLES[request.param]()
+    g0 = generate(t, wall_spacing=WALL, max_cells=8000, smooth=False)
+    g1 = generate(t, wall_spacing=WALL, max_cells=8000, smooth=True)
+    return request.param, g0, g1
+
+
+def test_no_inverted_or_degenerate_cell(grids: tuple[str, MultiBlockGrid, MultiBlockGrid]) -> None:
+    _, g0, g1 = grids
+    for g in (g0, g1):
+        for b in g.blocks:
+            jac, _ = corner_jacobians(b)
+            assert jac.min() > 0.0
+
+
+def test_interfaces_coincide(grids: tuple[str, MultiBlockGrid, MultiBlockGrid]) -> None:
+    _, g0, g1 = grids
+    for g in (g0, g1):
+        diag = float(np.ptp(g.nodes(), axis=0).max())
+        assert g.interface_mismatch() <= 1e-12 * diag
+        # every global node id has one coordinate in every block that holds it
+        xy = g.nodes()
+        for b, n in zip(g.blocks, g.node_ids):
+            assert np.abs(b - xy[n]).max() <= 1e-12 * diag
+
+
+def test_wall_spacing_is_first_cell_height(grids: tuple[str, MultiBlockGrid, MultiBlockGrid]) -> None:
+    name, g0, g1 = grids
+    if name == "two_block":
+        assert first_layer_heights(g0).size == 0  # all walls of that case are one outer loop
+        return
+    for g in (g0, g1):
+        h = first_layer_heights(g)
+        assert h.size > 0
+        assert np.all(np.abs(h / WALL - 1) < 0.05)
+
+
+def test_patches_name_the_loops(grids: tuple[str, MultiBlockGrid, MultiBlockGrid]) -> None:
+    name, g0, _ = grids
+    kinds = {(p.name, p.kind) for p in g0.patches}
+    if name == "two_block":
+        assert kinds == {("walls", "farfield")}
+    else:
+        assert kinds == {("naca0012", "wall"), ("farfield", "farfield")}
+
+
+def test_save_load_is_lossless(tmp_path: Path, grids: tuple[str, MultiBlockGrid, MultiBlockGrid]) -> None:
+    _, _, g = grids
+    h = MultiBlockGrid.load(g.save(tmp_path / "g.npz"))
+    assert h.n_blocks == g.n_blocks and h.interfaces == g.interfaces and h.patches == g.patches
+    for a, b, na, nb in zip(g.blocks, h.blocks, g.node_ids, h.node_ids):
+        assert np.array_equal(a, b) and np.array_equal(na, nb)
+    assert not list(tmp_path.glob(".*.tmp"))  # written atomically, no temporary left
+
+
+def test_side_order_is_counter_clockwise() -> None:
+    g = generate(two_block_shape(p=5, amp=0.0), wall_spacing=None, spacing=0.25, smooth=False)
+    f = g.interfaces[0]
+    a = side_slice(g.blocks[f.block_a], f.side_a)
+    b = side_slice(g.blocks[f.block_b], f.side_b)
+    assert f.reversed and np.array_equal(a, b[::-1])
+    assert quality(g)["min_jacobian"] == pytest.approx(0.0625)
+
+
+def test_load_errors(tmp_path: Path) -> None:
+    with pytest.raises(ExportError, match="no such grid file"):
+        MultiBlockGrid.load(tmp_path / "missing.npz")
+    np.savez(tmp_path / "other.npz", a=np.zeros(3))
+    with pytest.raises(ExportError, match="not an mbtopo grid file"):
+        MultiBlockGrid.load(tmp_path / "other.npz")
+
+
+def test_bad_wall_spacing_named() -> None:
+    with pytest.raises(GridError, match="wall_spacing must be a positive length"):
+        generate(o8_naca0012(p=5), wall_spacing=-1.0, max_cells=500)

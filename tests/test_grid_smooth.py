@@ -1,0 +1,120 @@
+"""Elliptic smoothing: improves orthogonality, keeps minima of the Jacobians and the wall spacing."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from mbtopo import _core
+from mbtopo.constants import CONTROL_CLIP
+from mbtopo.errors import GridError
+from mbtopo.grid import generate, smooth_grid, smooth_nodes
+from mbtopo.grid.quality import first_layer_heights, node_orthogonality, quality
+from mbtopo.topology.examples import c3_naca0012, o8_naca0012, two_block_shape
+
+
+def _block_mesh(ni: int, nj: int, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    ids = np.arange(ni * nj).reshape(ni, nj)
+    cells = np.stack([ids[:-1, :-1], ids[1:, :-1], ids[1:, 1:], ids[:-1, 1:]], -1).reshape(-1, 4)
+    fixed = np.ones(ni * nj, bool)
+    fixed[ids[1:-1, 1:-1].ravel()] = False
+    return xy.reshape(-1, 2), cells, fixed
+
+
+def _free_orthogonality(g) -> float:  # type: ignore[no-untyped-def]
+    """Worst |angle - 90| over nodes off the boundary patches (the nodes smoothing may move)."""
+    bnd = set(g.boundary_nodes().tolist())
+    worst = 0.0
+    for b, n in zip(g.blocks, g.node_ids):
+        d = np.abs(node_orthogonality(b) - 90.0)
+        mask = ~np.isin(n, list(bnd))
+        worst = max(worst, float(d[mask].max()))
+    return worst
+
+
+@pytest.mark.parametrize("topo", [lambda: o8_naca0012(p=20), lambda: c3_naca0012(p=20),
+                                  lambda: c3_naca0012(p=20, lean_deg=17.0),
+                                  lambda: two_block_shape(p=10)], ids=["o8", "c3", "c3_lean", "two"])
+def test_smoothing_improves_orthogonality_keeps_jacobian_minima(topo) -> None:  # type: ignore[no-untyped-def]
+    g0 = generate(topo(), wall_spacing=1e-5, max_cells=8000, smooth=False)
+    g1, rep = smooth_grid(g0)
+    q0, q1 = quality(g0), quality(g1)
+    # minimum corner Jacobian (cross product of the two edges at a cell corner) and minimum
+    # scaled Jacobian (corner sine) never decrease
+    assert q1["min_jacobian"] >= q0["min_jacobian"] > 0
+    assert q1["min_scaled_jacobian"] >= q0["min_scaled_jacobian"]
+    assert q1["max_orthogonality_deg"] <= q0["max_orthogonality_deg"]
+    assert _free_orthogonality(g1) < _free_orthogonality(g0)
+    assert q1["mean_non_orthogonality_deg"] < q0["mean_non_orthogonality_deg"]
+    h0, h1 = first_layer_heights(g0), first_layer_heights(g1)
+    assert np.all(np.abs(h1 / 1e-5 - 1) < 0.05) and h1.size == h0.size
+    assert rep.n_free > 0 and rep.n_irregular == 0
+
+
+def test_disturbed_uniform_block_returns_to_uniform() -> None:
+    x, y = np.meshgrid(np.linspace(0, 1, 11), np.linspace(0, 2, 11), indexing="ij")
+    exact = np.stack([x, y], -1)
+    rng = np.random.default_rng(1)
+    xy, cells, fixed = _block_mesh(11, 11, exact.copy())
+    xy = xy.copy()
+    xy[~fixed] += rng.uniform(-0.02, 0.02, (int((~fixed).sum()), 2))
+    out, rep = smooth_nodes(xy, cells, fixed, control=False, sweeps=2000, tol=1e-12)
+    assert rep.converged
+    np.testing.assert_allclose(out, exact.reshape(-1, 2), atol=1e-9)
+
+
+def test_stretched_product_grid_is_a_fixed_point_with_control_functions() -> None:
+    sx = np.linspace(0, 1, 15) ** 2
+    sy = np.cumsum(1.2 ** np.arange(12)); sy = np.concatenate([[0], sy]) / sy[-1]
+    x, y = np.meshgrid(sx, sy, indexing="ij")
+    xy, cells, fixed = _block_mesh(15, 13, np.stack([x, y], -1))
+    out, rep = smooth_nodes(xy, cells, fixed, control=True, sweeps=50)
+    np.testing.assert_allclose(out, xy, atol=1e-13)
+    out_w, _ = smooth_nodes(xy, cells, fixed, control=False, sweeps=50, guard=False)
+    assert np.abs(out_w - xy).max() > 1e-3  # Winslow alone would destroy the clustering
+    # with the guard on, an orthogonal grid (every corner sine 1) cannot move at all
+    out_g, rep_g = smooth_nodes(xy, cells, fixed, control=False, sweeps=5)
+    assert np.array_equal(out_g, xy) and rep_g.rejected > 0
+
+
+def test_guard_never_inverts_a_tangle_free_grid() -> None:
+    # a skewed, clustered grid where three unguarded Winslow sweeps with omega 1.9 invert cells
+    x, y = np.meshgrid(np.linspace(0, 1, 9), np.linspace(0, 1, 9), indexing="ij")
+    xy = np.stack([x + 0.2 * np.sin(np.pi * y) * x * (1 - x) * 4, y ** 3], -1)
+    xy, cells, fixed = _block_mesh(9, 9, xy)
+    free = ~fixed
+    unguarded, _ = smooth_nodes(xy, cells, fixed, control=False, sweeps=3, omega=1.9, guard=False)
+    p = unguarded[cells]
+    e1 = np.roll(p, -1, 1) - p
+    e0 = np.roll(p, 1, 1) - p
+    assert (e1[..., 0] * e0[..., 1] - e1[..., 1] * e0[..., 0]).min() < 0  # would invert
+    assert free.any()
+    out, rep = smooth_nodes(xy, cells, fixed, control=False, sweeps=30, omega=1.9)
+    p = out[cells]
+    e1 = np.roll(p, -1, 1) - p
+    e0 = np.roll(p, 1, 1) - p
+    assert (e1[..., 0] * e0[..., 1] - e1[..., 1] * e0[..., 0]).min() >= rep.floor_jacobian > 0
+
+
+def test_numpy_reference_jacobi_matches_core() -> None:
+    # the C++ Jacobi sweep of the same equations agrees with a direct evaluation in numpy
+    rng = np.random.default_rng(3)
+    x, y = np.meshgrid(np.linspace(0, 1, 7), np.linspace(0, 1, 6), indexing="ij")
+    xy, cells, fixed = _block_mesh(7, 6, np.stack([x, y ** 1.5], -1))
+    xy = xy + 0.01 * rng.standard_normal(xy.shape) * (~fixed)[:, None]
+    st = _core.build_stencil(cells, len(xy), fixed.astype(np.uint8))
+    phi, psi = _core.control_functions(xy, st, CONTROL_CLIP)
+    out, _ = _core.jacobi_sweep(xy, st, phi, psi, 1.0)
+    from mbtopo.grid._reference import numpy_jacobi_sweep
+    ref = numpy_jacobi_sweep(xy, st.free_nodes, st.nbr, phi, psi, 1.0)
+    np.testing.assert_allclose(out, ref, atol=1e-14)
+
+
+def test_bad_input_is_named() -> None:
+    xy, cells, fixed = _block_mesh(3, 3, np.zeros((3, 3, 2)))
+    with pytest.raises(GridError, match="omega must lie in"):
+        smooth_nodes(xy, cells, fixed, omega=2.5)
+    with pytest.raises(GridError, match="cell node ids must lie in 0..8"):
+        smooth_nodes(xy, cells + 5, fixed)
+    with pytest.raises(GridError, match="non-finite"):
+        smooth_nodes(np.full_like(xy, np.nan), cells, fixed)
