@@ -30,7 +30,10 @@ def _turning_angles(pts: np.ndarray) -> np.ndarray:
 
 
 def _signed_area(pts: np.ndarray) -> float:
-    x, y = pts[:, 0], pts[:, 1]
+    # Relative to the centroid of the vertices: the shoelace sum cancels terms of size |x|^2, so
+    # far from the origin it would lose digits (6e-11 relative on a slat moved to x = 13).
+    c = pts.mean(axis=0)
+    x, y = pts[:, 0] - c[0], pts[:, 1] - c[1]
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
 
 
