@@ -14,7 +14,7 @@ from ..geometry.naca import naca
 from .build import from_blocks
 from .model import Topology
 
-__all__ = ["two_block_shape", "o8_naca0012", "c3_naca0012", "square_farfield", "loop_point_at_x"]
+__all__ = ["two_block_shape", "o8_naca0012", "c3_naca0012", "block_grid", "square_farfield", "loop_point_at_x"]
 
 
 def square_farfield(half: float, centre: tuple[float, float] = (0.5, 0.0), name: str = "farfield") -> Loop:
@@ -153,3 +153,31 @@ def c3_naca0012(p: int = 40, half: float = 5.0, lean_deg: float = 0.0, n: int = 
     xy = [[1.0, 0.0], [x_te, half], [x_te, -half], [x1, half], [x1, 0.0], [x1, -half]]
     blocks = [[0, 0, 1, 2], [0, 4, 3, 1], [0, 2, 5, 4]]
     return from_blocks(Domain(ff, [af]), xy, blocks, p)
+
+
+def block_grid(nx: int, ny: int, p: int = 10, jitter: float = 0.0, seed: int = 0) -> Topology:
+    """An ``nx`` by ``ny`` lattice of unit blocks filling the rectangle ``[0, nx] x [0, ny]``.
+
+    Interior lattice vertices are moved by up to ``jitter`` (uniform, per coordinate, seeded);
+    interior curves start straight. Used to time validation on many blocks.
+
+    Examples
+    --------
+    >>> t = block_grid(3, 2, p=4)
+    >>> t.n_blocks, t.n_curves, t.n_vertices, len(t.validate().domain.outer)
+    (6, 17, 12, 4)
+    """
+    if nx < 1 or ny < 1:
+        raise TopologyError(f"block_grid needs nx, ny >= 1, got {nx}, {ny}")
+    outer = Loop("box", [[0, 0], [nx, 0], [nx, ny], [0, ny]], kind="outer")
+    gx, gy = np.meshgrid(np.arange(nx + 1, dtype=float), np.arange(ny + 1, dtype=float), indexing="ij")
+    xy = np.column_stack([gx.ravel(), gy.ravel()])
+    inner = ((gx > 0) & (gx < nx) & (gy > 0) & (gy < ny)).ravel()
+    rng = np.random.default_rng(seed)
+    xy[inner] += rng.uniform(-jitter, jitter, size=(int(inner.sum()), 2))
+
+    def vid(i: int, j: int) -> int:
+        return i * (ny + 1) + j
+
+    blocks = [[vid(i, j), vid(i + 1, j), vid(i + 1, j + 1), vid(i, j + 1)] for i in range(nx) for j in range(ny)]
+    return from_blocks(Domain(outer), xy, blocks, p)

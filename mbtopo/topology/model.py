@@ -525,8 +525,8 @@ class Topology:
         """
         errs = self.errors()
         if errs:
-            more = f" (and {len(errs) - 1} more: {'; '.join(errs[1:4])})" if len(errs) > 1 else ""
-            raise TopologyError(f"invalid topology: {errs[0]}{more}")
+            raise TopologyError(f"invalid topology ({len(errs)} problem{'s' if len(errs) > 1 else ''}): "
+                                + "; ".join(errs))
         return self
 
     def diagnostics(self) -> dict[str, float | int]:

@@ -100,7 +100,7 @@ def _candidate_pairs(seg: np.ndarray) -> np.ndarray:
     cx = i0[owner, 0] + local % w[owner]
     cy = i0[owner, 1] + local // w[owner]
     key = cx * (int(i1[:, 1].max()) + 2) + cy
-    order = np.lexsort((owner, key))
+    order = np.argsort(key, kind="stable")
     key, owner = key[order], owner[order]
     out = []
     d = 1
@@ -113,9 +113,9 @@ def _candidate_pairs(seg: np.ndarray) -> np.ndarray:
     if not out:
         return np.zeros((0, 2), dtype=np.int64)
     pairs = np.concatenate(out)
-    pairs = pairs[pairs[:, 0] != pairs[:, 1]]
-    pairs = np.sort(pairs, axis=1)
-    return np.unique(pairs, axis=0)
+    lo_id, hi_id = pairs.min(axis=1), pairs.max(axis=1)
+    code = np.unique(lo_id[lo_id != hi_id] * ns + hi_id[lo_id != hi_id])
+    return np.stack([code // ns, code % ns], axis=1)
 
 
 def _orient(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:

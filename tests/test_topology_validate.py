@@ -1,0 +1,201 @@
+"""Validation: a corpus of broken topologies, each with its message; crossings against brute force."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+
+from mbtopo.errors import TopologyError
+from mbtopo.geometry import Domain, Loop, naca
+from mbtopo.topology import Topology, examples
+from mbtopo.topology.validate import count_hairpins, diagnostics, find_crossings
+
+
+def _two_block_parts(amp: float = 0.0) -> tuple[Domain, list[list[float]], list[list[int]]]:
+    t = examples.two_block_shape(p=4, amp=amp)
+    return t.domain, t.vertices.tolist(), t.blocks.tolist()
+
+
+def test_examples_are_valid() -> None:
+    for t in (examples.two_block_shape(), examples.o8_naca0012(), examples.c3_naca0012(),
+              examples.c3_naca0012(lean_deg=17.0), examples.c3_naca0012(lean_deg=-10.0, p=12),
+              examples.o8_naca0012(p=10, half=20.0), examples.block_grid(4, 3, jitter=0.2)):
+        assert t.errors() == []
+        d = t.diagnostics()
+        assert d["crossings"] == 0 and d["hairpins"] == 0 and d["negative_blocks"] == 0 and d["min_block_area"] > 0
+
+
+def test_duplicate_corner() -> None:
+    dom, xy, _ = _two_block_parts()
+    t = Topology.from_blocks(dom, xy, [[0, 1, 4, 4], [1, 2, 3, 4]], p=4)
+    with pytest.raises(TopologyError, match=r"block 0: corner 2 and corner 3 are the same vertex 4, and side 2"):
+        t.validate()
+
+
+def test_non_neighbour_repeated_corner() -> None:
+    dom, xy, _ = _two_block_parts()
+    t = Topology.from_blocks(dom, xy, [[0, 1, 0, 5], [1, 2, 3, 4]], p=4)
+    with pytest.raises(TopologyError, match=r"block 0: corner 0 and corner 2 are the same vertex 0, corners that "
+                                            r"are not neighbours"):
+        t.validate()
+
+
+def test_pinch_needs_a_closed_exterior_side() -> None:
+    # C3 with a second vertex on the aerofoil (its leading edge): the side 0 -> 0 is no longer
+    # the whole loop, so the repeated trailing-edge corner is an error.
+    c3 = examples.c3_naca0012(p=10, n=30)
+    xy = np.vstack([c3.vertices, [[0.0, 0.0]]])
+    t = Topology.from_blocks(c3.domain, xy, c3.blocks, p=10)
+    with pytest.raises(TopologyError, match=r"block 0: corner 0 and corner 1 are the same vertex 0, and side 0 "
+                                            r"between them is not a closed exterior curve"):
+        t.validate()
+
+
+def test_clockwise_block() -> None:
+    box = Loop("box", [[0, 0], [1, 0], [1, 1], [0, 1]], kind="outer")
+    t = Topology.from_blocks(Domain(box), [[0, 0], [1, 0], [1, 1], [0, 1]], [[0, 3, 2, 1]], p=5)
+    with pytest.raises(TopologyError, match=r"block 0 has signed area -1 <= 0: its corners are not "
+                                            r"counter-clockwise"):
+        t.validate()
+
+
+def test_curve_in_three_blocks() -> None:
+    dom, xy, blocks = _two_block_parts()
+    t = Topology.from_blocks(dom, xy, blocks + [[1, 2, 3, 4]], p=4)
+    errs = t.errors()
+    assert any("interior curve 1 (vertices 1 -> 4) lies in 3 block sides (block 0 side 1, block 1 side 3, "
+               "block 2 side 3)" in e for e in errs)
+    assert any("exterior curve 4 (vertices 1 -> 2) lies in 2 block sides" in e for e in errs)
+    with pytest.raises(TopologyError, match=r"interior curve 1 \(vertices 1 -> 4\) lies in 3 block sides"):
+        t.validate()
+
+
+def test_gap_blocks_do_not_tile() -> None:
+    dom, xy, blocks = _two_block_parts(amp=0.4)
+    t = Topology.from_blocks(dom, xy, blocks[:1], p=4)
+    with pytest.raises(TopologyError, match=r"blocks do not tile the domain: block areas sum to 1, the domain "
+                                            r"area is 2\.25"):
+        t.validate()
+    assert any("an interior curve must lie in exactly 2 (a gap" in e for e in t.errors())
+
+
+def test_element_left_out_does_not_tile() -> None:
+    # One block over the whole far field, ignoring the aerofoil inside it.
+    box = Loop("ff", [[-2, -2], [3, -2], [3, 2], [-2, 2]], kind="outer")
+    dom = Domain(box, [naca("0012", n=30)])
+    t = Topology.from_blocks(dom, [[-2, -2], [3, -2], [3, 2], [-2, 2]], [[0, 1, 2, 3]], p=5)
+    errs = t.errors()
+    assert any(e.startswith("blocks do not tile the domain") for e in errs)
+    assert any("loop 'naca0012' has no topology vertex on it" in e for e in errs)
+
+
+def test_crossing_curves() -> None:
+    dom, xy, blocks = _two_block_parts()
+    bent = np.array([[1.0, 0.0], [1.2, 1.2], [1.0, 1.0]])
+    t = Topology.from_blocks(dom, xy, blocks, p=21, interior_points={(1, 4): bent})
+    with pytest.raises(TopologyError, match=r"curves 1 and \d+ cross \(segments \d+ and \d+\) near"):
+        t.validate()
+    assert t.diagnostics()["crossings"] >= 1
+
+
+def test_self_crossing_curve() -> None:
+    dom, xy, blocks = _two_block_parts()
+    knot = np.array([[1.0, 0.0], [1.0, 0.6], [1.3, 0.4], [0.8, 0.4], [1.0, 1.0]])
+    t = Topology.from_blocks(dom, xy, blocks, p=101, interior_points={(1, 4): knot})
+    with pytest.raises(TopologyError, match=r"curve 1 crosses itself"):
+        t.validate()
+
+
+def test_euler_violation_from_an_unused_vertex() -> None:
+    # A free vertex that no block uses: areas, curves and crossings are all fine, only the
+    # Euler counts see it.
+    dom, xy, blocks = _two_block_parts()
+    t = Topology.from_blocks(dom, xy + [[0.5, 0.5]], blocks, p=4)
+    errs = t.errors()
+    assert len(errs) == 2
+    assert errs[0] == ("Euler identity fails: sum of (4 - valence) over interior vertices plus (2 - blocks) over "
+                       "boundary vertices is 8, expected 4*chi = 4 (vertices [6] are corners of no block)")
+    with pytest.raises(TopologyError, match=r"V - E \+ F = 7 - 7 \+ 2 = 2, expected chi = 1"):
+        t.validate()
+
+
+def _brute_force_crossings(t: Topology) -> set[tuple[int, int, int, int]]:
+    """O(n^2) reference with the same contact rules, written independently of find_crossings."""
+    pts = t.curve_points
+    nc, p = pts.shape[:2]
+    segs = [(c, k, pts[c, k], pts[c, k + 1]) for c in range(nc) for k in range(p - 1)]
+
+    def orient(a, b, q):
+        return (b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0])
+
+    def on(a, b, q):
+        return min(a[0], b[0]) <= q[0] <= max(a[0], b[0]) and min(a[1], b[1]) <= q[1] <= max(a[1], b[1])
+
+    out = set()
+    for i in range(len(segs)):
+        ci, ki, a1, b1 = segs[i]
+        for j in range(i + 1, len(segs)):
+            cj, kj, a2, b2 = segs[j]
+            shared = [q for q in (a1, b1) if any(np.array_equal(q, r) for r in (a2, b2))]
+            allowed = False
+            if ci == cj:
+                closed = t.curve_ends(ci)[0] == t.curve_ends(ci)[1]
+                allowed = kj - ki == 1 or (closed and ki == 0 and kj == p - 2)
+            elif len(shared) == 1:
+                q = shared[0]
+                end_i = (ki == 0 and np.array_equal(q, a1)) or (ki == p - 2 and np.array_equal(q, b1))
+                end_j = (kj == 0 and np.array_equal(q, a2)) or (kj == p - 2 and np.array_equal(q, b2))
+                allowed = end_i and end_j
+            if allowed:
+                q = shared[0] if shared else a2
+                u = (b1 if np.array_equal(a1, q) else a1) - q
+                v = (b2 if np.array_equal(a2, q) else a2) - q
+                if u[0] * v[1] - u[1] * v[0] == 0 and u @ v > 0:
+                    out.add((ci, ki, cj, kj))
+                continue
+            o1, o2, o3, o4 = orient(a1, b1, a2), orient(a1, b1, b2), orient(a2, b2, a1), orient(a2, b2, b1)
+            if ((o1 > 0 > o2 or o1 < 0 < o2) and (o3 > 0 > o4 or o3 < 0 < o4)) or \
+               (o1 == 0 and on(a1, b1, a2)) or (o2 == 0 and on(a1, b1, b2)) or \
+               (o3 == 0 and on(a2, b2, a1)) or (o4 == 0 and on(a2, b2, b1)):
+                out.add((ci, ki, cj, kj))
+    return out
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_crossings_match_brute_force_on_scrambled_grids(seed: int) -> None:
+    t = examples.block_grid(3, 3, p=7)
+    rng = np.random.default_rng(seed)
+    pts = t.kernel_arrays()["points"]
+    inner = np.array([t.curve_kind(c) == "interior" for c in range(t.n_curves)])
+    pts[inner, 1:-1] += rng.normal(scale=0.35, size=pts[inner, 1:-1].shape)
+    t2 = t.with_points(pts)
+    got = {(a, ka, b, kb) for a, ka, b, kb, _ in find_crossings(t2)}
+    want = _brute_force_crossings(t2)
+    assert len(want) > 0
+    assert got == want
+
+
+def test_hairpins_are_counted() -> None:
+    t = examples.two_block_shape(p=6, amp=0.0)
+    c = t.block_sides(0)[1][0]
+    pts = t.kernel_arrays()["points"]
+    assert count_hairpins(t) == 0
+    pts[c, 2] = (1.0, 0.9)  # the curve runs up to 0.9, back down to 0.6, then up again: 2 reversals
+    d = diagnostics(t.with_points(pts))
+    assert d["hairpins"] == 2
+    assert d["crossings"] >= 1
+
+
+def test_validate_is_fast_on_100_blocks() -> None:
+    t = examples.block_grid(10, 10, p=40, jitter=0.2)
+    assert t.n_blocks == 100
+    t.errors()
+    start = time.perf_counter()
+    for _ in range(5):
+        assert t.errors() == []
+    per_call = (time.perf_counter() - start) / 5
+    # Measured about 0.02 s on the development machine; the bound only guards against a
+    # quadratic search creeping back in (a brute-force pair test takes tens of seconds here).
+    assert per_call < 0.5
