@@ -216,12 +216,12 @@ def from_blocks(domain: Domain, vertices: Any, blocks: Any, p: int,
                 li, via = explicit[(a, z)]
                 lp = domain.loops[li]
                 for v in on_loop[li]:
-                    if v not in (a, z) and _strictly_inside(lp, vs[a], vs[z], vs[v]):
-                        raise TopologyError(f"{where}: the arc of loop {lp.name!r} from vertex {a} forward to "
-                                            f"vertex {z} passes vertex {v}; split the side there")
                     if a == z and v != a:
                         raise TopologyError(f"{where}: a closed side needs vertex {a} to be the only vertex on "
                                             f"loop {lp.name!r}, but vertex {v} is on it too")
+                    if v not in (a, z) and _strictly_inside(lp, vs[a], vs[z], vs[v]):
+                        raise TopologyError(f"{where}: the arc of loop {lp.name!r} from vertex {a} forward to "
+                                            f"vertex {z} passes vertex {v}; split the side there")
                 if via is not None:
                     q = _via_point(lp, via, where)
                     sq, dq = lp.project(q)

@@ -119,6 +119,8 @@ class _Reader:
 
     def get(self, d: Any, key: str, field: str) -> Any:
         if not isinstance(d, dict):
+            if not field:
+                raise TopologyError(f"{self.where}the top level must be a JSON object, got {type(d).__name__}")
             raise self.fail(field, f"expected an object, got {type(d).__name__}")
         if key not in d:
             raise self.fail(f"{field}.{key}" if field else key, "missing")

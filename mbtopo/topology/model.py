@@ -220,8 +220,8 @@ class Topology:
                         raise TopologyError(f"exterior curve {c} lies on loop {domain.loops[lp].name!r} but its "
                                             f"end vertex {e} is not on that loop")
                     if s != vs[e]:
-                        raise TopologyError(f"exterior curve {c}: parameter {s!r} differs from vertex {e}'s "
-                                            f"arclength {vs[e]!r} on loop {domain.loops[lp].name!r}")
+                        raise TopologyError(f"exterior curve {c}: parameter {float(s)!r} differs from vertex {e}'s "
+                                            f"arclength {float(vs[e])!r} on loop {domain.loops[lp].name!r}")
             if not (np.array_equal(pts[c, 0], xy[ends[c, 0]]) and np.array_equal(pts[c, -1], xy[ends[c, 1]])):
                 raise TopologyError(f"curve {c}: end points differ from the coordinates of its vertices "
                                     f"{ends[c, 0]} and {ends[c, 1]}")
@@ -235,6 +235,9 @@ class Topology:
                     raise TopologyError(f"block {b} side {s}: curve {c} out of range 0..{nc - 1}")
                 if rev not in (0, 1):
                     raise TopologyError(f"block {b} side {s}: reversed flag must be 0 or 1, got {rev}")
+                if rev and cloop[c] >= 0:
+                    raise TopologyError(f"block {b} side {s} uses exterior curve {c} reversed; a block side on a "
+                                        f"loop runs in the loop direction (the domain lies on its left)")
                 a, z = blk[b, s], blk[b, (s + 1) % 4]
                 want = (z, a) if rev else (a, z)
                 if tuple(ends[c]) != want:
