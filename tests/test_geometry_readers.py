@@ -12,8 +12,9 @@ from mbtopo.geometry import naca, parse_airfoil, read_airfoil, trailing_edge
 DATA = Path(__file__).parent / "data"
 REAL = sorted(p for d in ("30p30n", "nlr7301", "williams", "uiuc_single") for p in (DATA / d).glob("*.dat"))
 
-# Files whose trailing edge is blunt (two base corners), measured by looking at the first and
-# last points of each file (a blunt base joins two distinct points at the trailing edge).
+# Files whose trailing edge is blunt (two base corners), found by reading each file's first and
+# last points (a blunt base joins two distinct trailing-edge points; in the Williams files the
+# first point is only the next upper-surface point after a sharp edge, 7e-4 away along it).
 BLUNT = {"30P-30N-Flap-raw", "30P-30N-Flap-Normalized", "NLR7301FlapECARP", "NLR7301MainECARP", "ls417",
          "ls417mod", "naca0012", "naca23012", "naca4412", "nasasc2-0714", "nlr7301"}
 
@@ -30,7 +31,6 @@ def test_every_real_file_loads_with_its_trailing_edge_as_features(path: Path) ->
     assert lp.source == str(path)
     te = trailing_edge(lp)
     assert set(te.vertices) <= set(lp.features.tolist())
-    # The trailing edge is the downstream end: the point farthest from it is near the min-x end.
     assert te.blunt == (path.stem in BLUNT)
     assert np.degrees(-te.turn) > 150.0
 
@@ -104,10 +104,11 @@ def test_lednicer_reads_as_the_same_loop_as_selig(tmp_path: Path, blank: bool) -
     assert af.format == "lednicer"
     a = read_airfoil(DATA / "uiuc_single" / "e387.dat")
     b = read_airfoil(f)
+    # e387 has 5 decimals and the Lednicer copy 7, so the points are the same floats.
     assert len(a) == len(b)
-    assert np.allclose(np.roll(b.points, -int(np.argmin(np.hypot(*(b.points - a.points[0]).T))), axis=0),
-                       a.points, atol=1e-7, rtol=0)
-    assert a.features.tolist() == b.features.tolist() or len(a.features) == len(b.features)
+    k = int(np.flatnonzero((b.points == a.points[0]).all(axis=1))[0])
+    assert np.array_equal(np.roll(b.points, -k, axis=0), a.points)
+    assert sorted(a.points[a.features].tolist()) == sorted(b.points[b.features].tolist())
 
 
 def test_plain_columns_commas_comments_and_third_column(tmp_path: Path) -> None:

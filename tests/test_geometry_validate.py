@@ -126,7 +126,6 @@ def _cross2(u: np.ndarray, v: np.ndarray) -> float:
     return float(u[0] * v[1] - u[1] * v[0])
 
 
-@pytest.mark.slow
 def test_random_segment_pairs_against_brute_force() -> None:
     rng = np.random.default_rng(5)
     for _ in range(200):
@@ -144,3 +143,17 @@ def test_random_segment_pairs_against_brute_force() -> None:
                 if o[0] * o[1] < 0 and o[2] * o[3] < 0:
                     brute.add((i, j))
         assert brute <= hits
+
+
+def test_hopelessly_tangled_loop_fails_fast() -> None:
+    # A {n/k} star polygon: every one of its 20,001 edges passes near the centre and crosses
+    # thousands of others (~1e8 crossings in all). It must be rejected quickly, not exhaust memory.
+    n = 20_001
+    t = 2 * np.pi * (np.arange(n) * 10_000 % n) / n
+    star = np.column_stack([np.cos(t), np.sin(t)])
+    t0 = time.perf_counter()
+    hits = find_intersections([star])
+    assert len(hits) >= 10_000 and all(h.proper for h in hits[:100])
+    with pytest.raises(InvalidGeometryError, match=r"loop 'star' intersects itself at .* more such places"):
+        validate_loops(None, [Loop("star", star)])
+    assert time.perf_counter() - t0 < 3.0

@@ -125,6 +125,13 @@ class FarField:
         ------
         InvalidGeometryError
             No elements.
+
+        Examples
+        --------
+        >>> from mbtopo.geometry import naca
+        >>> ff = c_shape(10).build([naca("0012", 30)])
+        >>> ff.kind, len(ff), ff.is_clockwise
+        ('outer', 131, False)
         """
         c = overall_chord(elements)
         xc, yc = _centre(elements)

@@ -10,7 +10,8 @@ an endpoint of one of them, so that endpoint test is complete.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import itertools
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -92,8 +93,14 @@ def _narrow_phase(A: np.ndarray, B: np.ndarray, tol: float) -> tuple[np.ndarray,
     return proper | touch, proper, point
 
 
-def _grid_pairs(segs: np.ndarray, h: float) -> np.ndarray:
-    """Candidate pairs (i < j) of segments sharing a grid cell of size ``h``; (k, 2) int64."""
+_CHUNK_PAIRS = 250_000  # candidate pairs per vectorised batch: bounds memory, and time to the first hits
+
+
+def _grid_pairs(segs: np.ndarray, h: float) -> Iterator[np.ndarray]:
+    """Candidate pairs of segments sharing a grid cell of size ``h``, in (k, 2) int64 batches.
+
+    A pair may come in several batches (once per shared cell); callers deduplicate results.
+    """
     lo = np.minimum(segs[:, 0], segs[:, 1])
     hi = np.maximum(segs[:, 0], segs[:, 1])
     base = lo.min(axis=0)
@@ -112,36 +119,72 @@ def _grid_pairs(segs: np.ndarray, h: float) -> np.ndarray:
     # Within each run of equal cells pair every entry with the ones after it.
     run_end = np.searchsorted(cell, cell, side="right")
     npairs = run_end - np.arange(len(cell)) - 1
-    first = np.repeat(np.arange(len(cell)), npairs)
-    offs = np.arange(len(first)) - np.repeat(np.cumsum(npairs) - npairs, npairs)
-    second = first + 1 + offs
-    p, q = seg_of[first], seg_of[second]
-    pairs = np.stack([np.minimum(p, q), np.maximum(p, q)], axis=1)
-    pairs = pairs[pairs[:, 0] != pairs[:, 1]]
-    if len(pairs) == 0:
-        return pairs.reshape(0, 2)
-    key = np.unique(pairs[:, 0] * np.int64(len(segs)) + pairs[:, 1])
-    return np.stack([key // len(segs), key % len(segs)], axis=1)
+    cum = np.cumsum(npairs)
+    e0 = 0
+    while e0 < len(cell):
+        # Entries e0..e1-1 give at most _CHUNK_PAIRS pairs (at least one entry per batch).
+        limit = (cum[e0 - 1] if e0 else 0) + _CHUNK_PAIRS
+        e1 = max(e0 + 1, int(np.searchsorted(cum, limit, side="right")))
+        npc = npairs[e0:e1]
+        first = np.repeat(np.arange(e0, e1), npc)
+        offs = np.arange(len(first)) - np.repeat(np.cumsum(npc) - npc, npc)
+        second = first + 1 + offs
+        p, q = seg_of[first], seg_of[second]
+        pairs = np.stack([np.minimum(p, q), np.maximum(p, q)], axis=1)
+        yield pairs[pairs[:, 0] != pairs[:, 1]]
+        e0 = e1
 
 
-def _long_pairs(segs: np.ndarray, long_idx: np.ndarray, tol: float) -> np.ndarray:
-    """Pairs (i < j) of each long segment with every segment whose bounding box meets its own."""
+def _long_pairs(segs: np.ndarray, long_idx: np.ndarray, tol: float) -> Iterator[np.ndarray]:
+    """Pairs of each long segment with every segment whose bounding box meets its own, in batches."""
     lo = np.minimum(segs[:, 0], segs[:, 1]) - tol
     hi = np.maximum(segs[:, 0], segs[:, 1]) + tol
-    out = []
-    chunk = max(1, 2_000_000 // max(1, len(segs)))
+    chunk = max(1, _CHUNK_PAIRS // max(1, len(segs)))
     for c0 in range(0, len(long_idx), chunk):
         li = long_idx[c0:c0 + chunk]
         ov = ((lo[None, :, 0] <= hi[li, None, 0]) & (hi[None, :, 0] >= lo[li, None, 0])
               & (lo[None, :, 1] <= hi[li, None, 1]) & (hi[None, :, 1] >= lo[li, None, 1]))
         r, c = np.nonzero(ov)
         p, q = li[r], c
-        out.append(np.stack([np.minimum(p, q), np.maximum(p, q)], axis=1))
-    pairs = np.concatenate(out) if out else np.zeros((0, 2), dtype=np.int64)
-    return pairs[pairs[:, 0] != pairs[:, 1]]
+        pairs = np.stack([np.minimum(p, q), np.maximum(p, q)], axis=1)
+        yield pairs[pairs[:, 0] != pairs[:, 1]]
 
 
-def find_intersections(loops: Sequence[Loop] | Sequence[np.ndarray], tol: float | None = None) -> list[Intersection]:
+def _test_pairs(i: np.ndarray, j: np.ndarray, segs: np.ndarray, owner: np.ndarray, local: np.ndarray,
+                nseg: np.ndarray, tol: float, found: dict[tuple[int, int], Intersection],
+                budget: int | None) -> None:
+    """Narrow phase on candidate pairs (i < j); adds up to ``budget`` hits to ``found``, keyed by pair."""
+    same = owner[i] == owner[j]
+    n_own = nseg[owner[i]]
+    gap = np.abs(local[i] - local[j])
+    adjacent = same & ((gap == 1) | (gap == n_own - 1))
+    # Non-adjacent pairs: the full test.
+    ii, jj = i[~adjacent], j[~adjacent]
+    if len(ii):
+        hit, proper, point = _narrow_phase(segs[ii], segs[jj], tol)
+        k = np.flatnonzero(hit)[:budget]
+        for a, b, pr, xy in zip(ii[k], jj[k], proper[k], point[k]):
+            found.setdefault((int(a), int(b)), Intersection(int(owner[a]), int(local[a]), int(owner[b]), int(local[b]),
+                                                           (float(xy[0]), float(xy[1])), bool(pr)))
+    # Adjacent pairs: only a fold back (collinear and reversed) meets beyond the shared vertex.
+    ia, ja = i[adjacent], j[adjacent]
+    if len(ia):
+        wrap = (local[ja] - local[ia]) != 1  # order each pair as (first, second) along the loop
+        f = np.where(wrap, ja, ia)
+        s = np.where(wrap, ia, ja)
+        d1 = segs[f, 1] - segs[f, 0]
+        d2 = segs[s, 1] - segs[s, 0]
+        l1, l2 = np.hypot(*d1.T), np.hypot(*d2.T)
+        fold = (np.abs(_cross(d1, d2)) <= tol * np.maximum(l1, l2)) & (np.einsum("ij,ij->i", d1, d2) < 0)
+        for a, b in zip(f[fold], s[fold]):
+            xy = segs[a, 1]
+            key = (int(min(a, b)), int(max(a, b)))
+            found.setdefault(key, Intersection(int(owner[a]), int(local[a]), int(owner[b]), int(local[b]),
+                                               (float(xy[0]), float(xy[1])), False))
+
+
+def find_intersections(loops: Sequence[Loop] | Sequence[np.ndarray], tol: float | None = None,
+                       max_hits: int | None = 10_000) -> list[Intersection]:
     """Every place where segments of the given closed loops meet, apart from shared vertices.
 
     Neighbouring segments of one loop share a vertex and are not reported, unless they fold back
@@ -154,6 +197,9 @@ def find_intersections(loops: Sequence[Loop] | Sequence[np.ndarray], tol: float 
     tol : float, optional
         Touching distance. Default :data:`mbtopo.constants.SEGMENT_TOUCH_REL` times the
         bounding-box diagonal of all the points.
+    max_hits : int or None
+        Stop after about this many intersections (bounds time and memory on hopelessly tangled
+        input; None: find all).
 
     Returns
     -------
@@ -182,44 +228,21 @@ def find_intersections(loops: Sequence[Loop] | Sequence[np.ndarray], tol: float 
     ext = np.abs(segs[:, 1] - segs[:, 0]) / h + 2.0
     is_long = ext[:, 0] * ext[:, 1] > _MAX_CELLS_PER_SEGMENT
     short_idx = np.flatnonzero(~is_long)
-    pairs = [short_idx[_grid_pairs(segs[short_idx], h)]] if len(short_idx) > 1 else []
+    batches: list[Iterator[np.ndarray]] = []
+    if len(short_idx) > 1:
+        batches.append(short_idx[P] for P in _grid_pairs(segs[short_idx], h))
     if is_long.any():
-        pairs.append(_long_pairs(segs, np.flatnonzero(is_long), tol))
-    if not pairs:
-        return []
-    P = np.concatenate(pairs)
-    if len(P) == 0:
-        return []
-    key = np.unique(P[:, 0] * np.int64(len(segs)) + P[:, 1])
-    i, j = key // len(segs), key % len(segs)
-    same = owner[i] == owner[j]
-    n_own = nseg[owner[i]]
-    gap = np.abs(local[i] - local[j])
-    adjacent = same & ((gap == 1) | (gap == n_own - 1))
-    out: list[Intersection] = []
-    # Non-adjacent pairs: the full test.
-    keep = ~adjacent
-    ii, jj = i[keep], j[keep]
-    if len(ii):
-        hit, proper, point = _narrow_phase(segs[ii], segs[jj], tol)
-        for a, b, pr, xy in zip(ii[hit], jj[hit], proper[hit], point[hit]):
-            out.append(Intersection(int(owner[a]), int(local[a]), int(owner[b]), int(local[b]),
-                                    (float(xy[0]), float(xy[1])), bool(pr)))
-    # Adjacent pairs: only a fold back (collinear and reversed) meets beyond the shared vertex.
-    ia, ja = i[adjacent], j[adjacent]
-    if len(ia):
-        # Order each pair as (first, second) along the loop.
-        wrap = (local[ja] - local[ia]) != 1
-        f = np.where(wrap, ja, ia)
-        s = np.where(wrap, ia, ja)
-        d1 = segs[f, 1] - segs[f, 0]
-        d2 = segs[s, 1] - segs[s, 0]
-        l1, l2 = np.hypot(*d1.T), np.hypot(*d2.T)
-        fold = (np.abs(_cross(d1, d2)) <= tol * np.maximum(l1, l2)) & (np.einsum("ij,ij->i", d1, d2) < 0)
-        for a, b in zip(f[fold], s[fold]):
-            xy = segs[a, 1]
-            out.append(Intersection(int(owner[a]), int(local[a]), int(owner[b]), int(local[b]),
-                                    (float(xy[0]), float(xy[1])), False))
+        batches.append(_long_pairs(segs, np.flatnonzero(is_long), tol))
+    found: dict[tuple[int, int], Intersection] = {}
+    for P in itertools.chain.from_iterable(batches):
+        if len(P) == 0:
+            continue
+        key = np.unique(P[:, 0] * np.int64(len(segs)) + P[:, 1])
+        budget = None if max_hits is None else max_hits - len(found)
+        _test_pairs(key // len(segs), key % len(segs), segs, owner, local, nseg, tol, found, budget)
+        if max_hits is not None and len(found) >= max_hits:
+            break
+    out = list(found.values())
     out.sort(key=lambda x: (x.loop_a, x.loop_b, x.seg_a, x.seg_b))
     return out
 
