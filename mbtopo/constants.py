@@ -66,3 +66,8 @@ CURVE_END_REL = 1e-7
 #: Around 2 keeps most cells to a handful of segments while long far-field segments cover few
 #: cells; it changes only speed, never the answer.
 CROSSING_GRID_FACTOR = 2.0
+
+#: Largest coordinate magnitude a file may hold. Areas and cross products square coordinates;
+#: 1e100 keeps those (1e200) far from float64 overflow (1.8e308), and no real geometry, in any
+#: unit, comes near it.
+MAX_COORDINATE = 1e100

@@ -141,3 +141,18 @@ def test_other_garbage_never_crashes(tmp_path: Path, content: bytes) -> None:
     f.write_bytes(content)
     with pytest.raises(InvalidGeometryError, match=re.escape(str(f))):
         read_airfoil(f)
+
+
+def test_huge_coordinate() -> None:
+    with pytest.raises(InvalidGeometryError, match=_f("huge.dat") + r":3: coordinate magnitude above 1e\+100"):
+        read_airfoil(BAD / "huge.dat")
+
+
+def test_crlf_line_endings_and_header_only(tmp_path: Path) -> None:
+    f = tmp_path / "crlf.dat"
+    f.write_bytes(b"name\r\n1 0\r\n0 0.1\r\n0 -0.1\r\n")
+    assert len(read_airfoil(f)) == 3
+    g = tmp_path / "hdr.dat"
+    g.write_text("just a name\nand another line\n")
+    with pytest.raises(InvalidGeometryError, match=re.escape(str(g)) + r": no coordinate lines found"):
+        read_airfoil(g)

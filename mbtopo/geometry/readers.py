@@ -24,6 +24,7 @@ from typing import Literal
 
 import numpy as np
 
+from .. import constants
 from ..errors import InvalidGeometryError
 from .features import with_trailing_edge_features
 from .loop import Loop
@@ -106,7 +107,8 @@ def parse_airfoil(path: str | os.PathLike[str]) -> AirfoilFile:
     ------
     InvalidGeometryError
         Missing, empty or binary file; a non-numeric line among the coordinates, a line with the
-        wrong number of columns, a NaN or inf (all naming ``file:line``); a Lednicer counts line
+        wrong number of columns, a NaN or inf, a coordinate above
+        :data:`mbtopo.constants.MAX_COORDINATE` (all naming ``file:line``); a Lednicer counts line
         that does not match the points present; fewer than 3 points.
 
     Examples
@@ -146,6 +148,9 @@ def parse_airfoil(path: str | os.PathLike[str]) -> AirfoilFile:
                 f"{p}:{lineno}: expected 2 or 3 numbers (x y [extra]), found {len(nums)} in {raw.strip()!r}")
         if not all(math.isfinite(v) for v in nums[:2]):
             raise InvalidGeometryError(f"{p}:{lineno}: coordinate is not finite (NaN or inf) in {raw.strip()!r}")
+        if max(abs(nums[0]), abs(nums[1])) > constants.MAX_COORDINATE:
+            raise InvalidGeometryError(
+                f"{p}:{lineno}: coordinate magnitude above {constants.MAX_COORDINATE:g} in {raw.strip()!r}")
         rows.append((lineno, nums, raw.strip()))
     if not rows:
         raise InvalidGeometryError(f"{p}: no coordinate lines found ({len(header)} text line(s), no numbers)")
