@@ -29,7 +29,6 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
-from scipy.optimize import brentq, minimize_scalar
 
 from .. import constants
 from ..errors import InvalidGeometryError
@@ -154,6 +153,8 @@ def deploy(element: Loop, main: Loop, deflection_deg: float, gap: float, overlap
     >>> [round(v, 9) for v in (m.deflection_deg, m.gap, m.overlap)]
     [25.0, 0.02, 0.01]
     """
+    from scipy.optimize import brentq, minimize_scalar  # lazy: scipy.optimize costs 0.4 s to import
+
     _check_kind(kind)
     for what, v in (("deflection_deg", deflection_deg), ("gap", gap), ("overlap", overlap)):
         if not np.isfinite(v):

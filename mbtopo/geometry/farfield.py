@@ -20,7 +20,6 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
-from scipy.spatial import ConvexHull, QhullError
 
 from .. import constants
 from ..errors import InvalidGeometryError
@@ -41,6 +40,8 @@ def overall_chord(elements: Sequence[Loop]) -> float:
     >>> round(overall_chord([a, a.transformed(offset=(1.5, 0), name="b")]), 12)
     2.5
     """
+    from scipy.spatial import ConvexHull, QhullError  # lazy: keeps `import mbtopo` light
+
     if not elements:
         raise InvalidGeometryError("a far field needs at least one element to size it")
     pts = np.concatenate([e.points for e in elements])
