@@ -79,19 +79,18 @@ def _scalar(x: Any) -> bool:
     return x is None or isinstance(x, (str, int, float, bool))
 
 
-def _flat(x: Any) -> bool:
-    """A scalar, a list of scalars, or a short list of short scalar lists (block sides)."""
+def _inline(key: str, x: Any) -> bool:
+    """Values that fit on their record's line: scalars, scalar lists and a block's sides."""
     if _scalar(x) or (isinstance(x, list) and all(_scalar(i) for i in x)):
         return True
-    return isinstance(x, list) and len(x) <= 4 and all(isinstance(i, list) and len(i) <= 2
-                                                       and all(_scalar(j) for j in i) for i in x)
+    return key == "sides"
 
 
 def _emit(obj: Any, indent: int) -> str:
     """Deterministic layout: small records and coordinate pairs on one line each."""
     pad, inner = " " * indent, " " * (indent + 2)
     if isinstance(obj, dict):
-        if all(_flat(v) for v in obj.values()) and len(obj) <= 6:
+        if all(_inline(k, v) for k, v in obj.items()):
             return json.dumps(obj, allow_nan=False)
         body = ",\n".join(f"{inner}{json.dumps(k)}: {_emit(v, indent + 2)}" for k, v in obj.items())
         return "{\n" + body + "\n" + pad + "}"
