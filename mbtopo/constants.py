@@ -71,3 +71,8 @@ CROSSING_GRID_FACTOR = 2.0
 #: 1e100 keeps those (1e200) far from float64 overflow (1.8e308), and no real geometry, in any
 #: unit, comes near it.
 MAX_COORDINATE = 1e100
+
+#: The crossing search stops after this many crossing segment pairs: a badly folded topology
+#: (everything collapsed onto a point is quadratic in the segment count) is reported quickly,
+#: and diagnostics()["crossings"] saturates at this value.
+MAX_CROSSINGS_LISTED = 10_000

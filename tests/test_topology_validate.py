@@ -199,3 +199,43 @@ def test_validate_is_fast_on_100_blocks() -> None:
     # Measured about 0.02 s on the development machine; the bound only guards against a
     # quadratic search creeping back in (a brute-force pair test takes tens of seconds here).
     assert per_call < 0.5
+
+
+def test_collapsed_topology_is_reported_quickly() -> None:
+    # Every interior point on one spot: quadratically many contacts, a bounded, quick answer.
+    from mbtopo import constants
+
+    t = examples.block_grid(10, 10, p=40)
+    pts = t.kernel_arrays()["points"]
+    free = ~t.vertex_fixed
+    inner = np.array([t.curve_kind(c) == "interior" for c in range(t.n_curves)])
+    ends = t.kernel_arrays()["curve_ends"]
+    for c in np.flatnonzero(inner):
+        keep0, keep1 = pts[c, 0].copy(), pts[c, -1].copy()
+        pts[c] = (5.0, 5.0)
+        if not free[ends[c, 0]]:
+            pts[c, 0] = keep0
+        if not free[ends[c, 1]]:
+            pts[c, -1] = keep1
+    bad = t.with_points(pts)
+    start = time.perf_counter()
+    d = bad.diagnostics()
+    errs = bad.errors()
+    assert time.perf_counter() - start < 10.0
+    assert d["crossings"] == constants.MAX_CROSSINGS_LISTED
+    assert any(e.startswith("...") and "more crossing segment pairs" in e for e in errs)
+
+
+def test_one_long_curve_among_short_ones() -> None:
+    # A fine grid of short segments plus one curve straight across the domain: the grid
+    # search must stay bounded and still find every crossing.
+    t = examples.block_grid(2, 1, p=400)
+    c = t.block_sides(0)[1][0]  # the shared curve x = 1
+    pts = t.kernel_arrays()["points"]
+    pts[c, t.p // 2] = (1.5, 1.5)  # one point poked through the top wall: two long segments
+    crossings = find_crossings(t.with_points(pts))
+    top = next(e for e in range(t.n_curves) if t.curve_kind(e) == "exterior"
+               and (t.points_of(e)[:, 1] == 1.0).all() and t.points_of(e)[:, 0].max() > 1.0)
+    assert {(a, b) for a, _, b, *_ in crossings} == {(min(c, top), max(c, top))}
+    # Two segments of c cross the top wall once each.
+    assert len(crossings) == 2

@@ -6,6 +6,7 @@ one vectorised pass, so that validating ~100 blocks at p = 40 costs milliseconds
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -81,8 +82,14 @@ def _segments(topo: Topology) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return np.stack([a, b], axis=1), curve, k
 
 
-def _candidate_pairs(seg: np.ndarray) -> np.ndarray:
-    """Pairs (i < j) of segments whose bounding boxes share a grid cell."""
+def _candidate_batches(seg: np.ndarray, batch: int = 1 << 18) -> Iterator[np.ndarray]:
+    """Batches of distinct pairs (i < j) of segments whose bounding boxes share a grid cell.
+
+    The cell size starts at ``constants.CROSSING_GRID_FACTOR`` median segment lengths and is
+    doubled until the grid holds a bounded number of (segment, cell) entries, so one long
+    segment among many short ones cannot blow up memory. Pairs come in batches so that
+    memory stays bounded even when many segments crowd one cell.
+    """
     ns = len(seg)
     lo, hi = seg.min(axis=1), seg.max(axis=1)
     length = np.hypot(*(seg[:, 1] - seg[:, 0]).T)
@@ -91,10 +98,14 @@ def _candidate_pairs(seg: np.ndarray) -> np.ndarray:
     h = constants.CROSSING_GRID_FACTOR * float(np.median(pos)) if len(pos) else 1.0
     h = max(h, span / 4096.0, np.finfo(float).tiny)
     origin = lo.min(axis=0)
-    i0 = np.floor((lo - origin) / h).astype(np.int64)
-    i1 = np.floor((hi - origin) / h).astype(np.int64)
-    w = i1[:, 0] - i0[:, 0] + 1
-    cnt = w * (i1[:, 1] - i0[:, 1] + 1)
+    while True:
+        i0 = np.floor((lo - origin) / h).astype(np.int64)
+        i1 = np.floor((hi - origin) / h).astype(np.int64)
+        w = i1[:, 0] - i0[:, 0] + 1
+        cnt = w * (i1[:, 1] - i0[:, 1] + 1)
+        if int(cnt.sum()) <= 16 * ns + 100_000:
+            break
+        h *= 2.0
     owner = np.repeat(np.arange(ns), cnt)
     local = np.arange(int(cnt.sum())) - np.repeat(np.cumsum(cnt) - cnt, cnt)
     cx = i0[owner, 0] + local % w[owner]
@@ -102,20 +113,25 @@ def _candidate_pairs(seg: np.ndarray) -> np.ndarray:
     key = cx * (int(i1[:, 1].max()) + 2) + cy
     order = np.argsort(key, kind="stable")
     key, owner = key[order], owner[order]
-    out = []
+    out: list[np.ndarray] = []
+    size = 0
     d = 1
     while d < len(key):
         same = key[:-d] == key[d:]
         if not same.any():
             break
-        out.append(np.stack([owner[:-d][same], owner[d:][same]], axis=1))
+        a, b = owner[:-d][same], owner[d:][same]
+        keep = a != b
+        out.append(np.minimum(a, b)[keep] * ns + np.maximum(a, b)[keep])
+        size += len(out[-1])
         d += 1
-    if not out:
-        return np.zeros((0, 2), dtype=np.int64)
-    pairs = np.concatenate(out)
-    lo_id, hi_id = pairs.min(axis=1), pairs.max(axis=1)
-    code = np.unique(lo_id[lo_id != hi_id] * ns + hi_id[lo_id != hi_id])
-    return np.stack([code // ns, code % ns], axis=1)
+        if size >= batch:
+            code = np.unique(np.concatenate(out))
+            yield np.stack([code // ns, code % ns], axis=1)
+            out, size = [], 0
+    if out:
+        code = np.unique(np.concatenate(out))
+        yield np.stack([code // ns, code % ns], axis=1)
 
 
 def _orient(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
@@ -135,7 +151,8 @@ def find_crossings(topo: Topology) -> list[tuple[int, int, int, int, tuple[float
     Returns
     -------
     list of (curve_a, segment_a, curve_b, segment_b, (x, y))
-        With ``(x, y)`` a point near the contact.
+        With ``(x, y)`` a point near the contact; at most ``constants.MAX_CROSSINGS_LISTED``
+        pairs (the search stops there).
 
     Examples
     --------
@@ -146,9 +163,31 @@ def find_crossings(topo: Topology) -> list[tuple[int, int, int, int, tuple[float
     seg, curve, k = _segments(topo)
     if len(seg) < 2:
         return []
-    pairs = _candidate_pairs(seg)
-    if len(pairs) == 0:
+    ends = topo._st.curve_ends
+    closed = ends[:, 0] == ends[:, 1]
+    last = topo.p - 2
+    found: list[np.ndarray] = []
+    n_found = 0
+    for pairs in _candidate_batches(seg):
+        hit = _contacts(seg, curve, k, closed, last, pairs)
+        found.append(pairs[hit])
+        n_found += int(hit.sum())
+        if n_found >= constants.MAX_CROSSINGS_LISTED:
+            break
+    if not found:
         return []
+    ns = len(seg)
+    code = np.unique(np.concatenate(found) @ np.array([ns, 1]))[: constants.MAX_CROSSINGS_LISTED]
+    out = []
+    for i, j in zip((code // ns).tolist(), (code % ns).tolist()):
+        where = 0.25 * (seg[i, 0] + seg[i, 1] + seg[j, 0] + seg[j, 1])
+        out.append((int(curve[i]), int(k[i]), int(curve[j]), int(k[j]), (float(where[0]), float(where[1]))))
+    return out
+
+
+def _contacts(seg: np.ndarray, curve: np.ndarray, k: np.ndarray, closed: np.ndarray, last: int,
+              pairs: np.ndarray) -> np.ndarray:
+    """For each candidate pair, whether the two segments meet where they should not."""
     i, j = pairs[:, 0], pairs[:, 1]
     a1, b1, a2, b2 = seg[i, 0], seg[i, 1], seg[j, 0], seg[j, 1]
     o1, o2 = _orient(a1, b1, a2), _orient(a1, b1, b2)
@@ -160,11 +199,7 @@ def find_crossings(topo: Topology) -> list[tuple[int, int, int, int, tuple[float
     hit |= (o4 == 0) & _on_segment(a2, b2, b1)
 
     # Legitimate contacts: the joint of consecutive segments, and shared curve-end vertices.
-    last = topo.p - 2
-    ends = topo._st.curve_ends
-    closed = ends[:, 0] == ends[:, 1]
     ci, cj, ki, kj = curve[i], curve[j], k[i], k[j]
-    eq = lambda u, v: (u == v).all(axis=1)  # noqa: E731
     shared_pt = np.full((len(i), 2), np.nan)
     legit = np.zeros(len(i), dtype=bool)
     same = ci == cj
@@ -178,23 +213,16 @@ def find_crossings(topo: Topology) -> list[tuple[int, int, int, int, tuple[float
     diff = ~same
     for ei, pi in ((ki == 0, a1), (ki == last, b1)):
         for ej, pj in ((kj == 0, a2), (kj == last, b2)):
-            m = diff & ei & ej & eq(pi, pj) & ~legit
+            m = diff & ei & ej & (pi == pj).all(axis=1) & ~legit
             shared_pt[m] = pi[m]
             legit |= m
     # A legitimate contact is still a crossing if the two segments overlap along a line.
     if legit.any():
         q = shared_pt[legit]
-        u = np.where(eq(a1[legit], q)[:, None], b1[legit], a1[legit]) - q
-        v = np.where(eq(a2[legit], q)[:, None], b2[legit], a2[legit]) - q
-        overlap = (u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0] == 0) & ((u * v).sum(axis=1) > 0)
-        lh = hit[legit]
-        lh[:] = overlap
-        hit[legit] = lh
-    out = []
-    for m in np.flatnonzero(hit):
-        where = 0.25 * (a1[m] + b1[m] + a2[m] + b2[m])
-        out.append((int(ci[m]), int(ki[m]), int(cj[m]), int(kj[m]), (float(where[0]), float(where[1]))))
-    return out
+        u = np.where((a1[legit] == q).all(axis=1)[:, None], b1[legit], a1[legit]) - q
+        v = np.where((a2[legit] == q).all(axis=1)[:, None], b2[legit], a2[legit]) - q
+        hit[legit] = (u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0] == 0) & ((u * v).sum(axis=1) > 0)
+    return hit
 
 
 def count_hairpins(topo: Topology) -> int:
@@ -316,7 +344,8 @@ def diagnostics(topo: Topology) -> dict[str, float | int]:
     Returns
     -------
     dict
-        ``crossings`` (segment pairs that cross), ``hairpins`` (consecutive segments with a
+        ``crossings`` (segment pairs that cross, saturating at
+        ``constants.MAX_CROSSINGS_LISTED``), ``hairpins`` (consecutive segments with a
         negative dot product), ``min_block_area`` and ``min_area_block`` (signed polyline
         areas), ``negative_blocks`` (blocks with area <= 0).
 
