@@ -23,6 +23,7 @@ TRANSFORMS = [
     {"scale": 1e-3},
     {"angle_deg": 37.0, "about": (0.3, -0.2)},
     {"offset": (125.0, -40.0)},
+    {"offset": (3e6, -1e6)},
     {"scale": 3.0, "angle_deg": -120.0, "offset": (-7.0, 2.0)},
 ]
 

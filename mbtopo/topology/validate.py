@@ -22,10 +22,19 @@ __all__ = ["topology_errors", "diagnostics", "block_areas", "block_exact_areas",
 _MAX_LISTED = 5
 
 
-def _cross_sum(pts: np.ndarray) -> np.ndarray:
-    """Half the sum of x_i y_{i+1} - x_{i+1} y_i along each polyline of ``pts`` (..., m, 2)."""
-    x, y = pts[..., 0], pts[..., 1]
+def _cross_sum(pts: np.ndarray, origin: np.ndarray) -> np.ndarray:
+    """Half the sum of x_i y_{i+1} - x_{i+1} y_i along each polyline of ``pts`` (..., m, 2).
+
+    Coordinates are taken about ``origin`` (the domain's centre): closed block polygons give
+    the same area about any origin, and a near one keeps the digits of a domain far from (0, 0).
+    """
+    x, y = pts[..., 0] - origin[0], pts[..., 1] - origin[1]
     return 0.5 * (x[..., :-1] * y[..., 1:] - x[..., 1:] * y[..., :-1]).sum(axis=-1)
+
+
+def _origin(topo: Topology) -> np.ndarray:
+    x0, y0, x1, y1 = topo.domain.bbox
+    return np.array([0.5 * (x0 + x1), 0.5 * (y0 + y1)])
 
 
 def _signed_side_sums(topo: Topology, per_curve: np.ndarray) -> np.ndarray:
@@ -43,7 +52,7 @@ def block_areas(topo: Topology) -> np.ndarray:
     >>> block_areas(two_block_shape(p=5, amp=0.0)).tolist()
     [1.0, 1.0]
     """
-    return _signed_side_sums(topo, _cross_sum(topo.curve_points))
+    return _signed_side_sums(topo, _cross_sum(topo.curve_points, _origin(topo)))
 
 
 def block_exact_areas(topo: Topology) -> np.ndarray:
@@ -59,7 +68,8 @@ def block_exact_areas(topo: Topology) -> np.ndarray:
     >>> bool(abs(block_exact_areas(t).sum() - t.domain.area) < 1e-12 * t.domain.area)
     True
     """
-    per_curve = _cross_sum(topo.curve_points)
+    origin = _origin(topo)
+    per_curve = _cross_sum(topo.curve_points, origin)
     for c in range(topo.n_curves):
         ref = topo.curve_loop(c)
         if ref is None:
@@ -68,7 +78,7 @@ def block_exact_areas(topo: Topology) -> np.ndarray:
         arc = topo.domain.loops[li].arc(s0, s1)
         v0, v1 = topo.curve_ends(c)
         arc[0], arc[-1] = topo.vertices[v0], topo.vertices[v1]
-        per_curve[c] = _cross_sum(arc)
+        per_curve[c] = _cross_sum(arc, origin)
     return _signed_side_sums(topo, per_curve)
 
 
