@@ -101,3 +101,13 @@ CROSSING_GRID_FACTOR = 2.0
 #: CONTROL_CLIP]. |phi| < 2 keeps every neighbour weight of the point update positive; a
 #: geometric stretching of ratio r gives |phi| = 2|r - 1|/(r + 1), so 1.9 passes ratios up to 39.
 CONTROL_CLIP = 1.9
+
+#: Largest coordinate magnitude a file may hold. Areas and cross products square coordinates;
+#: 1e100 keeps those (1e200) far from float64 overflow (1.8e308), and no real geometry, in any
+#: unit, comes near it.
+MAX_COORDINATE = 1e100
+
+#: The crossing search stops after this many crossing segment pairs: a badly folded topology
+#: (everything collapsed onto a point is quadratic in the segment count) is reported quickly,
+#: and diagnostics()["crossings"] saturates at this value.
+MAX_CROSSINGS_LISTED = 10_000
