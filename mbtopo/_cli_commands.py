@@ -111,3 +111,54 @@ def _plot(args: argparse.Namespace) -> int:
     out = plot.save(fig, args.out or Path(args.file).with_suffix(".png"))
     print(out)
     return 0
+
+
+@command("grid", "build the multiblock grid of a topology JSON file; print a summary and quality table")
+def _grid_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("file", help="topology JSON file")
+    p.add_argument("--out", required=True, help="grid file to write (.npz)")
+    p.add_argument("--wall-spacing", type=float, default=1e-5,
+                   help="first-cell height on wall-normal lines (absolute length; default 1e-5)")
+    size = p.add_mutually_exclusive_group()
+    size.add_argument("--max-cells", type=int, default=None, help="total cell budget (default 20000)")
+    size.add_argument("--spacing", type=float, default=None, help="target cell size instead of a budget")
+    p.add_argument("--count", action="append", default=[], metavar="CURVE=N",
+                   help="hard cell count of a curve (repeatable)")
+    p.add_argument("--no-smooth", action="store_true", help="TFI only, no elliptic smoothing")
+    p.add_argument("--sweeps", type=int, default=200, help="elliptic smoothing sweeps (default 200)")
+    p.add_argument("--plot", default=None, help="also draw the grid to this PNG/SVG file")
+    p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+
+
+@_grid_args.run
+def _grid(args: argparse.Namespace) -> int:
+    from .errors import TopologyError
+    from .grid import generate, quality
+    from .topology import load
+
+    counts = {}
+    for item in args.count:
+        try:
+            c, n = item.split("=")
+            counts[int(c)] = int(n)
+        except ValueError as exc:
+            raise TopologyError(f"--count {item!r}: expected CURVE=N with two whole numbers") from exc
+    topo = load(args.file)
+    g = generate(topo, wall_spacing=args.wall_spacing if args.wall_spacing > 0 else None,
+                 max_cells=args.max_cells, spacing=args.spacing, smooth=not args.no_smooth,
+                 counts=counts or None, sweeps=args.sweeps)
+    g.save(args.out)
+    if args.plot:
+        from .grid.plot import plot_grid, save_figure
+
+        save_figure(plot_grid(g), args.plot)
+    q = quality(g)
+    if args.json:
+        print(json.dumps({"out": str(args.out), **q}))
+    else:
+        print(f"{args.out}: {g.n_blocks} blocks, {g.n_nodes} nodes, {g.n_cells} cells, "
+              f"{len(g.interfaces)} interfaces, {len(g.patches)} boundary patches")
+        for k, v in q.items():
+            if not k.startswith("n_"):
+                print(f"  {k:30s} {v:.6g}")
+    return 0

@@ -89,6 +89,31 @@ inline CornerCheck check(const double* xy, const int64_t* s, double cx, double c
   return {mj, ms};
 }
 
+// The valid-grid guard as a predicate with early exit: every corner that moving c to (cx, cy)
+// changes keeps J >= jmin and sin^2 >= smin (smin >= 0 here), i.e. J >= 0 and J^2 >= smin |a|^2|b|^2.
+inline bool corner_ok(double px, double py, double ax, double ay, double bx, double by,
+                      double jmin, double smin) {
+  const double ux = ax - px, uy = ay - py, vx = bx - px, vy = by - py;
+  const double c = cross(ux, uy, vx, vy);
+  if (c < jmin) return false;
+  return c * c >= smin * ((ux * ux + uy * uy) * (vx * vx + vy * vy));
+}
+
+inline bool valid_move(const double* xy, const int64_t* s, double cx, double cy, double jmin,
+                       double smin) {
+  static const int cyc[4][3] = {{0, 1, 2}, {2, 3, 4}, {4, 5, 6}, {6, 7, 0}};
+  for (const auto& k : cyc) {
+    const double px = xy[2 * s[k[0]]], py = xy[2 * s[k[0]] + 1];
+    const double qx = xy[2 * s[k[1]]], qy = xy[2 * s[k[1]] + 1];
+    const double rx = xy[2 * s[k[2]]], ry = xy[2 * s[k[2]] + 1];
+    if (!corner_ok(cx, cy, px, py, rx, ry, jmin, smin) ||
+        !corner_ok(px, py, qx, qy, cx, cy, jmin, smin) ||
+        !corner_ok(rx, ry, cx, cy, qx, qy, jmin, smin))
+      return false;
+  }
+  return true;
+}
+
 void check_stencil(const Stencil& st, int64_t n_nodes) {
   if (st.nbr.size() != 8 * st.free_nodes.size())
     throw ContractError("elliptic: stencil must have 8 neighbours per free node");
@@ -219,7 +244,10 @@ SmoothResult smooth(double* xy, int64_t n_nodes, const Stencil& st, const double
   const bool valid = jmin > 0;
   for (int sweep = 0; sweep < opt.max_sweeps; ++sweep) {
     double change2 = 0.0;
-    for (int64_t i = 0; i < m; ++i) {
+    // Even list positions first, then odd: consecutive updates are then (for block-ordered
+    // ids) not neighbours, so the CPU can overlap them instead of waiting on the last write.
+    for (int64_t k = 0; k < m; ++k) {
+      const int64_t i = k < (m + 1) / 2 ? 2 * k : 2 * (k - (m + 1) / 2) + 1;
       const int64_t* s = st.nbr.data() + 8 * i;
       const int64_t c = st.free_nodes[i];
       const Local l = gather(xy, s);
@@ -244,11 +272,11 @@ SmoothResult smooth(double* xy, int64_t n_nodes, const Stencil& st, const double
         dx = px - x0;
         dy = py - y0;
         if (!opt.guard) break;
-        const CornerCheck after = check(xy, s, px, py);
         bool ok;
         if (valid) {
-          ok = after.min_j >= jmin && after.min_s2sgn >= smin;
+          ok = valid_move(xy, s, px, py, jmin, smin);
         } else {
+          const CornerCheck after = check(xy, s, px, py);
           const CornerCheck before = check(xy, s, x0, y0);
           const double floor_j = std::min(before.min_j, 0.0);
           ok = after.min_j >= floor_j && (floor_j < 0 || after.min_j > 0);

@@ -234,7 +234,7 @@ def cluster(n: int, d0: float | None = None, d1: float | None = None, *,
     Examples
     --------
     >>> t = cluster(40, 1e-4)
-    >>> abs((t[1] - t[0]) / 1e-4 - 1) < 1e-9
+    >>> bool(abs((t[1] - t[0]) / 1e-4 - 1) < 1e-9)
     True
     """
     n = _check_n(n)

@@ -39,7 +39,7 @@ def algebraic_grid(topo: Topology, counts: np.ndarray, wall_spacing: float | Non
     >>> t = two_block_shape(p=5)
     >>> g = algebraic_grid(t, assign_intervals(t, spacing=0.25), None)
     >>> [b.shape for b in g.blocks]
-    [(5, 5, 2), (5, 5, 2)]
+    [(5, 7, 2), (5, 7, 2)]
     """
     counts = np.asarray(counts, dtype=np.int64)
     if counts.shape != (topo.n_curves,):

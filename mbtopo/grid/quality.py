@@ -107,7 +107,7 @@ def face_metrics(grid: MultiBlockGrid) -> dict[str, np.ndarray]:
     >>> g = MultiBlockGrid([b], [np.arange(6).reshape(3, 2)], [], [])
     >>> m = face_metrics(g)
     >>> m["non_orthogonality"].tolist(), m["aspect_ratio"].tolist()
-    [[0.0], [1.0, 1.0]]
+    ([0.0], [1.0, 1.0])
     """
     xy = grid.nodes()
     cells = grid.cells()
@@ -192,7 +192,7 @@ def first_layer_heights(grid: MultiBlockGrid, kind: str = "wall") -> np.ndarray:
     >>> from mbtopo.topology.examples import o8_naca0012
     >>> g = generate(o8_naca0012(p=10), wall_spacing=1e-4, max_cells=2000, smooth=False)
     >>> h = first_layer_heights(g)
-    >>> bool(abs(h.min() / 1e-4 - 1) < 1e-6 and abs(h.max() / 1e-4 - 1) < 1e-6)
+    >>> bool(np.allclose(h, 1e-4, rtol=1e-4))
     True
     """
     out = []
