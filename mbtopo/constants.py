@@ -111,3 +111,8 @@ MAX_COORDINATE = 1e100
 #: (everything collapsed onto a point is quadratic in the segment count) is reported quickly,
 #: and diagnostics()["crossings"] saturates at this value.
 MAX_CROSSINGS_LISTED = 10_000
+
+#: Interval assignment gives a chord class holding a wall-normal line at least the cells that
+#: reach the line's length from the wall spacing at this geometric growth ratio per cell. 1.2 is
+#: the usual upper limit for smoothness of near-wall grids (ALGORITHMS.md 6.4: < 1.2-1.3).
+GRID_MAX_GROWTH = 1.2

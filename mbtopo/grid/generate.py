@@ -131,9 +131,12 @@ def generate(topology: Topology, wall_spacing: float | None = 1e-5, max_cells: i
     >>> g.n_blocks, g.n_cells <= 3000
     (8, True)
     """
+    if wall_spacing is not None and not (np.isfinite(wall_spacing) and wall_spacing > 0):
+        raise GridError(f"wall_spacing must be a positive length, got {wall_spacing!r}")
     if spacing is None and max_cells is None:
         max_cells = 20_000
-    n = assign_intervals(topology, spacing=spacing, max_cells=max_cells, counts=counts, n_min=n_min)
+    n = assign_intervals(topology, spacing=spacing, max_cells=max_cells, counts=counts, n_min=n_min,
+                         wall_spacing=wall_spacing)
     grid = algebraic_grid(topology, n, wall_spacing)
     if wall_spacing is not None:
         grid = enforce_wall_spacing(grid, wall_spacing)

@@ -8,12 +8,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .. import constants
 from ..errors import TopologyError
 
 if TYPE_CHECKING:
     from ..topology import Topology
 
-__all__ = ["curve_lengths", "assign_intervals", "total_cells"]
+__all__ = ["curve_lengths", "assign_intervals", "total_cells", "growth_count"]
 
 
 def curve_lengths(topo: Topology) -> np.ndarray:
@@ -81,9 +82,33 @@ def _hard(topo: Topology, classes: np.ndarray, counts: Mapping[int, int] | None)
     return hard
 
 
+def growth_count(length: float, first: float, growth: float) -> int:
+    """Cells a line of ``length`` needs from a first cell ``first`` at geometric ``growth``.
+
+    Examples
+    --------
+    >>> growth_count(1.0, 1e-5, 1.2)
+    55
+    """
+    if first >= length:
+        return 1
+    return int(math.ceil(math.log1p(length * (growth - 1.0) / first) / math.log(growth)))
+
+
+def _wall_normal(topo: Topology, c: int) -> bool:
+    if topo.curve_kind(c) != "interior":
+        return False
+    for v in topo.curve_ends(c):
+        li = int(topo.vertex_loop[v])
+        if li >= 0 and topo.domain.loops[li].kind == "element":
+            return True
+    return False
+
+
 def assign_intervals(topo: Topology, *, spacing: float | None = None,
                      max_cells: int | None = None, counts: Mapping[int, int] | None = None,
-                     n_min: int = 2) -> np.ndarray:
+                     n_min: int = 2, wall_spacing: float | None = None,
+                     max_growth: float = constants.GRID_MAX_GROWTH) -> np.ndarray:
     """Cell count of every curve, equal across each chord class.
 
     Parameters
@@ -99,6 +124,13 @@ def assign_intervals(topo: Topology, *, spacing: float | None = None,
         Hard counts; each fixes its curve's class.
     n_min : int
         Smallest count of a class without a hard count.
+    wall_spacing : float, optional
+        First-cell height on wall-normal lines. A class holding a wall-normal curve then gets
+        at least the :func:`growth_count` that reaches the curve's length from this first cell
+        at ``max_growth``. If the budget cannot afford these minima they are dropped (the
+        plain length-based counts are used).
+    max_growth : float
+        Largest cell-to-cell growth ratio on wall-normal lines for the minimum above.
 
     Returns
     -------
@@ -130,9 +162,23 @@ def assign_intervals(topo: Topology, *, spacing: float | None = None,
     lmax = np.zeros(nk)
     np.maximum.at(lmax, classes, lengths)
 
+    gmin = np.zeros(nk, dtype=np.int64)
+    if wall_spacing is not None:
+        if not (math.isfinite(wall_spacing) and wall_spacing > 0):
+            raise TopologyError(f"wall_spacing must be a positive length, got {wall_spacing!r}")
+        if not max_growth > 1.0:
+            raise TopologyError(f"max_growth must be above 1, got {max_growth!r}")
+        for c in range(topo.n_curves):
+            if _wall_normal(topo, c):
+                k = int(classes[c])
+                gmin[k] = max(gmin[k], growth_count(float(lengths[c]), wall_spacing, max_growth))
+    use_growth = [True]
+
     def at(h: float) -> np.ndarray:
         with np.errstate(over="ignore"):
             kc = np.maximum(n_min, np.ceil(lmax / h - 1e-9)).astype(np.int64)
+        if use_growth[0]:
+            kc = np.maximum(kc, gmin)
         for k, (n, _) in hard.items():
             kc[k] = n
         return kc[classes]
@@ -146,6 +192,9 @@ def assign_intervals(topo: Topology, *, spacing: float | None = None,
         raise TopologyError(f"max_cells must be a whole number >= 1, got {max_cells!r}")
     hi = float(lmax.max()) * 2.0 + 1.0  # every free class at n_min
     least = total_cells(topo, at(hi))
+    if least > max_cells and gmin.any():
+        use_growth[0] = False
+        least = total_cells(topo, at(hi))
     if least > max_cells:
         raise TopologyError(f"max_cells={max_cells} is below the {least} cells that the hard "
                             f"counts and n_min={n_min} already need")

@@ -13,10 +13,9 @@ import numpy as np
 
 from .. import _core, constants
 from ..errors import GridError
-from .multiblock import MultiBlockGrid, side_slice
-from .quality import _inner
+from .multiblock import MultiBlockGrid
 
-__all__ = ["SmoothReport", "smooth_nodes", "smooth_grid"]
+__all__ = ["SmoothReport", "smooth_nodes", "smooth_grid", "wall_layer_anchors"]
 
 
 @dataclass(frozen=True)
@@ -114,11 +113,69 @@ def smooth_nodes(xy: np.ndarray, cells: np.ndarray, fixed: np.ndarray, *, contro
     return out, rep
 
 
-def smooth_grid(grid: MultiBlockGrid, **kwargs: object) -> tuple[MultiBlockGrid, SmoothReport]:
+def wall_layer_anchors(grid: MultiBlockGrid, layers: str = "line") -> np.ndarray:
+    """Anchor of every node (-1 for none) for :func:`smooth_nodes`, from the wall patches.
+
+    ``layers="first"`` anchors the first node off the wall to the wall node below it.
+    ``"boundary-layer"`` continues up every line leaving a wall: node k is anchored to node
+    k - 1 while the line's segment there is shorter than the spacing along the wall, that is in
+    the high-aspect-ratio cells of the wall layer. ``"line"`` (the default) anchors every node
+    of every line leaving a wall, up to the last one before the block's far side. Anchored
+    segments keep their lengths exactly, and only their directions change; so the wall
+    spacing and the stretching along wall-normal lines survive smoothing while the lines turn
+    toward orthogonality (measured on o8_naca0012/c3_naca0012 with 20 000 cells, ``"line"``
+    gave the smallest largest expansion ratio and non-orthogonality of the three; see
+    docs/grid.md).
+
+    Examples
+    --------
+    >>> from mbtopo.grid import generate
+    >>> from mbtopo.topology.examples import o8_naca0012
+    >>> g = generate(o8_naca0012(p=5), 1e-4, max_cells=2000, smooth=False)
+    >>> a1 = wall_layer_anchors(g, "first"); a2 = wall_layer_anchors(g, "boundary-layer")
+    >>> a3 = wall_layer_anchors(g)
+    >>> 0 < int((a1 >= 0).sum()) < int((a2 >= 0).sum()) <= int((a3 >= 0).sum())
+    True
+    """
+    if layers not in ("first", "boundary-layer", "line"):
+        raise GridError(f"layers must be 'first', 'boundary-layer' or 'line', got {layers!r}")
+    anchor = np.full(grid.n_nodes, -1, dtype=np.int64)
+    for p in grid.patches:
+        if p.kind != "wall":
+            continue
+        ids, x = grid.node_ids[p.block], grid.blocks[p.block]
+        # lines leaving side p.side: index [along side, away from the wall]
+        if p.side == 0:
+            lid, lx = ids, x
+        elif p.side == 1:
+            lid, lx = ids[::-1, :].T, x[::-1, :].transpose(1, 0, 2)
+        elif p.side == 2:
+            lid, lx = ids[::-1, ::-1], x[::-1, ::-1]
+        else:
+            lid, lx = ids.T[::-1], x.transpose(1, 0, 2)[::-1]
+        tang = np.hypot(*np.gradient(lx[:, 0], axis=0).T)
+        seg = np.hypot(*np.diff(lx, axis=1).transpose(2, 0, 1))  # (n_along, n_away - 1)
+        depth = np.ones(len(lid), dtype=np.int64)
+        if layers == "line":
+            depth = np.full(len(lid), seg.shape[1] - 1, dtype=np.int64)
+        if layers == "boundary-layer":
+            ok = seg < tang[:, None]
+            depth = np.where(ok.all(1), seg.shape[1] - 1, np.argmin(ok, axis=1))
+            depth = np.clip(depth, 1, seg.shape[1] - 1)
+        for a in range(len(lid)):
+            for k in range(1, int(depth[a]) + 1):
+                if anchor[lid[a, k]] < 0:
+                    anchor[lid[a, k]] = lid[a, k - 1]
+    return anchor
+
+
+def smooth_grid(grid: MultiBlockGrid, layers: str = "line",
+                **kwargs: object) -> tuple[MultiBlockGrid, SmoothReport]:
     """Smooth a whole multiblock grid; boundary-patch nodes stay fixed.
 
-    Nodes one step off a wall keep their distance from the wall node below them (see
-    ``anchor`` in :func:`smooth_nodes`), so the first-cell height survives smoothing.
+    Nodes in the wall layer keep their distance from the node below them on their grid line
+    (see :func:`wall_layer_anchors` and ``anchor`` in :func:`smooth_nodes`), so the
+    first-cell height and the wall-layer stretching survive smoothing.
 
     Keyword arguments are those of :func:`smooth_nodes`.
 
@@ -133,11 +190,7 @@ def smooth_grid(grid: MultiBlockGrid, **kwargs: object) -> tuple[MultiBlockGrid,
     """
     fixed = np.zeros(grid.n_nodes, dtype=bool)
     fixed[grid.boundary_nodes()] = True
-    anchor = np.full(grid.n_nodes, -1, dtype=np.int64)
-    for p in grid.patches:
-        if p.kind == "wall":
-            ids = grid.node_ids[p.block]
-            anchor[_inner(ids, p.side)] = side_slice(ids, p.side)
+    anchor = wall_layer_anchors(grid, layers=layers)
     anchor[fixed] = -1
     kwargs.setdefault("anchor", anchor)
     xy, rep = smooth_nodes(grid.nodes(), grid.cells(), fixed, **kwargs)  # type: ignore[arg-type]

@@ -4,12 +4,16 @@ A curve has ONE distribution, shared by the blocks on both sides of it, so inter
 point to point. The end spacing at each end of a curve is chosen by these rules (in order):
 
 1. Wall-normal line: an interior curve whose end is on a wall (an ``"element"`` loop) gets
-   ``wall_spacing`` (an absolute length: the first-cell height) there, and keeps it.
+   ``wall_spacing`` (an absolute length: the first-cell height) there, and keeps it, unless
+   it continues a wall curve through that vertex (rule 2; the wake cut of a C-grid continues
+   the aerofoil surface's grid line at the trailing edge and is not wall-normal).
 2. Continuation: at a vertex, the curve that shares no block with this one continues the same
    grid line through the vertex (unique at a regular vertex). A free end starts from the
    continuation's spacing; then, for ``passes`` rounds, every end that is not a wall-normal end
    moves to the geometric mean of its own and its continuation's actual end interval, so the
-   spacing on the two sides of a vertex approach each other.
+   spacing on the two sides of a vertex approach each other. An end that several curve ends
+   continue into (the wake cut at a C-grid trailing edge, continued by both ends of the
+   aerofoil) takes the geometric mean of theirs.
 3. Exterior curves with no continuation start from the geometric mean of ``length/cells`` of
    the curves of the same loop that meet at the vertex.
 4. Any other end is free (one-sided stretching from the other end, or uniform).
@@ -105,10 +109,15 @@ def curve_distributions(topo: Topology, counts: np.ndarray, wall_spacing: float 
     target = np.full((nc, 2), np.nan)  # absolute end spacing, nan = free
     locked = np.zeros((nc, 2), dtype=bool)
     cont = continuations(topo)
+    into: dict[tuple[int, int], list[tuple[int, int]]] = {}
+    for src, dst in cont.items():
+        into.setdefault(dst, []).append(src)
+    partners = {k: [cont[k]] if k in cont else into[k] for k in set(cont) | set(into)}
     for c in range(nc):
         interior = topo.curve_kind(c) == "interior"
         for e, v in enumerate(topo.curve_ends(c)):
-            if interior and wall_spacing is not None and _is_wall_vertex(topo, v):
+            continues_wall = any(topo.curve_kind(c2) == "exterior" for c2, _ in into.get((c, e), []))
+            if interior and wall_spacing is not None and _is_wall_vertex(topo, v) and not continues_wall:
                 target[c, e] = wall_spacing
                 locked[c, e] = True
     # Rule 3: exterior ends without a continuation.
@@ -141,10 +150,10 @@ def curve_distributions(topo: Topology, counts: np.ndarray, wall_spacing: float 
 
     for _ in range(max(0, passes)):
         new = target.copy()
-        for (c, e), (c2, e2) in cont.items():
+        for (c, e), ends in partners.items():
             if locked[c, e]:
                 continue
-            other = actual(c2, e2)
+            other = float(np.exp(np.mean([math.log(actual(c2, e2)) for c2, e2 in ends])))
             own = target[c, e] if not np.isnan(target[c, e]) else other
             new[c, e] = math.sqrt(own * other)
         target = new
