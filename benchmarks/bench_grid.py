@@ -5,7 +5,7 @@ Figures (medians of repeated runs, in one process):
 - the same equations as one numpy-vectorised Jacobi sweep (the baseline), node updates/s;
 - TFI of a 1001 x 1001 block.
 
-Run:  .venv/bin/python benchmarks/bench_grid.py [--n 1001] [--repeat 5] [--sweeps 5]
+Run:  .venv/bin/python benchmarks/bench_grid.py [--n 1001] [--repeat 5] [--sweeps 20]
 """
 
 from __future__ import annotations
@@ -64,24 +64,31 @@ def mesh(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     return x.reshape(-1, 2), cells, fixed, t_tfi
 
 
-def median_time(fn, repeat: int) -> float:  # type: ignore[no-untyped-def]
-    ts = []
+def median_time(fn, repeat: int) -> tuple[float, float]:  # type: ignore[no-untyped-def]
+    """Median CPU time of this process and median wall time of ``repeat`` calls.
+
+    All kernels timed here are single-threaded, so CPU time is the time on one core; it is
+    the figure to quote on a shared machine, where wall time also counts other processes.
+    """
+    cpu, wall = [], []
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        c0, w0 = time.process_time(), time.perf_counter()
         fn()
-        ts.append(time.perf_counter() - t0)
-    return statistics.median(ts)
+        cpu.append(time.process_time() - c0)
+        wall.append(time.perf_counter() - w0)
+    return statistics.median(cpu), statistics.median(wall)
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--n", type=int, default=1001, help="nodes per block side (default 1001)")
     ap.add_argument("--repeat", type=int, default=5)
-    ap.add_argument("--sweeps", type=int, default=5)
+    ap.add_argument("--sweeps", type=int, default=20)
     a = ap.parse_args()
     n = a.n
     xy, cells, fixed, _ = mesh(n)
-    t_tfi = statistics.median(mesh(n)[3] for _ in range(a.repeat))
+    b, r, t, l = block_edges(n)
+    t_tfi = median_time(lambda: tfi(b, r, t, l), a.repeat)
     st = _core.build_stencil(cells, len(xy), fixed)
     phi, psi = _core.control_functions(xy, st, CONTROL_CLIP)
     m = len(st.free_nodes)
@@ -90,22 +97,29 @@ def main() -> None:
     xy0 = xy.copy()
     h = np.hypot(*np.diff(xy.reshape(n, n, 2), axis=1)[:, :, :].reshape(-1, 2).T).min()
     xy0[st.free_nodes] += 0.1 * h * rng.standard_normal((m, 2))
-    out = {}
+    rows = []
     for guard in (True, False):
         t = median_time(lambda: _core.smooth(xy0, st, phi, psi, None, a.sweeps, 1.0, 0.0, guard), a.repeat)
-        out[f"gs_guard_{guard}"] = m * a.sweeps / t
-    t_cj = median_time(lambda: _core.jacobi_sweep(xy0, st, phi, psi, 1.0), a.repeat)
+        rows.append((f"C++ Gauss-Seidel, guard {'on ' if guard else 'off'}", m * a.sweeps, t))
+    rows.append(("C++ Jacobi sweep", m, median_time(lambda: _core.jacobi_sweep(xy0, st, phi, psi, 1.0), a.repeat)))
     free, nbr = st.free_nodes, st.nbr
     t_np = median_time(lambda: numpy_jacobi_sweep(xy0, free, nbr, phi, psi, 1.0), a.repeat)
-    print(f"machine: {cpu_model()}, nproc {os.cpu_count()}, Python {platform.python_version()}, "
-          f"{_core.compiler()} {_core.build_type()}")
-    print(f"grid: {n} x {n} = {n * n} nodes, {m} free; {a.sweeps} sweeps; medians of {a.repeat}")
-    print(f"C++ Gauss-Seidel, guard on : {out['gs_guard_True'] / 1e6:8.1f} M node updates/s")
-    print(f"C++ Gauss-Seidel, guard off: {out['gs_guard_False'] / 1e6:8.1f} M node updates/s")
-    print(f"C++ Jacobi sweep           : {m / t_cj / 1e6:8.1f} M node updates/s")
-    print(f"numpy Jacobi sweep (base)  : {m / t_np / 1e6:8.1f} M node updates/s")
-    print(f"speed-up of C++ GS (guard on) over numpy Jacobi: {out['gs_guard_True'] / (m / t_np):.1f}x")
-    print(f"TFI of the {n} x {n} block: {t_tfi * 1e3:.1f} ms")
+    rows.append(("numpy Jacobi sweep (baseline)", m, t_np))
+    try:
+        load = os.getloadavg()[0]
+    except OSError:
+        load = float("nan")
+    print(f"machine: {cpu_model()}, nproc {os.cpu_count()}, load average {load:.2f}, "
+          f"Python {platform.python_version()}, {_core.compiler()} {_core.build_type()}")
+    print(f"grid: {n} x {n} = {n * n} nodes, {m} free; {a.sweeps} sweeps per smoothing call; "
+          f"medians of {a.repeat}")
+    print(f"{'kernel':32s} {'M updates/s (CPU time)':>24s} {'M updates/s (wall)':>20s}")
+    for name, work, (cpu, wall) in rows:
+        print(f"{name:32s} {work / cpu / 1e6:24.1f} {work / wall / 1e6:20.1f}")
+    gs = rows[0][1] / rows[0][2][0]
+    print(f"speed-up of C++ Gauss-Seidel (guard on) over the numpy Jacobi sweep: "
+          f"{gs / (m / t_np[0]):.1f}x (CPU time)")
+    print(f"TFI of the {n} x {n} block: {t_tfi[0] * 1e3:.1f} ms CPU, {t_tfi[1] * 1e3:.1f} ms wall")
 
 
 if __name__ == "__main__":

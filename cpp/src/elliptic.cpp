@@ -89,29 +89,69 @@ inline CornerCheck check(const double* xy, const int64_t* s, double cx, double c
   return {mj, ms};
 }
 
-// The valid-grid guard as a predicate with early exit: every corner that moving c to (cx, cy)
-// changes keeps J >= jmin and sin^2 >= smin (smin >= 0 here), i.e. J >= 0 and J^2 >= smin |a|^2|b|^2.
-inline bool corner_ok(double px, double py, double ax, double ay, double bx, double by,
-                      double jmin, double smin) {
-  const double ux = ax - px, uy = ay - py, vx = bx - px, vy = by - py;
-  const double c = cross(ux, uy, vx, vy);
-  if (c < jmin) return false;
-  return c * c >= smin * ((ux * ux + uy * uy) * (vx * vx + vy * vy));
+// The valid-grid guard as a predicate. Around a free node c the 8 neighbours
+// n0..n7 (E NE N NW W SW S SE) are fixed while c moves; the cells are (c, n2k, n2k+1, n2k+2).
+// A move is accepted if every corner it changes keeps J >= jmin and sin^2 >= smin (smin >= 0
+// in a valid grid), i.e. J >= jmin and J^2 >= smin |u|^2 |v|^2 for the corner's edges u, v.
+struct Ring {  // what does not depend on c: the outer edges of the 4 cells
+  double ex[4], ey[4], el[4];  // n2k -> n2k+1
+  double fx[4], fy[4], fl[4];  // n2k+2 -> n2k+1
+  double nx[8], ny[8];
+};
+
+inline void ring_of(const double* xy, const int64_t* s, Ring& r) {
+  for (int k = 0; k < 8; ++k) {
+    r.nx[k] = xy[2 * s[k]];
+    r.ny[k] = xy[2 * s[k] + 1];
+  }
+  for (int k = 0; k < 4; ++k) {
+    const int p = 2 * k, q = 2 * k + 1, t = (2 * k + 2) & 7;
+    r.ex[k] = r.nx[q] - r.nx[p];
+    r.ey[k] = r.ny[q] - r.ny[p];
+    r.el[k] = r.ex[k] * r.ex[k] + r.ey[k] * r.ey[k];
+    r.fx[k] = r.nx[q] - r.nx[t];
+    r.fy[k] = r.ny[q] - r.ny[t];
+    r.fl[k] = r.fx[k] * r.fx[k] + r.fy[k] * r.fy[k];
+  }
 }
 
-inline bool valid_move(const double* xy, const int64_t* s, double cx, double cy, double jmin,
-                       double smin) {
-  static const int cyc[4][3] = {{0, 1, 2}, {2, 3, 4}, {4, 5, 6}, {6, 7, 0}};
-  for (const auto& k : cyc) {
-    const double px = xy[2 * s[k[0]]], py = xy[2 * s[k[0]] + 1];
-    const double qx = xy[2 * s[k[1]]], qy = xy[2 * s[k[1]] + 1];
-    const double rx = xy[2 * s[k[2]]], ry = xy[2 * s[k[2]] + 1];
-    if (!corner_ok(cx, cy, px, py, rx, ry, jmin, smin) ||
-        !corner_ok(px, py, qx, qy, cx, cy, jmin, smin) ||
-        !corner_ok(rx, ry, cx, cy, qx, qy, jmin, smin))
-      return false;
+inline Local local_of(const Ring& r) {
+  Local l;
+  l.xe = r.nx[0];
+  l.ye = r.ny[0];
+  l.xn = r.nx[2];
+  l.yn = r.ny[2];
+  l.xw = r.nx[4];
+  l.yw = r.ny[4];
+  l.xs = r.nx[6];
+  l.ys = r.ny[6];
+  l.xxe = 0.25 * (r.nx[1] - r.nx[7] - r.nx[3] + r.nx[5]);
+  l.yxe = 0.25 * (r.ny[1] - r.ny[7] - r.ny[3] + r.ny[5]);
+  return l;
+}
+
+inline bool ok_corner(double c, double lu, double lv, double jmin, double smin) {
+  return c >= jmin && c * c >= smin * (lu * lv);
+}
+
+inline bool valid_move(const Ring& r, double cx, double cy, double jmin, double smin) {
+  double dx[4], dy[4], dl[4];  // spokes c -> n0, n2, n4, n6
+  for (int k = 0; k < 4; ++k) {
+    dx[k] = r.nx[2 * k] - cx;
+    dy[k] = r.ny[2 * k] - cy;
+    dl[k] = dx[k] * dx[k] + dy[k] * dy[k];
   }
-  return true;
+  bool ok = true;  // no early exit: the 12 tests are cheap and vectorise without branches
+  for (int k = 0; k < 4; ++k) {
+    const int m = (k + 1) & 3;
+    // corner at c: c -> p (spoke k) and c -> r (spoke m)
+    ok &= ok_corner(cross(dx[k], dy[k], dx[m], dy[m]), dl[k], dl[m], jmin, smin);
+    // corner at p: p -> q (ring edge e) and p -> c (minus spoke k)
+    ok &= ok_corner(cross(r.ex[k], r.ey[k], -dx[k], -dy[k]), r.el[k], dl[k], jmin, smin);
+    // corner at r: r -> c (minus spoke m) and r -> q (ring edge f)
+    ok &= ok_corner(cross(-dx[m], -dy[m], r.fx[k], r.fy[k]), dl[m], r.fl[k], jmin, smin);
+  }
+  return ok;
 }
 
 void check_stencil(const Stencil& st, int64_t n_nodes) {
@@ -250,7 +290,9 @@ SmoothResult smooth(double* xy, int64_t n_nodes, const Stencil& st, const double
       const int64_t i = k < (m + 1) / 2 ? 2 * k : 2 * (k - (m + 1) / 2) + 1;
       const int64_t* s = st.nbr.data() + 8 * i;
       const int64_t c = st.free_nodes[i];
-      const Local l = gather(xy, s);
+      Ring ring;
+      ring_of(xy, s, ring);
+      const Local l = local_of(ring);
       double tx, ty, h2;
       target(l, phi ? phi[i] : 0.0, psi ? psi[i] : 0.0, tx, ty, h2);
       const double x0 = xy[2 * c], y0 = xy[2 * c + 1];
@@ -274,7 +316,7 @@ SmoothResult smooth(double* xy, int64_t n_nodes, const Stencil& st, const double
         if (!opt.guard) break;
         bool ok;
         if (valid) {
-          ok = valid_move(xy, s, px, py, jmin, smin);
+          ok = valid_move(ring, px, py, jmin, smin);
         } else {
           const CornerCheck after = check(xy, s, px, py);
           const CornerCheck before = check(xy, s, x0, y0);
