@@ -21,3 +21,13 @@ def pytest_report_header(config: pytest.Config) -> list[str]:
 def data_dir() -> Path:
     """tests/data, with the provenance README beside the files."""
     return DATA
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Leave ``@pytest.mark.slow`` tests out of the default run; ``-m slow`` selects them."""
+    if "slow" in (config.getoption("markexpr") or ""):
+        return
+    skip = pytest.mark.skip(reason="slow: run with -m slow")
+    for item in items:
+        if "slow" in item.keywords:
+            item.add_marker(skip)

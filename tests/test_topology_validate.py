@@ -177,6 +177,20 @@ def test_crossings_match_brute_force_on_scrambled_grids(seed: int) -> None:
     assert got == want
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", range(3, 23))
+def test_crossings_match_brute_force_exhaustive(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    t = examples.block_grid(int(rng.integers(1, 5)), int(rng.integers(1, 5)), p=int(rng.integers(3, 12)))
+    pts = t.kernel_arrays()["points"]
+    inner = np.array([t.curve_kind(c) == "interior" for c in range(t.n_curves)])
+    if inner.any():
+        pts[inner, 1:-1] += rng.normal(scale=float(rng.uniform(0.05, 0.6)), size=pts[inner, 1:-1].shape)
+    t2 = t.with_points(pts)
+    got = {(a, ka, b, kb) for a, ka, b, kb, _ in find_crossings(t2)}
+    assert got == _brute_force_crossings(t2)
+
+
 def test_hairpins_are_counted() -> None:
     t = examples.two_block_shape(p=6, amp=0.0)
     c = t.block_sides(0)[1][0]
