@@ -111,3 +111,16 @@ def _plot(args: argparse.Namespace) -> int:
     out = plot.save(fig, args.out or Path(args.file).with_suffix(".png"))
     print(out)
     return 0
+
+
+@command("demo", "run the main job on the bundled 30P-30N case; results in --out")
+def _demo_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--out", default="out", metavar="DIR", help="output folder (default: out)")
+
+
+@_demo_args.run
+def _demo(args: argparse.Namespace) -> int:
+    from .demo import run_demo
+
+    run_demo(args.out)
+    return 0
