@@ -11,7 +11,7 @@ STAMP  := $(VENV)/.mbtopo-installed
 CGAL_HEADER := /usr/include/CGAL/Segment_Delaunay_graph_2.h
 PYTEST_ARGS ?=
 
-.PHONY: all demo test cpp-test bench dev system-deps clean
+.PHONY: all demo test cpp-test bench dev system-deps test-system-deps clean
 
 all: test
 
@@ -23,6 +23,16 @@ system-deps:
 	else \
 	  echo "mbtopo needs CGAL. Run:  sudo apt-get update && sudo apt-get install -y libcgal-dev libgmp-dev libmpfr-dev"; \
 	  exit 1; \
+	fi
+
+# Programs the tests use as oracles: OpenFOAM (blockMesh, checkMesh) and the CGNS tools (cgnscheck).
+test-system-deps:
+	@if command -v blockMesh >/dev/null && command -v cgnscheck >/dev/null; then :; \
+	elif [ "$$(id -u)" = "0" ]; then \
+	  echo "mbtopo: installing the test oracles (openfoam, cgns-convert) with apt-get"; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq openfoam cgns-convert >/dev/null; \
+	else \
+	  echo "mbtopo: the export tests need: sudo apt-get install -y openfoam cgns-convert (they are skipped without)"; \
 	fi
 
 $(VPY):
@@ -49,7 +59,7 @@ cpp-test: $(STAMP)
 	$(VENV)/bin/cmake --build build/cpp
 	$(VENV)/bin/ctest --test-dir build/cpp --output-on-failure
 
-test: cpp-test
+test: cpp-test test-system-deps
 	$(VPY) -m pytest $(PYTEST_ARGS)
 
 bench: $(STAMP)
