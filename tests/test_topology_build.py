@@ -60,6 +60,8 @@ def test_explicit_exterior_checks_via_and_loop() -> None:
     with pytest.raises(TopologyError, match=r"block 0 side 0 \(0 -> 2\): the arc of loop 'box' from vertex 0 "
                                             r"forward to vertex 2 passes vertex 1"):
         Topology.from_blocks(Domain(box), xy, [[0, 2, 3, 5]], p=4, exterior=[(0, 2, "box", None)])
+    with pytest.raises(TopologyError, match=r"exterior side 3 -> 2: no block has a side from vertex 3 to vertex 2"):
+        Topology.from_blocks(Domain(BOX), XY, BLOCKS, p=5, exterior=[(3, 2, "box", None)])
     with pytest.raises(TopologyError, match=r"via loop point 9 out of range 0..3"):
         Topology.from_blocks(Domain(BOX), XY, BLOCKS, p=5, exterior=[(2, 3, "box", 9)])
 

@@ -239,6 +239,12 @@ def from_blocks(domain: Domain, vertices: Any, blocks: Any, p: int,
             c = keys[key]
             sides[b, s] = (c, 0 if ends[c] == (a, z) else 1)
 
+    used = {(int(blk[b, s]), int(blk[b, (s + 1) % 4])) for b in range(len(blk)) for s in range(4)}
+    for a, z in explicit:
+        if (a, z) not in used:
+            raise TopologyError(f"exterior side {a} -> {z}: no block has a side from vertex {a} to vertex {z} "
+                                f"(block sides run counter-clockwise)")
+
     nc = len(ends)
     pts = np.empty((nc, p, 2))
     cs = np.full((nc, 2), np.nan)

@@ -70,16 +70,31 @@ def block_exact_areas(topo: Topology) -> np.ndarray:
     """
     origin = _origin(topo)
     per_curve = _cross_sum(topo.curve_points, origin)
-    for c in range(topo.n_curves):
-        ref = topo.curve_loop(c)
-        if ref is None:
-            continue
-        li, s0, s1 = ref
-        arc = topo.domain.loops[li].arc(s0, s1)
-        v0, v1 = topo.curve_ends(c)
-        arc[0], arc[-1] = topo.vertices[v0], topo.vertices[v1]
-        per_curve[c] = _cross_sum(arc, origin)
+    ext = ~topo._st.curve_interior
+    per_curve[ext] = _exterior_arc_sums(topo, origin)
     return _signed_side_sums(topo, per_curve)
+
+
+def _exterior_arc_sums(topo: Topology, origin: np.ndarray) -> np.ndarray:
+    """Cross sums of the exterior curves on their loop arcs, cached on the shared structure.
+
+    Exterior curves and fixed vertices never change between topologies that share a
+    structure (``with_points``), so the arcs are walked once per structure and domain.
+    """
+    st = topo._st
+    cached = st.__dict__.get("_exterior_arc_sums")
+    if cached is not None and cached[0] is topo.domain:
+        return cached[1]
+    out = []
+    for c in np.flatnonzero(~st.curve_interior):
+        li, s0, s1 = topo.curve_loop(int(c))  # type: ignore[misc]
+        arc = topo.domain.loops[li].arc(s0, s1)
+        v0, v1 = topo.curve_ends(int(c))
+        arc[0], arc[-1] = topo.vertices[v0], topo.vertices[v1]
+        out.append(_cross_sum(arc, origin))
+    sums = np.array(out, dtype=np.float64)
+    st.__dict__["_exterior_arc_sums"] = (topo.domain, sums)
+    return sums
 
 
 def _segments(topo: Topology) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
