@@ -112,6 +112,8 @@ def _delete(path: list):
     (_set(["blocks", 0, "sides", 0, 1], 1), r"block 0 side 0 uses exterior curve 0 reversed"),
     (_set(["blocks", 1, "sides", 0, 1], 1), r"block 1 side 0 \(vertices 0 -> 4\) uses curve 4, which joins "
                                             r"vertices 0 -> 4 \(reversed\)"),
+    (_set(["vertices", 3, "s"], 1e9), r"vertex 3: arclength 1000000000.0 is not in \[0, 40.0\) of loop 'farfield'"),
+    (_set(["vertices", 3, "xy"], [5.5, 4.0]), r"vertex 3: lies 1 from its loop 'farfield' at arclength 20.0"),
     (_set(["curves", 2, "points", 0], [0.0, 0.0]), r"curve 2: end points differ from the coordinates"),
     (_set(["curves", 2, "s", 0], 0.5), r"exterior curve 2: parameter 0.5 differs from vertex 1's arclength"),
 ])

@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
+from .. import constants
 from ..errors import TopologyError
 from ..geometry.domain import Domain
 
@@ -207,6 +208,16 @@ class Topology:
             raise TopologyError(f"curve {bad}: points not finite")
         for v in np.flatnonzero((vloop < -1) | (vloop >= nloops)):
             raise TopologyError(f"vertex {v}: loop index {vloop[v]} out of range (domain has {nloops} loops)")
+        on_tol = constants.ON_LOOP_REL * domain.diagonal
+        for v in np.flatnonzero(vloop >= 0):
+            lp = domain.loops[vloop[v]]
+            if not (np.isfinite(vs[v]) and 0.0 <= vs[v] < lp.length):
+                raise TopologyError(f"vertex {v}: arclength {float(vs[v])!r} is not in [0, {lp.length!r}) of "
+                                    f"loop {lp.name!r}")
+            off = float(np.hypot(*(lp.point_at(vs[v]) - xy[v])))
+            if off > on_tol:
+                raise TopologyError(f"vertex {v}: lies {off:.3g} from its loop {lp.name!r} at arclength "
+                                    f"{float(vs[v])!r} (more than ON_LOOP_REL * diagonal = {on_tol:.3g})")
         for c in range(nc):
             for e in ends[c]:
                 if not 0 <= e < nv:
