@@ -109,6 +109,7 @@ def test_bad_optional_arguments(kwargs: dict, match: str) -> None:
     (XY, BLOCKS, 2.5, r"p must be an integer of at least 2, got 2.5"),
     ([[0, 0, 0]], BLOCKS, 4, r"vertices must be an \(nv, 2\) array, got shape \(1, 3\)"),
     ([[0, 0], [np.inf, 1]], BLOCKS, 4, r"vertex 1: coordinates not finite"),
+    ([[0, 0], [1e200, 1]], BLOCKS, 4, r"vertex 1: coordinate beyond constants.MAX_COORDINATE = 1e\+100"),
     (XY, [[0, 1, 4]], 4, r"blocks must be an \(nb, 4\) array of corner ids, got shape \(1, 3\)"),
     (XY, [[0, 1, 4, 5.5]], 4, r"blocks must hold integer vertex ids"),
     (XY, [[0, 1, 4, 6]], 4, r"block 0: corner 3 is vertex 6, out of range 0..5"),

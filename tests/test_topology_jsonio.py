@@ -148,3 +148,44 @@ def test_save_is_atomic_and_reports_bad_folders(tmp_path: Path) -> None:
     f = save(t, tmp_path / "t.json")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["t.json"]
     assert isinstance(load(f), Topology)
+
+
+def _leaves(obj, path=()):
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            yield from _leaves(v, (*path, k))
+    elif isinstance(obj, list) and obj:
+        for i, v in enumerate(obj):
+            yield from _leaves(v, (*path, i))
+    yield path
+
+
+@pytest.mark.parametrize("seed", [0, 1, *(pytest.param(s, marks=pytest.mark.slow) for s in range(2, 12))])
+def test_random_corruptions_raise_topology_error_only(tmp_path: Path, seed: int) -> None:
+    from mbtopo.topology.report import check_report
+
+    base = to_dict(examples.c3_naca0012(p=5, n=12))
+    paths = list(_leaves(base))
+    junk = [None, "x", -1, 0, 7, 1e308, -0.5, 2.5, [], {}, True, [1, 2], [[0.0, 0.0]]]
+    rng = np.random.default_rng(seed)
+    outcomes = {"loaded": 0, "rejected": 0}
+    for _ in range(150):
+        d = json.loads(json.dumps(base))
+        path = paths[int(rng.integers(len(paths)))]
+        if not path:
+            continue
+        target = d
+        for key in path[:-1]:
+            target = target[key]
+        target[path[-1]] = junk[int(rng.integers(len(junk)))]
+        f = tmp_path / "c.json"
+        f.write_text(json.dumps(d))
+        try:
+            t = load(f)
+        except TopologyError:
+            outcomes["rejected"] += 1
+            continue
+        outcomes["loaded"] += 1
+        rep = check_report(t)  # must not raise, valid or not
+        assert isinstance(rep["valid"], bool)
+    assert outcomes["rejected"] > 50

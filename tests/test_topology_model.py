@@ -213,6 +213,10 @@ def test_with_points_rejects_moved_fixed_points(o8: Topology) -> None:
     pts[spoke, 0] += 1e-6
     with pytest.raises(TopologyError, match=f"curve {spoke} moved its end at fixed vertex {t.curve_ends(spoke)[0]}"):
         t.with_points(pts)
+    pts = t.kernel_arrays()["points"]
+    pts[spoke, 3] = (1e300, 0.0)
+    with pytest.raises(TopologyError, match=f"with_points: curve {spoke} has non-finite points or points beyond"):
+        t.with_points(pts)
     with pytest.raises(TopologyError, match=r"points must have shape \(20, 20, 2\)"):
         t.with_points(pts[:, :5])
 

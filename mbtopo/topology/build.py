@@ -161,6 +161,9 @@ def from_blocks(domain: Domain, vertices: Any, blocks: Any, p: int,
         raise TopologyError(f"vertices must be an (nv, 2) array, got shape {xy.shape}")
     if not np.isfinite(xy).all():
         raise TopologyError(f"vertex {int(np.flatnonzero(~np.isfinite(xy).all(axis=1))[0])}: coordinates not finite")
+    if (np.abs(xy) > constants.MAX_COORDINATE).any():
+        v = int(np.flatnonzero((np.abs(xy) > constants.MAX_COORDINATE).any(axis=1))[0])
+        raise TopologyError(f"vertex {v}: coordinate beyond constants.MAX_COORDINATE = {constants.MAX_COORDINATE:g}")
     if blk.ndim != 2 or blk.shape[1] != 4 or len(blk) == 0:
         raise TopologyError(f"blocks must be an (nb, 4) array of corner ids, got shape {blk.shape}")
     if not np.issubdtype(blk.dtype, np.integer):

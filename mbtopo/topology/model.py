@@ -206,6 +206,13 @@ class Topology:
         if not np.isfinite(pts).all():
             bad = int(np.flatnonzero(~np.isfinite(pts).all(axis=(1, 2)))[0])
             raise TopologyError(f"curve {bad}: points not finite")
+        big = constants.MAX_COORDINATE
+        if (np.abs(xy) > big).any():
+            raise TopologyError(f"vertex {int(np.flatnonzero((np.abs(xy) > big).any(axis=1))[0])}: coordinate "
+                                f"beyond constants.MAX_COORDINATE = {big:g}")
+        if (np.abs(pts) > big).any():
+            raise TopologyError(f"curve {int(np.flatnonzero((np.abs(pts) > big).any(axis=(1, 2)))[0])}: a point "
+                                f"beyond constants.MAX_COORDINATE = {big:g}")
         for v in np.flatnonzero((vloop < -1) | (vloop >= nloops)):
             raise TopologyError(f"vertex {v}: loop index {vloop[v]} out of range (domain has {nloops} loops)")
         on_tol = constants.ON_LOOP_REL * domain.diagonal
@@ -491,9 +498,10 @@ class Topology:
             raise TopologyError(f"with_points: points are not numeric ({exc})") from exc
         if pts.shape != self._points.shape:
             raise TopologyError(f"with_points: points must have shape {self._points.shape}, got {pts.shape}")
-        bad = ~np.isfinite(pts).all(axis=(1, 2))
+        bad = ~(np.isfinite(pts) & (np.abs(pts) <= constants.MAX_COORDINATE)).all(axis=(1, 2))
         if bad.any():
-            raise TopologyError(f"with_points: curve {int(np.flatnonzero(bad)[0])} has non-finite points")
+            raise TopologyError(f"with_points: curve {int(np.flatnonzero(bad)[0])} has non-finite points or "
+                                f"points beyond constants.MAX_COORDINATE")
         ext = ~st.curve_interior
         changed = ext & ~(pts == self._points).all(axis=(1, 2))
         if changed.any():
