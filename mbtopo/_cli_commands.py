@@ -113,6 +113,18 @@ def _plot(args: argparse.Namespace) -> int:
     return 0
 
 
+@command("demo", "run the main job on the bundled 30P-30N case; results in --out")
+def _demo_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--out", default="out", metavar="DIR", help="output folder (default: out)")
+
+
+@_demo_args.run
+def _demo(args: argparse.Namespace) -> int:
+    from .demo import run_demo
+
+    run_demo(args.out)
+
+
 @command("grid", "build the multiblock grid of a topology JSON file; print a summary and quality table")
 def _grid_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("file", help="topology JSON file")

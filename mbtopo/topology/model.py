@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
+from .. import constants
 from ..errors import TopologyError
 from ..geometry.domain import Domain
 
@@ -205,8 +206,25 @@ class Topology:
         if not np.isfinite(pts).all():
             bad = int(np.flatnonzero(~np.isfinite(pts).all(axis=(1, 2)))[0])
             raise TopologyError(f"curve {bad}: points not finite")
+        big = constants.MAX_COORDINATE
+        if (np.abs(xy) > big).any():
+            raise TopologyError(f"vertex {int(np.flatnonzero((np.abs(xy) > big).any(axis=1))[0])}: coordinate "
+                                f"beyond constants.MAX_COORDINATE = {big:g}")
+        if (np.abs(pts) > big).any():
+            raise TopologyError(f"curve {int(np.flatnonzero((np.abs(pts) > big).any(axis=(1, 2)))[0])}: a point "
+                                f"beyond constants.MAX_COORDINATE = {big:g}")
         for v in np.flatnonzero((vloop < -1) | (vloop >= nloops)):
             raise TopologyError(f"vertex {v}: loop index {vloop[v]} out of range (domain has {nloops} loops)")
+        on_tol = constants.ON_LOOP_REL * domain.diagonal
+        for v in np.flatnonzero(vloop >= 0):
+            lp = domain.loops[vloop[v]]
+            if not (np.isfinite(vs[v]) and 0.0 <= vs[v] < lp.length):
+                raise TopologyError(f"vertex {v}: arclength {float(vs[v])!r} is not in [0, {lp.length!r}) of "
+                                    f"loop {lp.name!r}")
+            off = float(np.hypot(*(lp.point_at(vs[v]) - xy[v])))
+            if off > on_tol:
+                raise TopologyError(f"vertex {v}: lies {off:.3g} from its loop {lp.name!r} at arclength "
+                                    f"{float(vs[v])!r} (more than ON_LOOP_REL * diagonal = {on_tol:.3g})")
         for c in range(nc):
             for e in ends[c]:
                 if not 0 <= e < nv:
@@ -480,9 +498,10 @@ class Topology:
             raise TopologyError(f"with_points: points are not numeric ({exc})") from exc
         if pts.shape != self._points.shape:
             raise TopologyError(f"with_points: points must have shape {self._points.shape}, got {pts.shape}")
-        bad = ~np.isfinite(pts).all(axis=(1, 2))
+        bad = ~(np.isfinite(pts) & (np.abs(pts) <= constants.MAX_COORDINATE)).all(axis=(1, 2))
         if bad.any():
-            raise TopologyError(f"with_points: curve {int(np.flatnonzero(bad)[0])} has non-finite points")
+            raise TopologyError(f"with_points: curve {int(np.flatnonzero(bad)[0])} has non-finite points or "
+                                f"points beyond constants.MAX_COORDINATE")
         ext = ~st.curve_interior
         changed = ext & ~(pts == self._points).all(axis=(1, 2))
         if changed.any():
