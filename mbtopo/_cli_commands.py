@@ -123,6 +123,7 @@ def _demo(args: argparse.Namespace) -> int:
     from .demo import run_demo
 
     run_demo(args.out)
+    return 0
 
 
 @command("grid", "build the multiblock grid of a topology JSON file; print a summary and quality table")
