@@ -4,6 +4,7 @@ The pipeline, one topic module per stage::
 
     mbtopo.geometry   aerofoil files, NACA sections, far fields -> Domain
     mbtopo.topology   block topology model, validation, JSON format
+    mbtopo.grid       multiblock grids: intervals, distributions, TFI, elliptic smoothing
     mbtopo.plot       figures of domains and topologies
 
 Example
@@ -16,7 +17,7 @@ True
 
 from __future__ import annotations
 
-from . import errors, geometry, topology
+from . import errors, geometry, grid, topology
 from ._version import __version__
 from .errors import InvalidGeometryError, MbtopoError, MedialAxisError, TopologyError
 
@@ -25,6 +26,7 @@ __all__ = [
     "build_info",
     "errors",
     "geometry",
+    "grid",
     "topology",
     "MbtopoError",
     "InvalidGeometryError",
