@@ -74,3 +74,16 @@ def test_bad_input_is_named(kw: dict, match: str) -> None:
 def test_cluster_rejects_spacings_that_do_not_fit() -> None:
     with pytest.raises(GridError, match="leave no room"):
         cluster(10, 0.6, 0.5)
+
+
+@pytest.mark.parametrize("n,d0,d1", [(146, 9.25e-13, 6.85e-3), (108, 1 / 108, 6.5e-10),
+                                      (40, 1e-12, None), (20, None, 1e-12)])
+def test_cluster_extreme_spacings_converge(n: int, d0: float | None, d1: float | None) -> None:
+    # regression: cancellation near t = 1 (1 - u formed by subtraction) and coupled rounding
+    # noise between the two ends once stalled this iteration
+    a0, a1 = end_spacings(cluster(n, d0, d1))
+    eps = 8 * np.finfo(float).eps
+    if d0 is not None:
+        assert abs(a0 - d0) <= max(1e-10 * d0, eps)
+    if d1 is not None:
+        assert abs(a1 - d1) <= max(1e-10 * d1, eps)

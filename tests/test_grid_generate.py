@@ -94,3 +94,28 @@ def test_load_errors(tmp_path: Path) -> None:
 def test_bad_wall_spacing_named() -> None:
     with pytest.raises(GridError, match="wall_spacing must be a positive length"):
         generate(o8_naca0012(p=5), wall_spacing=-1.0, max_cells=500)
+
+
+@pytest.mark.parametrize("topo", [lambda: o8_naca0012(p=10), lambda: c3_naca0012(p=10)], ids=["o8", "c3"])
+@pytest.mark.parametrize("wall,budget", [(1e-12, 200), (1e-9, 3000), (0.5, 200)])
+def test_extreme_wall_spacings(topo, wall: float, budget: int) -> None:  # type: ignore[no-untyped-def]
+    g = generate(topo(), wall_spacing=wall, max_cells=budget)
+    assert quality(g)["min_jacobian"] > 0
+    h = first_layer_heights(g)
+    if wall < 1e-3:
+        assert np.all(np.abs(h / wall - 1) < 0.05)
+    else:  # coarser than a curve's uniform cell: reduced to it, never above the request
+        assert np.all(h <= wall * (1 + 1e-9))
+
+
+def test_counts_that_break_chord_classes_are_named() -> None:
+    from mbtopo.grid import algebraic_grid, assign_intervals
+
+    t = two_block_shape(p=5)
+    n = assign_intervals(t, spacing=0.25)
+    c0 = t.block_sides(0)[0][0]
+    n[c0] += 1
+    with pytest.raises(GridError, match="block 0: opposite sides have different cell counts"):
+        algebraic_grid(t, n, None)
+    with pytest.raises(GridError, match="need one cell count per curve"):
+        algebraic_grid(t, n[:-1], None)

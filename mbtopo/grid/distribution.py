@@ -81,25 +81,34 @@ def _solve_sinc(b: float) -> float:
 
 
 def _stretch_sym(xi: np.ndarray, b: float) -> np.ndarray:
-    """Vinokur's symmetric two-sided map u(xi) with end slopes u'(0) = u'(1) = 1/b."""
+    """Vinokur's symmetric two-sided map u(xi) with end slopes u'(0) = u'(1) = 1/b.
+
+    u = (1 + tanh(y(xi - 1/2))/tanh(y/2))/2 is evaluated as sinh(y xi)/(2 cosh(y(xi - 1/2))
+    sinh(y/2)) (tanh a + tanh b = sinh(a + b)/(cosh a cosh b)), which has no cancellation
+    near xi = 0, where the first interval may be 1e-12 of the length.
+    """
     if abs(b - 1.0) < constants.VINOKUR_UNIFORM_TOL:
         return xi.copy()
     if b > 1.0:
         y = _solve_sinhc(b)
-        return 0.5 * (1.0 + np.tanh(y * (xi - 0.5)) / math.tanh(0.5 * y))
+        return np.sinh(y * xi) / (2.0 * np.cosh(y * (xi - 0.5)) * math.sinh(0.5 * y))
     y = _solve_sinc(b)
-    return 0.5 * (1.0 + np.tan(y * (xi - 0.5)) / math.tan(0.5 * y))
+    return np.sin(y * xi) / (2.0 * np.cos(y * (xi - 0.5)) * math.sin(0.5 * y))
 
 
 def _stretch_one(xi: np.ndarray, b: float) -> np.ndarray:
-    """Vinokur's one-sided map with slope t'(0) = 1/b, clustered at xi = 0 when b > 1."""
+    """Vinokur's one-sided map with slope t'(0) = 1/b, clustered at xi = 0 when b > 1.
+
+    t = 1 + tanh(y(xi - 1)/2)/tanh(y/2), evaluated without cancellation near xi = 0 as
+    sinh(y xi/2)/(cosh(y(xi - 1)/2) sinh(y/2)) (tan/sin/cos for b < 1).
+    """
     if abs(b - 1.0) < constants.VINOKUR_UNIFORM_TOL:
         return xi.copy()
     if b > 1.0:
         y = _solve_sinhc(b)
-        return 1.0 + np.tanh(0.5 * y * (xi - 1.0)) / math.tanh(0.5 * y)
+        return np.sinh(0.5 * y * xi) / (np.cosh(0.5 * y * (xi - 1.0)) * math.sinh(0.5 * y))
     y = _solve_sinc(b)
-    return 1.0 + np.tan(0.5 * y * (xi - 1.0)) / math.tan(0.5 * y)
+    return np.sin(0.5 * y * xi) / (np.cos(0.5 * y * (xi - 1.0)) * math.sin(0.5 * y))
 
 
 def vinokur_map(xi: np.ndarray | float, n: int, s0: float | None = None,
@@ -135,7 +144,12 @@ def vinokur_map(xi: np.ndarray | float, n: int, s0: float | None = None,
         a = math.sqrt(s1 / s0)
         b = 1.0 / (n * math.sqrt(s0 * s1))
         u = _stretch_sym(xi, b)
-        return np.asarray(u / (a + (1.0 - a) * u), dtype=np.float64)
+        # near xi = 1 use 1 - u(xi) = u(1 - xi) (the symmetric map), so that 1 - t is formed
+        # without cancellation: 1 - t = A w / (1 + (A - 1) w), w = u(1 - xi)
+        w = _stretch_sym(1.0 - xi, b)
+        near0 = u / (a + (1.0 - a) * u)
+        near1 = 1.0 - a * w / (1.0 + (a - 1.0) * w)
+        return np.asarray(np.where(xi <= 0.5, near0, near1), dtype=np.float64)
     one = s0 if s0 is not None else s1
     assert one is not None
     b = 1.0 / (n * one)
@@ -246,15 +260,19 @@ def cluster(n: int, d0: float | None = None, d1: float | None = None, *,
         return uniform(n)
     s0, s1 = d0, d1
     t = vinokur(n, s0, s1)
+    # Nodes are numbers in [0, 1]: near t = 1 an interval is only known to ~eps absolute, so an
+    # end also counts as met within a few eps (the first interval, near 0, has no such limit).
+    floor = 8 * np.finfo(float).eps
     for _ in range(200):
         a0, a1 = end_spacings(t)
-        e0 = 0.0 if d0 is None else abs(a0 / d0 - 1.0)
-        e1 = 0.0 if d1 is None else abs(a1 / d1 - 1.0)
+        e0 = 0.0 if d0 is None or abs(a0 - d0) <= floor else abs(a0 / d0 - 1.0)
+        e1 = 0.0 if d1 is None or abs(a1 - d1) <= floor else abs(a1 / d1 - 1.0)
         if max(e0, e1) < rtol:
             return t
-        if s0 is not None and d0 is not None:
+        # an end already met is frozen, so rounding noise at one end cannot stall the other
+        if s0 is not None and d0 is not None and e0 >= rtol:
             s0 = min(max(s0 * d0 / a0, 1e-300), 0.999)
-        if s1 is not None and d1 is not None:
+        if s1 is not None and d1 is not None and e1 >= rtol:
             s1 = min(max(s1 * d1 / a1, 1e-300), 0.999)
         t = vinokur(n, s0, s1)
     a0, a1 = end_spacings(t)

@@ -35,8 +35,9 @@ if TYPE_CHECKING:
 
 __all__ = ["continuations", "curve_distributions"]
 
-#: Largest end interval, as a multiple of the uniform interval 1/n, an end may be given.
-_MAX_END_FACTOR = 2.0
+#: Largest end interval, as a multiple of the uniform interval 1/n, an end may be given (a
+#: wall spacing coarser than the uniform cell of its curve is reduced to that cell).
+_MAX_END_FACTOR = 1.0
 
 
 def continuations(topo: Topology) -> dict[tuple[int, int], tuple[int, int]]:
@@ -135,11 +136,19 @@ def curve_distributions(topo: Topology, counts: np.ndarray, wall_spacing: float 
 
     def build(c: int) -> np.ndarray:
         n = int(counts[c])
-        cap = min(0.45, _MAX_END_FACTOR / n)
+        cap = min(0.45, _MAX_END_FACTOR / n)  # an end spacing above uniform is not clustering
         d = [None if np.isnan(target[c, e]) else min(target[c, e] / lengths[c], cap) for e in (0, 1)]
         try:
             return cluster(n, d[0], d[1])
         except GridError as exc:
+            # Too few cells for both ends (two intervals must add up to the length): keep the
+            # wall-normal end and free the matched one, then give up naming the curve.
+            if d[0] is not None and d[1] is not None and locked[c].any() and not locked[c].all():
+                keep = [d[e] if locked[c, e] else None for e in (0, 1)]
+                try:
+                    return cluster(n, keep[0], keep[1])
+                except GridError:
+                    pass
             raise GridError(f"curve {c} (length {lengths[c]:.6g}, {n} cells): {exc}") from exc
 
     dist = [build(c) for c in range(nc)]

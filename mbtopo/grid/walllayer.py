@@ -11,20 +11,26 @@ from __future__ import annotations
 import numpy as np
 
 from .distribution import cluster
+from ..errors import GridError
 from .multiblock import MultiBlockGrid
 
 __all__ = ["enforce_wall_spacing"]
 
 
-def _redistribute(line: np.ndarray, h0: float | None, h1: float | None) -> np.ndarray:
+def _redistribute(line: np.ndarray, h0: float, h1: float | None) -> np.ndarray:
+    """Nodes along the polyline ``line`` with first interval ``h0`` and last ``h1`` (or its own)."""
     s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(line, axis=0).T))])
     length = s[-1]
     n = len(line) - 1
-    d0 = None if h0 is None else min(h0 / length, 0.45)
-    d1 = (s[-1] - s[-2]) / length if h1 is None else min(h1 / length, 0.45)
-    if h0 is None:
-        d0, d1 = (s[1] - s[0]) / length, d1
-    t = cluster(n, d0, d1) * length
+    cap = min(0.45, 1.0 / n)  # as in spacing.py: never coarser than the uniform cell
+    d0 = min(h0 / length, cap)
+    d1 = min((s[-1] - s[-2]) / length, cap) if h1 is None else min(h1 / length, cap)
+    try:
+        t = cluster(n, d0, d1) * length
+    except GridError:
+        if h1 is not None:
+            raise
+        t = cluster(n, d0, None) * length  # too few cells to keep the far end as well
     out = np.column_stack([np.interp(t, s, line[:, 0]), np.interp(t, s, line[:, 1])])
     out[0], out[-1] = line[0], line[-1]
     return out
@@ -60,6 +66,7 @@ def enforce_wall_spacing(grid: MultiBlockGrid, wall_spacing: float) -> MultiBloc
             h1 = wall_spacing if 2 in sides else None
             for i in range(1, ni - 1):
                 if h0 is None:
+                    assert h1 is not None
                     x[i, ::-1] = _redistribute(x[i, ::-1], h1, None)
                 else:
                     x[i, :] = _redistribute(x[i, :], h0, h1)
@@ -68,6 +75,7 @@ def enforce_wall_spacing(grid: MultiBlockGrid, wall_spacing: float) -> MultiBloc
             h1 = wall_spacing if 1 in sides else None
             for j in range(1, nj - 1):
                 if h0 is None:
+                    assert h1 is not None
                     x[::-1, j] = _redistribute(x[::-1, j], h1, None)
                 else:
                     x[:, j] = _redistribute(x[:, j], h0, h1)
