@@ -119,3 +119,36 @@ def test_counts_that_break_chord_classes_are_named() -> None:
         algebraic_grid(t, n, None)
     with pytest.raises(GridError, match="need one cell count per curve"):
         algebraic_grid(t, n[:-1], None)
+
+
+def _rigid(topo, angle_deg: float, offset: tuple[float, float], scale: float):  # type: ignore[no-untyped-def]
+    """The same topology rotated, scaled and moved (curve points kept as interior points)."""
+    from mbtopo.geometry.domain import Domain
+    from mbtopo.topology import from_blocks
+
+    a = np.radians(angle_deg)
+    rot = np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
+
+    def f(p: np.ndarray) -> np.ndarray:
+        return scale * np.asarray(p) @ rot.T + offset
+
+    d = topo.domain
+    dom = Domain(d.outer.transformed(scale=scale, angle_deg=angle_deg, offset=offset),
+                 [e.transformed(scale=scale, angle_deg=angle_deg, offset=offset) for e in d.elements])
+    inner = {topo.curve_ends(c): f(topo.points_of(c)) for c in range(topo.n_curves)
+             if topo.curve_kind(c) == "interior"}
+    return from_blocks(dom, f(topo.vertices), topo.blocks, topo.p, interior_points=inner), f
+
+
+@pytest.mark.parametrize("topo", [lambda: c3_naca0012(p=10), lambda: two_block_shape(p=8)],
+                         ids=["c3", "two_block"])
+@pytest.mark.parametrize("smooth", [False, True])
+def test_grid_moves_with_a_rigid_motion_and_scale(topo, smooth: bool) -> None:  # type: ignore[no-untyped-def]
+    t = topo()
+    t2, f = _rigid(t, 30.0, (3e3, -2e3), 2.0)
+    kw = dict(wall_spacing=1e-5, max_cells=1500, smooth=smooth)
+    g1 = generate(t, **kw)
+    g2 = generate(t2, **{**kw, "wall_spacing": 2e-5})
+    assert [b.shape for b in g1.blocks] == [b.shape for b in g2.blocks]
+    for a, b in zip(g1.blocks, g2.blocks):
+        np.testing.assert_allclose(f(a), b, rtol=0, atol=1e-13 * 3e3)  # ~200 ulp at 3e3
