@@ -138,7 +138,7 @@ def _grid_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--count", action="append", default=[], metavar="CURVE=N",
                    help="hard cell count of a curve (repeatable)")
     p.add_argument("--no-smooth", action="store_true", help="TFI only, no elliptic smoothing")
-    p.add_argument("--sweeps", type=int, default=200, help="elliptic smoothing sweeps (default 200)")
+    p.add_argument("--sweeps", type=int, default=500, help="elliptic smoothing sweeps (default 500)")
     p.add_argument("--plot", default=None, help="also draw the grid to this PNG/SVG file")
     p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
 

@@ -145,10 +145,42 @@ def _rigid(topo, angle_deg: float, offset: tuple[float, float], scale: float):  
 @pytest.mark.parametrize("smooth", [False, True])
 def test_grid_moves_with_a_rigid_motion_and_scale(topo, smooth: bool) -> None:  # type: ignore[no-untyped-def]
     t = topo()
-    t2, f = _rigid(t, 30.0, (3e3, -2e3), 2.0)
+    t2, f = _rigid(t, 30.0, (3.0, -2.0), 2.0)
     kw = dict(wall_spacing=1e-5, max_cells=1500, smooth=smooth)
     g1 = generate(t, **kw)
     g2 = generate(t2, **{**kw, "wall_spacing": 2e-5})
     assert [b.shape for b in g1.blocks] == [b.shape for b in g2.blocks]
+    # the conditioning bound of test_far_from_the_origin_tfi_grid_and_quality, at |x| <= 16;
+    # without a wall (two_block) a few hundred ulp
+    ulp = float(np.spacing(16.0))
+    bound = 2 * ulp * 10.0 / 2e-5 if t.domain.elements else 200 * ulp
     for a, b in zip(g1.blocks, g2.blocks):
-        np.testing.assert_allclose(f(a), b, rtol=0, atol=1e-13 * 3e3)  # ~200 ulp at 3e3
+        np.testing.assert_allclose(f(a), b, rtol=0, atol=bound)
+
+
+def test_far_from_the_origin_tfi_grid_and_quality() -> None:
+    # Conditioning: the wall-layer map (walllayer.py) rescales each wall line by its measured
+    # first interval, which at |x| ~ 3e3 is known only to ulp(3e3)/h0 relative; nodes along a
+    # line of length L therefore agree to about ulp(3e3) * L / h0 (L = 10, h0 = 2e-5 here).
+    # (Smoothed grids are not compared here: the guard's accept/reject decisions are
+    # discontinuous, and rounding at 3e3 can flip one.)
+    t = c3_naca0012(p=10)
+    t2, f = _rigid(t, 30.0, (3e3, -2e3), 2.0)
+    g1 = generate(t, wall_spacing=1e-5, max_cells=1500, smooth=False)
+    g2 = generate(t2, wall_spacing=2e-5, max_cells=1500, smooth=False)
+    bound = 2 * float(np.spacing(3e3)) * 10.0 / 2e-5
+    for a, b in zip(g1.blocks, g2.blocks):
+        np.testing.assert_allclose(f(a), b, rtol=0, atol=bound)
+    q1, q2 = quality(g1), quality(g2)
+    for k in ("max_orthogonality_deg", "max_non_orthogonality_deg", "mean_non_orthogonality_deg",
+              "min_scaled_jacobian", "max_skewness", "max_expansion_ratio"):
+        assert q2[k] == pytest.approx(q1[k], rel=1e-4), k
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", list(EXAMPLES))
+def test_fine_grids_are_valid(name: str) -> None:
+    g = generate(EXAMPLES[name](), wall_spacing=WALL, max_cells=200_000)
+    q = quality(g)
+    assert q["min_jacobian"] > 0 and g.n_cells <= 200_000
+    assert g.interface_mismatch() <= 1e-12 * float(np.ptp(g.nodes(), axis=0).max())

@@ -90,8 +90,8 @@ def algebraic_grid(topo: Topology, counts: np.ndarray, wall_spacing: float | Non
 
 def generate(topology: Topology, wall_spacing: float | None = 1e-5, max_cells: int | None = None,
              spacing: float | None = None, smooth: bool = True, *,
-             counts: Mapping[int, int] | None = None, n_min: int = 2, sweeps: int = 200,
-             omega: float = 1.0) -> MultiBlockGrid:
+             counts: Mapping[int, int] | None = None, n_min: int = 2, sweeps: int = 500,
+             omega: float = 1.5) -> MultiBlockGrid:
     """Generate the multiblock grid of a topology.
 
     Parameters
@@ -111,7 +111,9 @@ def generate(topology: Topology, wall_spacing: float | None = 1e-5, max_cells: i
     n_min : int
         Least cells per chord class.
     sweeps, omega
-        Smoothing sweep limit and relaxation factor.
+        Smoothing sweep limit and SOR factor (500 and 1.5: on the examples at 20 000 cells
+        these beat 200 and 1.0 on the worst orthogonality and non-orthogonality; see
+        docs/grid.md).
 
     Returns
     -------

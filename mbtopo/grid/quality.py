@@ -113,9 +113,13 @@ def face_metrics(grid: MultiBlockGrid) -> dict[str, np.ndarray]:
     cells = grid.cells()
     p = xy[cells]  # (nc, 4, 2)
     q = np.roll(p, -1, axis=1)
-    cr = p[..., 0] * q[..., 1] - q[..., 0] * p[..., 1]
+    # centroids in coordinates relative to each cell's first node: the shoelace sums would
+    # otherwise cancel catastrophically for small cells far from the origin
+    o = p[:, :1, :]
+    pr, qr = p - o, q - o
+    cr = pr[..., 0] * qr[..., 1] - qr[..., 0] * pr[..., 1]
     area = 0.5 * cr.sum(1)
-    cc = ((p + q) * cr[..., None]).sum(1) / (6.0 * area[:, None])
+    cc = o[:, 0, :] + ((pr + qr) * cr[..., None]).sum(1) / (6.0 * area[:, None])
     a = cells.reshape(-1)
     b = np.roll(cells, -1, axis=1).reshape(-1)
     owner = np.repeat(np.arange(len(cells)), 4)

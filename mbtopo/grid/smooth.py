@@ -177,7 +177,8 @@ def smooth_grid(grid: MultiBlockGrid, layers: str = "line",
     (see :func:`wall_layer_anchors` and ``anchor`` in :func:`smooth_nodes`), so the
     first-cell height and the wall-layer stretching survive smoothing.
 
-    Keyword arguments are those of :func:`smooth_nodes`.
+    Keyword arguments are those of :func:`smooth_nodes`; here ``sweeps`` defaults to 500 and
+    ``omega`` to 1.5 (as in :func:`mbtopo.grid.generate`).
 
     Examples
     --------
@@ -193,5 +194,7 @@ def smooth_grid(grid: MultiBlockGrid, layers: str = "line",
     anchor = wall_layer_anchors(grid, layers=layers)
     anchor[fixed] = -1
     kwargs.setdefault("anchor", anchor)
+    kwargs.setdefault("sweeps", 500)
+    kwargs.setdefault("omega", 1.5)
     xy, rep = smooth_nodes(grid.nodes(), grid.cells(), fixed, **kwargs)  # type: ignore[arg-type]
     return grid.with_nodes(xy), rep

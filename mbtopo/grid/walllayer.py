@@ -1,16 +1,22 @@
 """Exact first-cell height on every grid line that leaves a wall, after TFI.
 
 TFI blends NORMALISED arclengths, so inside a block the first cell off a wall is the wall
-spacing only on the two block sides (the wall-normal curves), not on the lines between them.
-Each such line is re-distributed along its own TFI polyline (its shape is kept) with a first
-interval of exactly ``wall_spacing`` and its last interval unchanged.
+spacing only on the two block sides (the wall-normal curves), not on the lines between them
+(up to 48 % off on c3_naca0012). Each such line keeps its TFI shape and is re-parametrised by
+a smooth monotone map of its own normalised arclength t,
+
+    F(t) = t + c0 t (1 - t)^2 - c1 t^2 (1 - t),
+
+with c0, c1 chosen so the first interval (and, for a wall at both ends, the last) is exactly
+the wall spacing. Near a wall every interval is scaled by about 1 + c0, so the TFI growth
+ratios are kept; F'(1) = 1 + c1 (F'(0) = 1 + c0) so the far end of a one-wall line keeps its
+spacing. F is monotone for -1 < c < 3; |c| <= 0.5 for a 1.5x correction.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .distribution import cluster
 from ..errors import GridError
 from .multiblock import MultiBlockGrid
 
@@ -18,20 +24,32 @@ __all__ = ["enforce_wall_spacing"]
 
 
 def _redistribute(line: np.ndarray, h0: float, h1: float | None) -> np.ndarray:
-    """Nodes along the polyline ``line`` with first interval ``h0`` and last ``h1`` (or its own)."""
+    """Nodes along the polyline ``line`` with first interval ``h0`` (and last ``h1``)."""
     s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(line, axis=0).T))])
     length = s[-1]
     n = len(line) - 1
-    cap = min(0.45, 1.0 / n)  # as in spacing.py: never coarser than the uniform cell
+    if n < 2 or length <= 0:
+        return line
+    t = s / length
+    cap = 1.0 / n  # as in spacing.py: never coarser than the uniform cell
     d0 = min(h0 / length, cap)
-    d1 = min((s[-1] - s[-2]) / length, cap) if h1 is None else min(h1 / length, cap)
-    try:
-        t = cluster(n, d0, d1) * length
-    except GridError:
-        if h1 is not None:
-            raise
-        t = cluster(n, d0, None) * length  # too few cells to keep the far end as well
-    out = np.column_stack([np.interp(t, s, line[:, 0]), np.interp(t, s, line[:, 1])])
+    a = t[1]
+    if h1 is None:
+        c0 = (d0 / a - 1.0) / (1.0 - a) ** 2
+        c1 = 0.0
+    else:
+        d1 = min(h1 / length, cap)
+        b = t[-2]
+        # F(a) = d0 and 1 - F(b) = d1: linear in (c0, c1)
+        m = np.array([[a * (1 - a) ** 2, -a * a * (1 - a)], [b * (1 - b) ** 2, -b * b * (1 - b)]])
+        c0, c1 = np.linalg.solve(m, [d0 - a, 1.0 - d1 - b])
+    f = t + c0 * t * (1 - t) ** 2 - c1 * t * t * (1 - t)
+    if not np.all(np.diff(f) > 0):
+        raise GridError(f"cannot re-distribute a grid line of {n} cells to a first cell of {h0:.6g} "
+                        f"(correction factors {c0:.3g}, {c1:.3g} fold it); add cells to this line")
+    f[0], f[-1] = 0.0, 1.0
+    q = f * length
+    out = np.column_stack([np.interp(q, s, line[:, 0]), np.interp(q, s, line[:, 1])])
     out[0], out[-1] = line[0], line[-1]
     return out
 
