@@ -116,3 +116,8 @@ MAX_CROSSINGS_LISTED = 10_000
 #: reach the line's length from the wall spacing at this geometric growth ratio per cell. 1.2 is
 #: the usual upper limit for smoothness of near-wall grids (ALGORITHMS.md 6.4: < 1.2-1.3).
 GRID_MAX_GROWTH = 1.2
+
+#: Largest grid (cells) mbtopo.grid.generate builds. TFI and smoothing hold about 200 bytes per
+#: node in temporaries, so 2e7 cells need ~4 GB; a larger request (a tiny spacing= by mistake)
+#: is refused before any allocation instead of exhausting memory.
+GRID_MAX_CELLS = 20_000_000

@@ -184,3 +184,9 @@ def test_fine_grids_are_valid(name: str) -> None:
     q = quality(g)
     assert q["min_jacobian"] > 0 and g.n_cells <= 200_000
     assert g.interface_mismatch() <= 1e-12 * float(np.ptp(g.nodes(), axis=0).max())
+
+
+@pytest.mark.parametrize("kw", [dict(spacing=1e-6), dict(max_cells=10**12)])
+def test_huge_requests_are_refused_before_allocating(kw: dict) -> None:
+    with pytest.raises(GridError, match="above the limit of 20000000"):
+        generate(two_block_shape(p=5), wall_spacing=None, **kw)

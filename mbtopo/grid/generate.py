@@ -7,9 +7,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .. import constants
 from ..errors import GridError
 from .edges import curve_nodes
-from .intervals import assign_intervals
+from .intervals import assign_intervals, total_cells
 from .multiblock import Interface, MultiBlockGrid, Patch, side_slice
 from .spacing import curve_distributions
 from .tfi import tfi
@@ -139,6 +140,11 @@ def generate(topology: Topology, wall_spacing: float | None = 1e-5, max_cells: i
         max_cells = 20_000
     n = assign_intervals(topology, spacing=spacing, max_cells=max_cells, counts=counts, n_min=n_min,
                          wall_spacing=wall_spacing)
+    cells = total_cells(topology, n)
+    if cells > constants.GRID_MAX_CELLS:
+        raise GridError(f"the requested grid has {cells} cells, above the limit of "
+                        f"{constants.GRID_MAX_CELLS} (mbtopo.constants.GRID_MAX_CELLS); use a larger "
+                        "spacing= or a smaller max_cells=")
     grid = algebraic_grid(topology, n, wall_spacing)
     if wall_spacing is not None:
         grid = enforce_wall_spacing(grid, wall_spacing)
