@@ -162,10 +162,11 @@ def wall_layer_anchors(grid: MultiBlockGrid, layers: str = "line") -> np.ndarray
             ok = seg < tang[:, None]
             depth = np.where(ok.all(1), seg.shape[1] - 1, np.argmin(ok, axis=1))
             depth = np.clip(depth, 1, seg.shape[1] - 1)
-        for a in range(len(lid)):
-            for k in range(1, int(depth[a]) + 1):
-                if anchor[lid[a, k]] < 0:
-                    anchor[lid[a, k]] = lid[a, k - 1]
+        for k in range(1, int(depth.max(initial=0)) + 1):
+            rows = np.flatnonzero(depth >= k)
+            node, below = lid[rows, k], lid[rows, k - 1]
+            free = anchor[node] < 0  # a node on lines from two walls keeps its first anchor
+            anchor[node[free]] = below[free]
     return anchor
 
 
