@@ -47,6 +47,11 @@ class Interface:
 
     ``reversed`` is true when the two sides run in opposite directions (the usual case:
     node k of side a is node ``len - 1 - k`` of side b).
+
+    Examples
+    --------
+    >>> Interface(0, 1, 1, 3, True, 4).reversed
+    True
     """
 
     block_a: int
@@ -59,7 +64,13 @@ class Interface:
 
 @dataclass(frozen=True)
 class Patch:
-    """A boundary block side on geometry loop ``name``; ``kind`` is ``"wall"`` or ``"farfield"``."""
+    """A boundary block side on geometry loop ``name``; ``kind`` is ``"wall"`` or ``"farfield"``.
+
+    Examples
+    --------
+    >>> Patch("naca0012", "wall", 0, 0, 0).kind
+    'wall'
+    """
 
     name: str
     kind: str
@@ -128,19 +139,47 @@ class MultiBlockGrid:
         return np.concatenate(out) if out else np.zeros((0, 4), dtype=np.int64)
 
     def nodes(self) -> np.ndarray:
-        """(n_nodes, 2) coordinates by global id (a shared node is taken from its first block)."""
+        """(n_nodes, 2) coordinates by global id (a shared node is taken from its first block).
+
+        Examples
+        --------
+        >>> b = np.stack(np.meshgrid([0.0, 1], [0.0, 1], indexing="ij"), axis=-1)
+        >>> MultiBlockGrid([b], [np.arange(4).reshape(2, 2)], [], []).nodes().tolist()
+        [[0.0, 0.0], [0.0, 1.0], [1.0, 0.0], [1.0, 1.0]]
+        """
         xy = np.full((self.n_nodes, 2), np.nan)
         for b, n in zip(self.blocks[::-1], self.node_ids[::-1]):
             xy[n.ravel()] = b.reshape(-1, 2)
         return xy
 
     def boundary_nodes(self) -> np.ndarray:
-        """Sorted global ids of the nodes on boundary patches."""
+        """Sorted global ids of the nodes on boundary patches.
+
+        Examples
+        --------
+        >>> b = np.stack(np.meshgrid([0.0, 1, 2], [0.0, 1], indexing="ij"), axis=-1)
+        >>> g = MultiBlockGrid([b], [np.arange(6).reshape(3, 2)], [], [Patch("w", "wall", 0, 0, 0)])
+        >>> g.boundary_nodes().tolist()
+        [0, 2, 4]
+        """
         ids = [side_slice(self.node_ids[p.block], p.side) for p in self.patches]
         return np.unique(np.concatenate(ids)) if ids else np.zeros(0, dtype=np.int64)
 
     def with_nodes(self, xy: np.ndarray) -> MultiBlockGrid:
-        """A copy whose block coordinates are taken from global node coordinates ``xy``."""
+        """A copy whose block coordinates are taken from global node coordinates ``xy``.
+
+        Raises
+        ------
+        GridError
+            ``xy`` is not ``(n_nodes, 2)``.
+
+        Examples
+        --------
+        >>> b = np.stack(np.meshgrid([0.0, 1], [0.0, 1], indexing="ij"), axis=-1)
+        >>> g = MultiBlockGrid([b], [np.arange(4).reshape(2, 2)], [], [])
+        >>> g.with_nodes(2 * g.nodes()).blocks[0][1, 1].tolist()
+        [2.0, 2.0]
+        """
         xy = np.asarray(xy, dtype=np.float64)
         if xy.shape != (self.n_nodes, 2):
             raise GridError(f"need ({self.n_nodes}, 2) node coordinates, got {xy.shape}")
@@ -148,7 +187,15 @@ class MultiBlockGrid:
                               self.patches)
 
     def interface_mismatch(self) -> float:
-        """Largest distance between nodes that interfaces say coincide."""
+        """Largest distance between nodes that interfaces say coincide.
+
+        Examples
+        --------
+        >>> from mbtopo.grid import generate
+        >>> from mbtopo.topology.examples import two_block_shape
+        >>> generate(two_block_shape(p=5), None, max_cells=100).interface_mismatch()
+        0.0
+        """
         worst = 0.0
         for f in self.interfaces:
             a = side_slice(self.blocks[f.block_a], f.side_a)
@@ -162,7 +209,12 @@ class MultiBlockGrid:
 
     # --- files ---------------------------------------------------------------------------
     def save(self, path: str | os.PathLike[str]) -> Path:
-        """Write a lossless ``.npz`` file atomically.
+        """Write a lossless ``.npz`` file atomically (example: :meth:`load`).
+
+        Returns
+        -------
+        Path
+            ``path``.
 
         Raises
         ------

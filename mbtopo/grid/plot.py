@@ -89,7 +89,22 @@ def plot_quality(grid: MultiBlockGrid) -> Figure:
 
 
 def save_figure(fig: Figure, path: str | os.PathLike[str], dpi: int = 150) -> None:
-    """Save a figure atomically (format from the suffix: .png, .svg, .pdf)."""
+    """Save a figure atomically (format from the suffix: .png, .svg, .pdf).
+
+    Raises
+    ------
+    ExportError
+        The folder does not exist or cannot be written.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> from matplotlib.figure import Figure
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     save_figure(Figure(), pathlib.Path(d) / "f.png")
+    ...     (pathlib.Path(d) / "f.png").stat().st_size > 0
+    True
+    """
     fmt = os.fspath(path).rsplit(".", 1)[-1].lower()
     buf = io.BytesIO()
     fig.savefig(buf, format=fmt, dpi=dpi)

@@ -24,7 +24,13 @@ class SmoothReport:
 
     ``floor_jacobian`` and ``floor_scaled`` are the minimum corner Jacobian and minimum scaled
     Jacobian (corner sine) over the cells that touch free nodes before smoothing; the guard
-    keeps both minima from decreasing.
+    keeps both minima from decreasing. ``n_irregular`` counts non-fixed nodes left fixed
+    because they do not have four incident cells closing round them.
+
+    Examples
+    --------
+    >>> SmoothReport(1, True, 0.0, 0, 0, 1, 0, 1.0, 1.0).converged
+    True
     """
 
     sweeps: int
