@@ -89,6 +89,10 @@ def test_load_errors(tmp_path: Path) -> None:
     np.savez(tmp_path / "other.npz", a=np.zeros(3))
     with pytest.raises(ExportError, match="not an mbtopo grid file"):
         MultiBlockGrid.load(tmp_path / "other.npz")
+    good = generate(two_block_shape(p=5), None, max_cells=50).save(tmp_path / "g.npz").read_bytes()
+    (tmp_path / "cut.npz").write_bytes(good[: len(good) // 2])
+    with pytest.raises(ExportError, match="cut.npz: cannot read grid file"):
+        MultiBlockGrid.load(tmp_path / "cut.npz")
 
 
 def test_bad_wall_spacing_named() -> None:

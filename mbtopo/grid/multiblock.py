@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import io
 import os
+import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -275,7 +276,7 @@ class MultiBlockGrid:
             raise
         except FileNotFoundError as exc:
             raise ExportError(f"{path}: no such grid file") from exc
-        except (KeyError, ValueError, OSError) as exc:
+        except (KeyError, ValueError, OSError, zipfile.BadZipFile) as exc:
             raise ExportError(f"{path}: cannot read grid file ({exc})") from exc
         return cls(blocks, ids, inter, patches)
 
