@@ -260,7 +260,8 @@ class MultiBlockGrid:
         (True, True)
         """
         try:
-            with np.load(path, allow_pickle=False) as z:
+            # open the file here, so that it is closed even when numpy cannot read it
+            with open(path, "rb") as fh, np.load(fh, allow_pickle=False) as z:
                 if "format" not in z or str(z["format"]) != FORMAT:
                     raise ExportError(f"{path}: not an mbtopo grid file (no format '{FORMAT}')")
                 if int(z["version"]) != VERSION:
