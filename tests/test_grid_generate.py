@@ -194,3 +194,24 @@ def test_fine_grids_are_valid(name: str) -> None:
 def test_huge_requests_are_refused_before_allocating(kw: dict) -> None:
     with pytest.raises(GridError, match="above the limit of 20000000"):
         generate(two_block_shape(p=5), wall_spacing=None, **kw)
+
+
+def _folded_two_block():  # type: ignore[no-untyped-def]
+    """Two blocks whose shared curve bulges through the right wall: TFI folds block 1."""
+    from mbtopo.geometry.domain import Domain
+    from mbtopo.geometry.loop import Loop
+    from mbtopo.topology import from_blocks
+
+    outer = Loop("walls", [[0, 0], [2, 0], [2, 1], [0, 1]], kind="outer")
+    y = np.linspace(0, 1, 9)
+    bulge = np.column_stack([1 + 1.6 * np.sin(np.pi * y), y])
+    return from_blocks(Domain(outer), [[0, 0], [1, 0], [2, 0], [2, 1], [1, 1], [0, 1]],
+                       [[0, 1, 4, 5], [1, 2, 3, 4]], 9, interior_points={(1, 4): bulge})
+
+
+def test_folded_block_is_named_and_smoothing_untangles_it() -> None:
+    t = _folded_two_block()
+    with pytest.raises(GridError, match=r"block 1: \d+ of \d+ cells are inverted or degenerate"):
+        generate(t, None, max_cells=200, smooth=False)
+    # the shared curve's nodes are free, so smoothing pulls it back inside the walls
+    assert quality(generate(t, None, max_cells=200))["min_jacobian"] > 0

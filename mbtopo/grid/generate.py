@@ -125,7 +125,8 @@ def generate(topology: Topology, wall_spacing: float | None = 1e-5, max_cells: i
     TopologyError
         Interval assignment conflicts (naming the curves).
     GridError
-        A curve cannot carry the spacings asked for, or smoothing input is invalid.
+        A curve cannot carry the spacings asked for, or a block still has an inverted or
+        degenerate cell after smoothing (the block and cell are named).
 
     Examples
     --------
@@ -152,4 +153,21 @@ def generate(topology: Topology, wall_spacing: float | None = 1e-5, max_cells: i
         from .smooth import smooth_grid
 
         grid, _ = smooth_grid(grid, sweeps=sweeps, omega=omega)
+    _check_valid(grid)
     return grid
+
+
+def _check_valid(grid: MultiBlockGrid) -> None:
+    """Raise GridError naming the first block with an inverted or degenerate cell."""
+    from .quality import corner_jacobians
+
+    for b, x in enumerate(grid.blocks):
+        jac, _ = corner_jacobians(x)
+        worst = jac.min(-1)
+        if worst.min() <= 0:
+            i, j = np.unravel_index(int(np.argmin(worst)), worst.shape)
+            raise GridError(
+                f"block {b}: {int((worst <= 0).sum())} of {worst.size} cells are inverted or "
+                f"degenerate (smallest corner Jacobian {worst.min():.3g} at cell ({i}, {j}), near "
+                f"{x[i, j].tolist()}); the block's curves cross or fold (check the topology with "
+                "`mbtopo check`)")
