@@ -101,3 +101,8 @@ CROSSING_GRID_FACTOR = 2.0
 #: 1e100 keeps those (1e200) far from float64 overflow (1.8e308), and no real geometry, in any
 #: unit, comes near it.
 MAX_COORDINATE = 1e100
+
+#: Control functions phi, psi taken from the algebraic grid are clipped to [-CONTROL_CLIP,
+#: CONTROL_CLIP]. |phi| < 2 keeps every neighbour weight of the point update positive; a
+#: geometric stretching of ratio r gives |phi| = 2|r - 1|/(r + 1), so 1.9 passes ratios up to 39.
+CONTROL_CLIP = 1.9
