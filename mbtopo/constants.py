@@ -106,3 +106,8 @@ MAX_COORDINATE = 1e100
 #: CONTROL_CLIP]. |phi| < 2 keeps every neighbour weight of the point update positive; a
 #: geometric stretching of ratio r gives |phi| = 2|r - 1|/(r + 1), so 1.9 passes ratios up to 39.
 CONTROL_CLIP = 1.9
+
+#: The crossing search stops after this many crossing segment pairs: a badly folded topology
+#: (everything collapsed onto a point is quadratic in the segment count) is reported quickly,
+#: and diagnostics()["crossings"] saturates at this value.
+MAX_CROSSINGS_LISTED = 10_000
