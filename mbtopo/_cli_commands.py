@@ -111,3 +111,56 @@ def _plot(args: argparse.Namespace) -> int:
     out = plot.save(fig, args.out or Path(args.file).with_suffix(".png"))
     print(out)
     return 0
+
+
+@command("export", "write a grid (.npz) or topology (.json, openfoam only) in a solver format")
+def _export_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("file", metavar="FILE", help="grid .npz (from mbtopo grid) or topology .json")
+    p.add_argument("--format", required=True,
+                   choices=["openfoam", "cgns", "plot3d", "vtk", "su2", "gmsh"],
+                   help="openfoam: a .json gives system/blockMeshDict, a .npz constant/polyMesh")
+    p.add_argument("--out", required=True, metavar="PATH", help="output file (case folder for openfoam)")
+    p.add_argument("--force", action="store_true", help="replace existing output")
+    p.add_argument("--cells", type=int, default=None, help="blockMeshDict: cell budget (default 20000)")
+    p.add_argument("--wall-spacing", type=float, default=1e-5, help="blockMeshDict: first-cell height")
+    p.add_argument("--binary", action="store_true", help="plot3d: Fortran unformatted")
+    p.add_argument("--3d", dest="three_d", action="store_true", help="cgns/plot3d: extrude one cell in z")
+
+
+@_export_args.run
+def _export(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from . import io
+    from .errors import ExportError
+
+    src = Path(args.file)
+    if src.suffix == ".json":
+        if args.format != "openfoam":
+            raise ExportError(f"{src}: a topology exports only as --format openfoam (blockMeshDict); "
+                              "generate a grid (.npz) for the other formats")
+        from .topology import load
+
+        out = io.write_blockmeshdict(load(src), args.out, cells=args.cells,
+                                     wall_spacing=args.wall_spacing, overwrite=args.force)
+        print(out)
+        return 0
+    from .grid import MultiBlockGrid
+
+    grid = MultiBlockGrid.load(src)
+    f = args.format
+    if f == "openfoam":
+        res: object = io.write_polymesh(grid, args.out, overwrite=args.force)
+    elif f == "cgns":
+        res = io.write_cgns(grid, args.out, three_d=args.three_d, overwrite=args.force)
+    elif f == "plot3d":
+        res = " ".join(map(str, io.write_plot3d(grid, args.out, binary=args.binary,
+                                                three_d=args.three_d, overwrite=args.force)))
+    elif f == "vtk":
+        res = io.write_vtk(grid, args.out, overwrite=args.force)
+    elif f == "su2":
+        res = io.write_su2(grid, args.out, overwrite=args.force)
+    else:
+        res = io.write_gmsh(grid, args.out, overwrite=args.force)
+    print(res)
+    return 0

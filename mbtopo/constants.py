@@ -57,6 +57,18 @@ FARFIELD_CIRCLE_POINTS = 256
 #: main element's chord. brentq converges to this; the tests ask for 1e-9 absolute at chord 1.
 DEPLOY_XTOL_REL = 1e-13
 
+# --- export (mbtopo.io) --------------------------------------------------------------------
+
+#: A curve distribution whose intervals differ by less than this fraction of their mean is
+#: written to blockMesh as uniform (expansion ratio 1). 1e-9 only catches numerically uniform
+#: distributions: a real 1.001 stretching over 100 cells spreads its intervals by 10 %.
+GRADING_UNIFORM_RTOL = 1e-9
+
+#: Default spanwise thickness of a 2-D grid extruded one cell for OpenFOAM and 3-D formats,
+#: as a fraction of the largest in-plane extent of the grid. The value never enters a 2-D
+#: solution (frontAndBack is empty); 1e-2 keeps checkMesh's 3-D aspect-ratio term harmless.
+EXTRUDE_THICKNESS_REL = 1e-2
+
 # --- grid generation (mbtopo.grid) ---------------------------------------------------------
 
 #: Vinokur stretching falls back to the identity map u = xi when |B - 1| is below this, where

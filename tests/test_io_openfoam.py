@@ -1,0 +1,168 @@
+"""OpenFOAM export: blockMeshDict and polyMesh, checked by blockMesh and checkMesh themselves."""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import mbtopo as mt
+from mbtopo.errors import ExportError
+from mbtopo.grid.intervals import assign_intervals
+from mbtopo.grid.spacing import curve_distributions
+from mbtopo.io import read_polymesh, write_blockmeshdict, write_polymesh
+from mbtopo.io.grading import grading_sections, reverse_sections, section_nodes
+from mbtopo.topology.examples import o8_naca0012, two_block_shape
+
+from io_cases import o4_cylinder
+
+HAVE_FOAM = shutil.which("blockMesh") is not None and shutil.which("checkMesh") is not None
+needs_foam = pytest.mark.skipif(not HAVE_FOAM, reason="OpenFOAM (Debian package openfoam) not installed")
+ENV = dict(os.environ, WM_PROJECT_DIR=os.environ.get("WM_PROJECT_DIR", "/usr/share/openfoam"))
+
+
+def foam(tool: str, case: Path) -> str:
+    r = subprocess.run([tool, "-case", str(case)], env=ENV, capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, f"{tool} failed:\n{r.stdout[-2000:]}\n{r.stderr[-2000:]}"
+    return r.stdout
+
+
+def metric(out: str, pattern: str) -> float:
+    m = re.search(pattern, out)
+    assert m, f"{pattern!r} not in checkMesh output"
+    return float(m.group(1))
+
+
+# --- grading ---------------------------------------------------------------------------------
+@pytest.mark.parametrize("ws", [1e-2, 1e-3, 1e-5])
+def test_grading_keeps_both_end_cells(ws: float) -> None:
+    t = o8_naca0012(p=10)
+    n = assign_intervals(t, max_cells=3000)
+    for c, u in enumerate(curve_distributions(t, n, ws)):
+        g = grading_sections(u)
+        v = section_nodes(g, len(u) - 1)
+        np.testing.assert_allclose(np.diff(v)[[0, -1]], np.diff(u)[[0, -1]], rtol=1e-9, err_msg=f"curve {c}")
+        w = section_nodes(reverse_sections(g), len(u) - 1)
+        np.testing.assert_allclose(w, 1 - v[::-1], atol=1e-12)
+
+
+def test_grading_rejects_bad_distribution() -> None:
+    with pytest.raises(ExportError, match="increasing from 0 to 1"):
+        grading_sections(np.array([0.0, 0.6, 0.5, 1.0]))
+
+
+# --- blockMeshDict ---------------------------------------------------------------------------
+@needs_foam
+def test_blockmesh_o8_runs_and_cells_match(tmp_path: Path) -> None:
+    topo = o8_naca0012()
+    write_blockmeshdict(topo, tmp_path / "c", cells=5000, wall_spacing=1e-4)
+    foam("blockMesh", tmp_path / "c")
+    out = foam("checkMesh", tmp_path / "c")
+    n = assign_intervals(topo, max_cells=5000)
+    assert metric(out, r"cells:\s+(\d+)") == mt.grid.intervals.total_cells(topo, n)
+    assert "Cell volumes OK." in out and "Face pyramids OK." in out
+    assert "***Boundary openness" not in out and "***Open cells" not in out
+    m = read_polymesh(tmp_path / "c")
+    names = {p[0]: p[1] for p in m["patches"]}
+    assert names == {"naca0012": "wall", "farfield": "patch", "frontAndBack": "empty"}
+
+
+@needs_foam
+@pytest.mark.xfail(strict=True, reason="O8 on a sharp trailing edge: its TE block corners are 172 deg; "
+                   "blockMesh's algebraic cells there have OpenFOAM skewness ~17 (> 4), measured")
+def test_blockmesh_o8_mesh_ok(tmp_path: Path) -> None:
+    write_blockmeshdict(o8_naca0012(), tmp_path / "c", cells=5000, wall_spacing=1e-4)
+    foam("blockMesh", tmp_path / "c")
+    assert "Mesh OK." in foam("checkMesh", tmp_path / "c")
+
+
+@needs_foam
+@pytest.mark.parametrize("ws", [None, 1e-3])
+def test_blockmesh_cylinder_mesh_ok_and_wall_spacing(tmp_path: Path, ws: float | None) -> None:
+    topo = o4_cylinder()
+    write_blockmeshdict(topo, tmp_path / "c", cells=4000, wall_spacing=ws)
+    foam("blockMesh", tmp_path / "c")
+    assert "Mesh OK." in foam("checkMesh", tmp_path / "c")
+    if ws is None:
+        return
+    # first cell off the wall: nearest mesh point to each wall vertex, in the z = 0 plane
+    pts = read_polymesh(tmp_path / "c")["points"]
+    p0 = pts[pts[:, 2] == 0.0][:, :2]
+    for v in range(4):
+        d = np.hypot(*(p0 - topo.vertices[v]).T)
+        d = np.sort(d)
+        assert d[0] < 1e-12
+        assert d[1] == pytest.approx(ws, rel=0.02)
+
+
+@needs_foam
+def test_blockmesh_follows_the_geometry(tmp_path: Path) -> None:
+    topo = o4_cylinder()
+    write_blockmeshdict(topo, tmp_path / "c", cells=4000, wall_spacing=None)
+    foam("blockMesh", tmp_path / "c")
+    m = read_polymesh(tmp_path / "c")
+    start, nf = next((s, n) for name, _, n, s in m["patches"] if name == "cylinder")
+    ids = np.unique(np.concatenate([m["faces"][k] for k in range(start, start + nf)]))
+    r = np.hypot(m["points"][ids, 0] - 0.5, m["points"][ids, 1])
+    loop = topo.domain.loops[1]
+    dist = np.array([loop.project(q)[1] for q in m["points"][ids, :2]])
+    assert dist.max() < 1e-12 and r.max() <= 0.5 + 1e-12
+
+
+def test_blockmeshdict_refuses_overwrite_and_closed_curves(tmp_path: Path) -> None:
+    write_blockmeshdict(two_block_shape(p=5), tmp_path / "c", cells=100)
+    with pytest.raises(ExportError, match="file exists; pass overwrite=True"):
+        write_blockmeshdict(two_block_shape(p=5), tmp_path / "c", cells=100)
+    write_blockmeshdict(two_block_shape(p=5), tmp_path / "c", cells=100, overwrite=True)
+    with pytest.raises(ExportError, match="does not exist"):
+        write_blockmeshdict(two_block_shape(p=5), tmp_path / "no" / "c", cells=100)
+    from mbtopo.topology.examples import c3_naca0012
+
+    with pytest.raises(ExportError, match=r"curve \d+ is closed"):
+        write_blockmeshdict(c3_naca0012(), tmp_path / "c3", cells=100)
+    assert not (tmp_path / "c3" / "system" / "blockMeshDict").exists()
+
+
+# --- polyMesh --------------------------------------------------------------------------------
+@needs_foam
+def test_polymesh_cylinder_mesh_ok(tmp_path: Path) -> None:
+    g = mt.grid.generate(o4_cylinder(), wall_spacing=1e-3, max_cells=4000)
+    write_polymesh(g, tmp_path / "c")
+    out = foam("checkMesh", tmp_path / "c")
+    assert "Mesh OK." in out
+    assert metric(out, r"cells:\s+(\d+)") == g.n_cells
+
+
+@needs_foam
+def test_polymesh_checkmesh_metrics_equal_mbtopo_quality(tmp_path: Path) -> None:
+    """checkMesh measures the written O8 grid exactly as mbtopo.grid.quality does."""
+    g = mt.grid.generate(o8_naca0012(), wall_spacing=1e-4, max_cells=3000)
+    write_polymesh(g, tmp_path / "c")
+    out = foam("checkMesh", tmp_path / "c")
+    q = mt.grid.quality(g)
+    assert metric(out, r"non-orthogonality Max: ([0-9.eE+-]+)") == pytest.approx(q["max_non_orthogonality_deg"], rel=1e-6)
+    assert metric(out, r"Max skewness = ([0-9.eE+-]+)") == pytest.approx(q["max_skewness"], rel=1e-6)
+    assert metric(out, r"Max aspect ratio = ([0-9.eE+-]+)") == pytest.approx(q["max_aspect_ratio"], rel=1e-6)
+    assert "Cell volumes OK." in out and "upper triangular" not in out
+
+
+def test_polymesh_round_trip_and_order(tmp_path: Path) -> None:
+    g = mt.grid.generate(o8_naca0012(p=10), wall_spacing=1e-4, max_cells=1000)
+    write_polymesh(g, tmp_path / "c", thickness=0.5)
+    m = read_polymesh(tmp_path / "c")
+    n = g.n_nodes
+    assert np.array_equal(m["points"][:n, :2], g.nodes()) and np.all(m["points"][n:, 2] == 0.5)
+    own, nei = m["owner"], m["neighbour"]
+    assert np.all(own[:len(nei)] < nei)
+    key = own[:len(nei)] * (len(nei) + 10) + nei
+    assert np.all(np.diff(key) > 0), "internal faces not in upper-triangular order"
+    assert sum(p[2] for p in m["patches"]) + len(nei) == len(m["faces"])
+    with pytest.raises(ExportError, match="mesh exists"):
+        write_polymesh(g, tmp_path / "c")
+    write_polymesh(g, tmp_path / "c", overwrite=True)
+    assert not [p for p in (tmp_path / "c" / "constant").iterdir() if p.name.startswith(".")]
