@@ -113,6 +113,16 @@ def _plot(args: argparse.Namespace) -> int:
     return 0
 
 
+@command("demo", "run the main job on the bundled 30P-30N case; results in --out")
+def _demo_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--out", default="out", metavar="DIR", help="output folder (default: out)")
+
+
+@_demo_args.run
+def _demo(args: argparse.Namespace) -> int:
+    from .demo import run_demo
+
+    run_demo(args.out)
 @command("export", "write a grid (.npz) or topology (.json, openfoam only) in a solver format")
 def _export_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("file", metavar="FILE", help="grid .npz (from mbtopo grid) or topology .json")

@@ -60,6 +60,8 @@ def test_explicit_exterior_checks_via_and_loop() -> None:
     with pytest.raises(TopologyError, match=r"block 0 side 0 \(0 -> 2\): the arc of loop 'box' from vertex 0 "
                                             r"forward to vertex 2 passes vertex 1"):
         Topology.from_blocks(Domain(box), xy, [[0, 2, 3, 5]], p=4, exterior=[(0, 2, "box", None)])
+    with pytest.raises(TopologyError, match=r"exterior side 3 -> 2: no block has a side from vertex 3 to vertex 2"):
+        Topology.from_blocks(Domain(BOX), XY, BLOCKS, p=5, exterior=[(3, 2, "box", None)])
     with pytest.raises(TopologyError, match=r"via loop point 9 out of range 0..3"):
         Topology.from_blocks(Domain(BOX), XY, BLOCKS, p=5, exterior=[(2, 3, "box", 9)])
 
@@ -107,6 +109,7 @@ def test_bad_optional_arguments(kwargs: dict, match: str) -> None:
     (XY, BLOCKS, 2.5, r"p must be an integer of at least 2, got 2.5"),
     ([[0, 0, 0]], BLOCKS, 4, r"vertices must be an \(nv, 2\) array, got shape \(1, 3\)"),
     ([[0, 0], [np.inf, 1]], BLOCKS, 4, r"vertex 1: coordinates not finite"),
+    ([[0, 0], [1e200, 1]], BLOCKS, 4, r"vertex 1: coordinate beyond constants.MAX_COORDINATE = 1e\+100"),
     (XY, [[0, 1, 4]], 4, r"blocks must be an \(nb, 4\) array of corner ids, got shape \(1, 3\)"),
     (XY, [[0, 1, 4, 5.5]], 4, r"blocks must hold integer vertex ids"),
     (XY, [[0, 1, 4, 6]], 4, r"block 0: corner 3 is vertex 6, out of range 0..5"),

@@ -161,6 +161,9 @@ def from_blocks(domain: Domain, vertices: Any, blocks: Any, p: int,
         raise TopologyError(f"vertices must be an (nv, 2) array, got shape {xy.shape}")
     if not np.isfinite(xy).all():
         raise TopologyError(f"vertex {int(np.flatnonzero(~np.isfinite(xy).all(axis=1))[0])}: coordinates not finite")
+    if (np.abs(xy) > constants.MAX_COORDINATE).any():
+        v = int(np.flatnonzero((np.abs(xy) > constants.MAX_COORDINATE).any(axis=1))[0])
+        raise TopologyError(f"vertex {v}: coordinate beyond constants.MAX_COORDINATE = {constants.MAX_COORDINATE:g}")
     if blk.ndim != 2 or blk.shape[1] != 4 or len(blk) == 0:
         raise TopologyError(f"blocks must be an (nb, 4) array of corner ids, got shape {blk.shape}")
     if not np.issubdtype(blk.dtype, np.integer):
@@ -238,6 +241,12 @@ def from_blocks(domain: Domain, vertices: Any, blocks: Any, p: int,
                 cloop.append(li)
             c = keys[key]
             sides[b, s] = (c, 0 if ends[c] == (a, z) else 1)
+
+    used = {(int(blk[b, s]), int(blk[b, (s + 1) % 4])) for b in range(len(blk)) for s in range(4)}
+    for a, z in explicit:
+        if (a, z) not in used:
+            raise TopologyError(f"exterior side {a} -> {z}: no block has a side from vertex {a} to vertex {z} "
+                                f"(block sides run counter-clockwise)")
 
     nc = len(ends)
     pts = np.empty((nc, p, 2))
