@@ -13,6 +13,9 @@ option(MBTOPO_BUILD_TESTS "Build the C++ unit tests (ctest)" OFF)
 
 # CGAL 5.5's CMake files declare an old minimum version; CMake 4 refuses those
 # unless told which policy baseline to assume.
+if(POLICY CMP0167)
+  cmake_policy(SET CMP0167 NEW)  # Boost (pulled in by CGAL) from its own BoostConfig.cmake
+endif()
 set(CMAKE_POLICY_VERSION_MINIMUM 3.5)
 find_package(CGAL REQUIRED)
 unset(CMAKE_POLICY_VERSION_MINIMUM)
