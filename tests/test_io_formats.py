@@ -155,7 +155,8 @@ def test_overwrite_unwritable_and_atomic(tmp_path: Path, grid, ext: str, monkeyp
     with pytest.raises(ExportError):
         write(grid, tmp_path / "afile" / f"g.{ext}")
     # an interrupted write leaves the old file and no temporary files behind
-    small = mt.grid.generate(o8_naca0012(p=10), wall_spacing=1e-4, max_cells=500)
+    # a different, smaller grid (500 cells is below what matched spacings on O8 need)
+    small = mt.grid.generate(o8_naca0012(p=10), wall_spacing=1e-4, max_cells=1000)
 
     def boom(*a, **k):
         raise KeyboardInterrupt
