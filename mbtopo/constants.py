@@ -27,3 +27,22 @@ AREA_SUM_REL = 1e-9
 #: on that loop. Hand-made topologies give vertices to 6+ digits; 1e-7 accepts those and
 #: rejects vertices that are visibly off the wall.
 ON_LOOP_REL = 1e-7
+
+#: Voronoi vertices of the medial axis closer than this fraction of the domain's bounding-box
+#: diagonal are one node. Co-circular sites (squares, regular polygons) give zero-length Voronoi
+#: edges whose two ends CGAL constructs in double precision, a few ulps apart; 1e-9 merges those
+#: (the value the prototype used, ALGORITHMS.md section 14) and is far below the spacing of real
+#: Voronoi vertices in aerofoil data, which is set by the point spacing (1e-4 chord and up).
+MEDIAL_MERGE_REL = 1e-9
+
+#: Default number of samples on every Voronoi piece of the medial axis (lines and parabolic arcs
+#: alike, end points included). Samples lie exactly on the arc; 9 resolves the curvature of a
+#: parabolic piece for plotting and for distance checks at little cost.
+MEDIAL_SAMPLES_PER_EDGE = 9
+
+#: Pruning (ALGORITHMS.md section 3.8 rule 2): a leaf chain that ends at a convex boundary
+#: vertex whose interior angle is at least this (degrees) is a discretisation artefact of a
+#: smooth convex curve. 135 degrees is the END/SIDE boundary of the k(alpha) classification;
+#: the prototype found it removed all 99 (NLR 7301) and 156 (30P-30N) spurious branches and
+#: kept the branches to trailing edges, cove lips and cusps.
+MEDIAL_PRUNE_MIN_ANGLE_DEG = 135.0

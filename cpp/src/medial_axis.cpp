@@ -1,5 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The only translation unit of mbtopo that includes CGAL (GPL-3.0-or-later).
+//
+// Medial axis extraction from the segment Delaunay graph (SDG) of closed polygon loops,
+// oriented with the domain on the left. The rules that select the medial Voronoi edges are
+// explained in docs/medial-axis.md; they are numbered R1-R4 below.
 #include "mbtopo/medial_axis.hpp"
 
 #include <CGAL/Segment_Delaunay_graph_2.h>
@@ -9,6 +13,10 @@
 #include <CGAL/exceptions.h>
 #include <CGAL/version.h>
 
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -20,6 +28,8 @@ namespace {
 using K = CGAL::Simple_cartesian<double>;
 using Gt = CGAL::Segment_Delaunay_graph_filtered_traits_without_intersections_2<K, CGAL::Field_with_sqrt_tag>;
 using SDG = CGAL::Segment_Delaunay_graph_2<Gt>;
+using Point = Gt::Point_2;
+using Site = Gt::Site_2;
 
 // CGAL's default is to abort the process on a failed assertion; make it throw instead, once.
 struct ThrowOnCgalFailure {
@@ -38,6 +48,111 @@ void check_loops(std::size_t n_points, const std::int64_t* off, std::size_t n_lo
     if (off[l + 1] - off[l] < 3) throw ContractError("sdg: every loop needs at least 3 points");
 }
 
+// The input loops: points, the successor/predecessor of every vertex in its loop, and a map
+// from exact coordinates back to the vertex index.
+struct Boundary {
+  std::vector<Point> pts;
+  std::vector<std::size_t> next, prev, loop;
+  std::vector<std::pair<std::size_t, std::size_t>> segs;  // segment k: (k, next[k])
+  std::map<std::pair<double, double>, std::size_t> index;
+  std::unordered_map<std::uint64_t, std::size_t> seg_index;  // key a * n + b -> k
+
+  Boundary(const double* xy, std::size_t n, const std::int64_t* off, std::size_t n_loops)
+      : next(n), prev(n), loop(n) {
+    pts.reserve(n);
+    segs.reserve(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!std::isfinite(xy[2 * k]) || !std::isfinite(xy[2 * k + 1]))
+        throw GeometryError("medial axis: point " + std::to_string(k) + " is not finite");
+      pts.emplace_back(xy[2 * k], xy[2 * k + 1]);
+      auto ins = index.emplace(std::make_pair(xy[2 * k], xy[2 * k + 1]), k);
+      if (!ins.second)
+        throw GeometryError("medial axis: point " + std::to_string(k) + " (" + std::to_string(xy[2 * k]) +
+                            ", " + std::to_string(xy[2 * k + 1]) + ") repeats point " +
+                            std::to_string(ins.first->second) + "; loops must be simple and disjoint");
+    }
+    for (std::size_t l = 0; l < n_loops; ++l) {
+      const auto a = static_cast<std::size_t>(off[l]), b = static_cast<std::size_t>(off[l + 1]);
+      for (std::size_t k = a; k < b; ++k) {
+        next[k] = k + 1 < b ? k + 1 : a;
+        prev[k] = k > a ? k - 1 : b - 1;
+        loop[k] = l;
+        segs.emplace_back(k, next[k]);
+        seg_index[key(k, next[k])] = k;
+        seg_index[key(next[k], k)] = k;
+      }
+    }
+  }
+  std::uint64_t key(std::size_t a, std::size_t b) const {
+    return static_cast<std::uint64_t>(a) * pts.size() + b;
+  }
+  std::size_t n() const { return pts.size(); }
+  std::size_t point_of(const Point& p) const {
+    auto it = index.find({p.x(), p.y()});
+    if (it == index.end()) throw MedialAxisError("medial axis: CGAL returned a point site not in the input");
+    return it->second;
+  }
+  // Site number: vertex k -> k, segment k -> n + k.
+  std::size_t site_of(const Site& s) const {
+    if (s.is_point()) return point_of(s.point());
+    const std::size_t a = point_of(s.source()), b = point_of(s.target());
+    auto it = seg_index.find(key(a, b));
+    if (it == seg_index.end()) throw MedialAxisError("medial axis: CGAL returned a segment site not in the input");
+    return n() + it->second;
+  }
+  // Interior angle > pi, seen from the domain on the left (exact predicate).
+  bool reflex(std::size_t k) const {
+    return CGAL::orientation(pts[prev[k]], pts[k], pts[next[k]]) == CGAL::RIGHT_TURN;
+  }
+  // Closest point of site s to x (segment sites clamped to their closed segment).
+  Point foot(std::size_t s, const Point& x) const {
+    if (s < n()) return pts[s];
+    const Point& a = pts[segs[s - n()].first];
+    const Point& b = pts[segs[s - n()].second];
+    const double dx = b.x() - a.x(), dy = b.y() - a.y();
+    double t = ((x.x() - a.x()) * dx + (x.y() - a.y()) * dy) / (dx * dx + dy * dy);
+    t = std::min(1.0, std::max(0.0, t));
+    return Point(a.x() + t * dx, a.y() + t * dy);
+  }
+  double dist(std::size_t s, const Point& x) const {
+    const Point f = foot(s, x);
+    return std::hypot(x.x() - f.x(), x.y() - f.y());
+  }
+};
+
+void build(SDG& sdg, const Boundary& bd) {
+  sdg.insert_segments(bd.pts.begin(), bd.pts.end(), bd.segs.begin(), bd.segs.end());
+}
+
+// Samples of a parabolic arc with focus f (a point site) and directrix the line of segment
+// s0-s1, between the Voronoi vertices a and b: X(u) = s0 + u tau + h(u) nrm with
+// h(u) = ((u - u_f)^2 + d^2) / (2 d). Falls back to the chord when f is (almost) on the line.
+void sample_parabola(const Point& f, const Point& s0, const Point& s1, const Point& a, const Point& b,
+                     std::size_t m, std::vector<double>& out) {
+  const double tx0 = s1.x() - s0.x(), ty0 = s1.y() - s0.y();
+  const double len = std::hypot(tx0, ty0);
+  const double tx = tx0 / len, ty = ty0 / len;
+  double nx = -ty, ny = tx;
+  double d = nx * (f.x() - s0.x()) + ny * (f.y() - s0.y());
+  if (d < 0) { nx = -nx; ny = -ny; d = -d; }
+  const double uf = tx * (f.x() - s0.x()) + ty * (f.y() - s0.y());
+  const double ua = tx * (a.x() - s0.x()) + ty * (a.y() - s0.y());
+  const double ub = tx * (b.x() - s0.x()) + ty * (b.y() - s0.y());
+  const bool flat = !(d > 1e-14 * len);
+  for (std::size_t j = 1; j + 1 < m; ++j) {
+    const double t = static_cast<double>(j) / static_cast<double>(m - 1);
+    if (flat) {
+      out.push_back(a.x() + t * (b.x() - a.x()));
+      out.push_back(a.y() + t * (b.y() - a.y()));
+      continue;
+    }
+    const double u = ua + t * (ub - ua);
+    const double h = ((u - uf) * (u - uf) + d * d) / (2.0 * d);
+    out.push_back(s0.x() + u * tx + h * nx);
+    out.push_back(s0.y() + u * ty + h * ny);
+  }
+}
+
 }  // namespace
 
 std::string cgal_version() { return CGAL_VERSION_STR; }
@@ -45,19 +160,11 @@ std::string cgal_version() { return CGAL_VERSION_STR; }
 SdgSummary sdg_summary(const double* xy, std::size_t n_points, const std::int64_t* off,
                        std::size_t n_loops) {
   check_loops(n_points, off, n_loops);
-  std::vector<Gt::Point_2> pts;
-  pts.reserve(n_points);
-  for (std::size_t k = 0; k < n_points; ++k) pts.emplace_back(xy[2 * k], xy[2 * k + 1]);
-  std::vector<std::pair<std::size_t, std::size_t>> segs;
-  segs.reserve(n_points);
-  for (std::size_t l = 0; l < n_loops; ++l) {
-    const auto a = static_cast<std::size_t>(off[l]), b = static_cast<std::size_t>(off[l + 1]);
-    for (std::size_t k = a; k < b; ++k) segs.emplace_back(k, k + 1 < b ? k + 1 : a);
-  }
+  const Boundary bd(xy, n_points, off, n_loops);
   SdgSummary out;
   try {
     SDG sdg;
-    sdg.insert_segments(pts.begin(), pts.end(), segs.begin(), segs.end());
+    build(sdg, bd);
     out.valid = sdg.is_valid();
     out.n_sites = sdg.number_of_input_sites();
     out.n_voronoi_vertices = sdg.number_of_faces();
@@ -65,6 +172,109 @@ SdgSummary sdg_summary(const double* xy, std::size_t n_points, const std::int64_
   } catch (const CGAL::Failure_exception& e) {
     throw MedialAxisError(std::string("CGAL failed while building the segment Delaunay graph: ") +
                           e.what());
+  }
+  return out;
+}
+
+RawMedialAxis medial_axis_raw(const double* xy, std::size_t n_points, const std::int64_t* off,
+                              std::size_t n_loops, std::size_t samples_per_edge) {
+  check_loops(n_points, off, n_loops);
+  if (samples_per_edge < 2) throw ContractError("medial_axis_raw: samples_per_edge must be >= 2");
+  const Boundary bd(xy, n_points, off, n_loops);
+  const std::size_t n = bd.n();
+  RawMedialAxis out;
+  try {
+    SDG sdg;
+    build(sdg, bd);
+    out.valid = sdg.is_valid();
+
+    std::map<SDG::Face_handle, std::int64_t> vid;  // face -> compact vertex id
+    auto vertex_id = [&](SDG::Face_handle f) -> std::int64_t {
+      auto it = vid.find(f);
+      if (it != vid.end()) return it->second;
+      const auto id = static_cast<std::int64_t>(vid.size());
+      vid.emplace(f, id);
+      const Point x = sdg.primal(f);
+      out.vertex_xy.push_back(x.x());
+      out.vertex_xy.push_back(x.y());
+      double r = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        const std::size_t s = bd.site_of(f->vertex(k)->site());
+        const Point t = bd.foot(s, x);
+        out.vertex_touch_xy.push_back(t.x());
+        out.vertex_touch_xy.push_back(t.y());
+        out.vertex_site.push_back(static_cast<std::int64_t>(s));
+        r += std::hypot(x.x() - t.x(), x.y() - t.y()) / 3.0;
+      }
+      out.vertex_radius.push_back(r);
+      return id;
+    };
+
+    out.edge_offsets.push_back(0);
+    for (auto e = sdg.finite_edges_begin(); e != sdg.finite_edges_end(); ++e) {
+      const SDG::Face_handle f = e->first;
+      const int i = e->second;
+      const SDG::Face_handle g = f->neighbor(i);
+      if (sdg.is_infinite(f) || sdg.is_infinite(g)) continue;  // R1: unbounded, never medial
+      const Site& sp = f->vertex(SDG::ccw(i))->site();
+      const Site& sq = f->vertex(SDG::cw(i))->site();
+      const std::size_t p = bd.site_of(sp), q = bd.site_of(sq);
+      const Point a = sdg.primal(f), b = sdg.primal(g);
+
+      // R2: a segment and its own endpoint: the normal at that endpoint, never medial.
+      std::size_t pt = n, sg = n;
+      if (p < n && q >= n) { pt = p; sg = q - n; }
+      if (q < n && p >= n) { pt = q; sg = p - n; }
+      if (pt < n && (bd.segs[sg].first == pt || bd.segs[sg].second == pt)) {
+        if (bd.reflex(pt)) {
+          out.normal_vertices.push_back(vertex_id(f));
+          out.normal_vertices.push_back(vertex_id(g));
+          out.normal_point.push_back(static_cast<std::int64_t>(pt));
+          out.normal_segment.push_back(static_cast<std::int64_t>(sg));
+        }
+        continue;
+      }
+      const Point mid((a.x() + b.x()) / 2, (a.y() + b.y()) / 2);
+      bool keep;
+      if (p >= n || q >= n) {
+        // R3: on the domain side (left) of a segment site.
+        const std::size_t s = (p >= n ? p : q) - n;
+        keep = CGAL::orientation(bd.pts[bd.segs[s].first], bd.pts[bd.segs[s].second], mid) == CGAL::LEFT_TURN;
+      } else {
+        keep = bd.reflex(p);  // R4: two point sites: inside iff the vertices are reflex
+      }
+      if (!keep) continue;
+
+      const bool parabola = (p < n) != (q < n);
+      out.edge_vertices.push_back(vertex_id(f));
+      out.edge_vertices.push_back(vertex_id(g));
+      out.edge_sites.push_back(static_cast<std::int64_t>(p));
+      out.edge_sites.push_back(static_cast<std::int64_t>(q));
+      out.edge_kind.push_back(parabola ? 1 : 0);
+      const std::size_t first = out.sample_xy.size();
+      out.sample_xy.push_back(a.x());
+      out.sample_xy.push_back(a.y());
+      if (parabola) {
+        const std::size_t fp = p < n ? p : q, sq_ = (p < n ? q : p) - n;
+        sample_parabola(bd.pts[fp], bd.pts[bd.segs[sq_].first], bd.pts[bd.segs[sq_].second], a, b,
+                        samples_per_edge, out.sample_xy);
+      } else {
+        for (std::size_t j = 1; j + 1 < samples_per_edge; ++j) {
+          const double t = static_cast<double>(j) / static_cast<double>(samples_per_edge - 1);
+          out.sample_xy.push_back(a.x() + t * (b.x() - a.x()));
+          out.sample_xy.push_back(a.y() + t * (b.y() - a.y()));
+        }
+      }
+      out.sample_xy.push_back(b.x());
+      out.sample_xy.push_back(b.y());
+      for (std::size_t j = first; j < out.sample_xy.size(); j += 2) {
+        const Point x(out.sample_xy[j], out.sample_xy[j + 1]);
+        out.sample_radius.push_back(0.5 * (bd.dist(p, x) + bd.dist(q, x)));
+      }
+      out.edge_offsets.push_back(static_cast<std::int64_t>(out.sample_radius.size()));
+    }
+  } catch (const CGAL::Failure_exception& e) {
+    throw MedialAxisError(std::string("CGAL failed while building the medial axis: ") + e.what());
   }
   return out;
 }

@@ -1,0 +1,316 @@
+"""MedialGraph: the medial axis as nodes (branch points, leaves) joined by chains.
+
+A *piece* is one Voronoi edge (a line or a parabolic arc between two boundary sites); a *chain*
+is a maximal run of pieces through nodes of degree 2. The graph is assembled from the raw CGAL
+output by merging coincident Voronoi vertices and contracting degree-2 runs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+from scipy.spatial import cKDTree
+
+__all__ = ["MedialGraph", "Pruned", "RawPieces"]
+
+
+@dataclass(frozen=True)
+class RawPieces:
+    """The raw medial axis with Voronoi vertices merged into nodes (internal form).
+
+    Attributes
+    ----------
+    node_xy, node_radius : ndarray
+        Merged nodes, (m, 2) and (m,).
+    touch_offsets, touch_xy, touch_site : ndarray
+        Distinct touching points of node ``i``: rows ``touch_offsets[i]:touch_offsets[i+1]``.
+    piece_nodes, piece_sites, piece_kind : ndarray
+        (p, 2) node ids, (p, 2) boundary sites, (p,) 0 line / 1 parabola.
+    piece_offsets, sample_xy, sample_radius : ndarray
+        Samples of piece ``j``: rows ``piece_offsets[j]:piece_offsets[j+1]``.
+    """
+
+    node_xy: np.ndarray
+    node_radius: np.ndarray
+    touch_offsets: np.ndarray
+    touch_xy: np.ndarray
+    touch_site: np.ndarray
+    piece_nodes: np.ndarray
+    piece_sites: np.ndarray
+    piece_kind: np.ndarray
+    piece_offsets: np.ndarray
+    sample_xy: np.ndarray
+    sample_radius: np.ndarray
+
+
+@dataclass(frozen=True)
+class Pruned:
+    """Chains removed by pruning, with the rule that removed each.
+
+    Attributes
+    ----------
+    rule : ndarray of str, (k,)
+        ``"angle"`` (leaf at a convex vertex with interior angle >= the threshold) or
+        ``"lambda"`` (leaf whose touching points stay closer than lambda).
+    boundary_vertex : ndarray of int, (k,)
+        Global boundary vertex (point index) at the leaf end of the chain.
+    angle_deg : ndarray, (k,)
+        Interior angle of that vertex, degrees.
+    sample_offsets, sample_xy, sample_radius : ndarray
+        Polyline of pruned chain ``i``: rows ``sample_offsets[i]:sample_offsets[i+1]``.
+    """
+
+    rule: np.ndarray
+    boundary_vertex: np.ndarray
+    angle_deg: np.ndarray
+    sample_offsets: np.ndarray
+    sample_xy: np.ndarray
+    sample_radius: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.rule)
+
+    @staticmethod
+    def empty() -> Pruned:
+        """No pruned chain."""
+        return Pruned(np.zeros(0, dtype="<U6"), np.zeros(0, np.int64), np.zeros(0), np.zeros(1, np.int64),
+                      np.zeros((0, 2)), np.zeros(0))
+
+
+@dataclass(frozen=True)
+class MedialGraph:
+    """The medial axis of a domain as a graph of nodes and chains.
+
+    Boundary sites are numbered over all loops of the domain, outer loop first: with ``n``
+    boundary points, site ``k < n`` is point ``k`` and site ``n + k`` is the segment from point
+    ``k`` to the next point of its loop. :meth:`site_location` turns a site into a loop name.
+
+    Attributes
+    ----------
+    node_xy : ndarray, (m, 2)
+        Node positions: branch points, leaves (usually convex boundary corners, radius 0) and,
+        for a loop without branch point, one anchor node of degree 2.
+    node_radius : ndarray, (m,)
+        Radius of the maximal disc at each node (distance to the boundary).
+    node_degree : ndarray of int, (m,)
+        Number of chain ends at each node (a closed chain counts twice).
+    touch_offsets, touch_xy, touch_site : ndarray
+        Distinct touching points of node ``i`` (the feet of its spokes) and the boundary site
+        each lies on: rows ``touch_offsets[i]:touch_offsets[i+1]``.
+    chain_nodes : ndarray of int, (c, 2)
+        Start and end node of each chain.
+    chain_offsets, sample_xy, sample_radius : ndarray
+        Sampled polyline of chain ``i`` with the radius at every sample:
+        rows ``chain_offsets[i]:chain_offsets[i+1]``, from ``chain_nodes[i, 0]`` to ``[i, 1]``.
+    chain_piece_offsets, piece_kind, piece_sites : ndarray
+        Pieces of chain ``i`` in order: rows ``chain_piece_offsets[i]:[i+1]`` of ``piece_kind``
+        (0 line, 1 parabola) and ``piece_sites`` (the two boundary sites each piece separates).
+    normal_xy : ndarray, (q, 2, 2)
+        Normals at reflex boundary vertices: from the vertex into the domain, up to the medial axis.
+    normal_vertex, normal_segment : ndarray of int, (q,)
+        The reflex boundary vertex (point index) and the segment it is normal to (segment index).
+    loops : tuple of ndarray
+        For every element (hole) of the domain, in domain order, the chains of the closed medial
+        loop around it (empty when none was found).
+    loop_offsets : ndarray of int
+        Boundary point offsets of the domain's loops (outer first), as passed to CGAL.
+    loop_names : tuple of str
+        Names of the domain's loops, outer first.
+    pruned : Pruned
+        What pruning removed (empty when unpruned).
+    """
+
+    node_xy: np.ndarray
+    node_radius: np.ndarray
+    node_degree: np.ndarray
+    touch_offsets: np.ndarray
+    touch_xy: np.ndarray
+    touch_site: np.ndarray
+    chain_nodes: np.ndarray
+    chain_offsets: np.ndarray
+    sample_xy: np.ndarray
+    sample_radius: np.ndarray
+    chain_piece_offsets: np.ndarray
+    piece_kind: np.ndarray
+    piece_sites: np.ndarray
+    normal_xy: np.ndarray
+    normal_vertex: np.ndarray
+    normal_segment: np.ndarray
+    loops: tuple[np.ndarray, ...]
+    loop_offsets: np.ndarray
+    loop_names: tuple[str, ...]
+    pruned: Pruned = field(default_factory=Pruned.empty)
+
+    # --- views -------------------------------------------------------------------------------
+    @property
+    def n_nodes(self) -> int:
+        """Number of nodes."""
+        return len(self.node_radius)
+
+    @property
+    def n_chains(self) -> int:
+        """Number of chains (medial edges between nodes of degree other than 2)."""
+        return len(self.chain_nodes)
+
+    @property
+    def branch_points(self) -> np.ndarray:
+        """Indices of nodes of degree 3 or more."""
+        return np.flatnonzero(self.node_degree >= 3)
+
+    @property
+    def leaves(self) -> np.ndarray:
+        """Indices of nodes of degree 1."""
+        return np.flatnonzero(self.node_degree == 1)
+
+    def chain(self, i: int) -> tuple[np.ndarray, np.ndarray]:
+        """Sampled polyline ``(xy (k, 2), radius (k,))`` of chain ``i``."""
+        a, b = self.chain_offsets[i], self.chain_offsets[i + 1]
+        return self.sample_xy[a:b], self.sample_radius[a:b]
+
+    def touching(self, i: int) -> tuple[np.ndarray, np.ndarray]:
+        """Touching points ``(xy (t, 2), site (t,))`` of node ``i``."""
+        a, b = self.touch_offsets[i], self.touch_offsets[i + 1]
+        return self.touch_xy[a:b], self.touch_site[a:b]
+
+    def samples(self) -> tuple[np.ndarray, np.ndarray]:
+        """All samples of all chains: ``(points (n, 2), radii (n,))``.
+
+        Examples
+        --------
+        >>> from mbtopo.geometry import Domain, Loop
+        >>> from mbtopo.medial import medial_axis
+        >>> g = medial_axis(Domain(Loop("box", [[0, 0], [2, 0], [2, 1], [0, 1]], kind="outer")))
+        >>> pts, r = g.samples()
+        >>> pts.shape[1], bool(r.max() <= 0.5 + 1e-12)
+        (2, True)
+        """
+        return self.sample_xy, self.sample_radius
+
+    def site_location(self, site: int) -> tuple[str, str, int]:
+        """``(loop name, "point" | "segment", index within the loop)`` of a boundary site."""
+        n = int(self.loop_offsets[-1])
+        kind = "point" if site < n else "segment"
+        k = site if site < n else site - n
+        if not 0 <= k < n:
+            raise IndexError(f"site {site} out of range 0..{2 * n - 1}")
+        li = int(np.searchsorted(self.loop_offsets, k, side="right") - 1)
+        return self.loop_names[li], kind, int(k - self.loop_offsets[li])
+
+
+# --- assembly ---------------------------------------------------------------------------------
+def merge_vertices(raw: dict[str, np.ndarray], tol: float) -> RawPieces:
+    """Merge raw Voronoi vertices closer than ``tol`` and drop the pieces that collapse."""
+    vxy = raw["vertex_xy"]
+    nv = len(vxy)
+    if nv:
+        pairs = cKDTree(vxy).query_pairs(tol, output_type="ndarray")
+        adj = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(nv, nv))
+        m, label = connected_components(adj, directed=False)
+    else:
+        m, label = 0, np.zeros(0, np.int64)
+    label = label.astype(np.int64)
+    count = np.bincount(label, minlength=m).astype(float)
+    node_xy = np.zeros((m, 2))
+    np.add.at(node_xy, label, vxy)
+    node_xy /= np.maximum(count, 1)[:, None]
+    node_radius = np.bincount(label, weights=raw["vertex_radius"], minlength=m) / np.maximum(count, 1)
+
+    # Distinct touching points per node; a point site wins over segment feet at the same place.
+    t_node = np.repeat(label, 3)
+    t_xy = raw["vertex_touch_xy"].reshape(-1, 2)
+    t_site = raw["vertex_site"].reshape(-1)
+    order = np.lexsort((t_site, t_node))
+    t_node, t_xy, t_site = t_node[order], t_xy[order], t_site[order]
+    keep = np.ones(len(t_node), bool)
+    start = np.searchsorted(t_node, np.arange(m + 1))
+    for i in range(m):
+        a, b = start[i], start[i + 1]
+        for j in range(a + 1, b):
+            d = np.hypot(*(t_xy[a:j][keep[a:j]] - t_xy[j]).T)
+            if d.size and d.min() <= tol:
+                keep[j] = False
+    t_node, t_xy, t_site = t_node[keep], t_xy[keep], t_site[keep]
+    touch_offsets = np.searchsorted(t_node, np.arange(m + 1)).astype(np.int64)
+
+    pn = label[raw["edge_vertices"]] if len(raw["edge_vertices"]) else np.zeros((0, 2), np.int64)
+    live = pn[:, 0] != pn[:, 1]
+    off = raw["edge_offsets"]
+    idx = np.flatnonzero(live)
+    lengths = off[idx + 1] - off[idx]
+    new_off = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
+    take = np.concatenate([np.arange(off[j], off[j + 1]) for j in idx]) if len(idx) else np.zeros(0, np.int64)
+    return RawPieces(node_xy, node_radius, touch_offsets, t_xy, t_site, pn[idx], raw["edge_sites"][idx],
+                     raw["edge_kind"][idx].astype(np.int8), new_off, raw["sample_xy"][take],
+                     raw["sample_radius"][take])
+
+
+@dataclass
+class Chains:
+    """Chains of a subset of pieces (internal): node ids refer to RawPieces nodes."""
+
+    nodes: list[tuple[int, int]]
+    pieces: list[list[tuple[int, bool]]]  # (piece, reversed) in walking order
+    degree: dict[int, int]
+
+
+def contract(rp: RawPieces, alive: np.ndarray, keep_nodes: set[int] = frozenset()) -> Chains:  # type: ignore[assignment]
+    """Walk the live pieces into chains between nodes of degree other than 2."""
+    inc: dict[int, list[tuple[int, int]]] = {}
+    for j in np.flatnonzero(alive):
+        u, v = int(rp.piece_nodes[j, 0]), int(rp.piece_nodes[j, 1])
+        inc.setdefault(u, []).append((int(j), 0))
+        inc.setdefault(v, []).append((int(j), 1))
+    degree = {u: len(e) for u, e in inc.items()}
+    for u in keep_nodes:
+        degree.setdefault(u, 0)
+    used: set[int] = set()
+    nodes: list[tuple[int, int]] = []
+    pieces: list[list[tuple[int, bool]]] = []
+
+    def walk(start: int, j: int, end: int) -> None:
+        seq: list[tuple[int, bool]] = []
+        u = start
+        while True:
+            used.add(j)
+            seq.append((j, end == 1))
+            v = int(rp.piece_nodes[j, 1 - end])
+            if degree[v] != 2 or v == start:
+                break
+            nxt = [(k, e) for k, e in inc[v] if k not in used]
+            if not nxt:
+                break
+            j, end = nxt[0]
+            u = v
+        del u
+        nodes.append((start, v))
+        pieces.append(seq)
+
+    for u in sorted(inc):
+        if degree[u] == 2:
+            continue
+        for j, end in inc[u]:
+            if j not in used:
+                walk(u, j, end)
+    for u in sorted(inc):  # closed loops made only of degree-2 nodes
+        for j, end in inc[u]:
+            if j not in used:
+                walk(u, j, end)
+    return Chains(nodes, pieces, degree)
+
+
+def chain_polyline(rp: RawPieces, seq: list[tuple[int, bool]]) -> tuple[np.ndarray, np.ndarray]:
+    """Concatenated samples of a chain's pieces, joint samples not repeated."""
+    xs, rs = [], []
+    for k, (j, rev) in enumerate(seq):
+        a, b = rp.piece_offsets[j], rp.piece_offsets[j + 1]
+        x, r = rp.sample_xy[a:b], rp.sample_radius[a:b]
+        if rev:
+            x, r = x[::-1], r[::-1]
+        if k:
+            x, r = x[1:], r[1:]
+        xs.append(x)
+        rs.append(r)
+    return np.vstack(xs), np.concatenate(rs)
