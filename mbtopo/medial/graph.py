@@ -222,17 +222,17 @@ def merge_vertices(raw: dict[str, np.ndarray], tol: float) -> RawPieces:
     t_node = np.repeat(label, 3)
     t_xy = raw["vertex_touch_xy"].reshape(-1, 2)
     t_site = raw["vertex_site"].reshape(-1)
+    # Snap to a grid of pitch tol (a pair straddling a cell boundary just stays two points).
+    q = np.floor(t_xy / max(tol, np.finfo(float).tiny)).astype(np.int64) if len(t_xy) else np.zeros((0, 2), np.int64)
+    order = np.lexsort((t_site, q[:, 1], q[:, 0], t_node))
+    t_node, t_xy, t_site, q = t_node[order], t_xy[order], t_site[order], q[order]
+    first = np.ones(len(t_node), bool)
+    if len(t_node):
+        first[1:] = (t_node[1:] != t_node[:-1]) | (q[1:, 0] != q[:-1, 0]) | (q[1:, 1] != q[:-1, 1])
+    # Keep each node's points in site order.
+    t_node, t_xy, t_site = t_node[first], t_xy[first], t_site[first]
     order = np.lexsort((t_site, t_node))
     t_node, t_xy, t_site = t_node[order], t_xy[order], t_site[order]
-    keep = np.ones(len(t_node), bool)
-    start = np.searchsorted(t_node, np.arange(m + 1))
-    for i in range(m):
-        a, b = start[i], start[i + 1]
-        for j in range(a + 1, b):
-            d = np.hypot(*(t_xy[a:j][keep[a:j]] - t_xy[j]).T)
-            if d.size and d.min() <= tol:
-                keep[j] = False
-    t_node, t_xy, t_site = t_node[keep], t_xy[keep], t_site[keep]
     touch_offsets = np.searchsorted(t_node, np.arange(m + 1)).astype(np.int64)
 
     pn = label[raw["edge_vertices"]] if len(raw["edge_vertices"]) else np.zeros((0, 2), np.int64)
