@@ -120,6 +120,40 @@ struct Boundary {
   }
 };
 
+// CGAL constructs Voronoi vertices in double precision; far from the boundary (radius ~ 0.5
+// chord) they can be ~1e-9 off the exact equidistant point. Polish with Newton steps on
+// F(x) = (d0 - d1, d0 - d2), d_k the distance to site k, keeping a step only if |F| drops.
+Point refine_vertex(const Boundary& bd, const std::size_t (&site)[3], Point x) {
+  auto residual = [&](const Point& y, double (&d)[3], double (&gx)[3], double (&gy)[3]) {
+    for (int k = 0; k < 3; ++k) {
+      const Point f = bd.foot(site[k], y);
+      d[k] = std::hypot(y.x() - f.x(), y.y() - f.y());
+      gx[k] = d[k] > 0 ? (y.x() - f.x()) / d[k] : 0.0;
+      gy[k] = d[k] > 0 ? (y.y() - f.y()) / d[k] : 0.0;
+    }
+    return std::hypot(d[0] - d[1], d[0] - d[2]);
+  };
+  double d[3], gx[3], gy[3];
+  double res = residual(x, d, gx, gy);
+  for (int it = 0; it < 4 && res > 0; ++it) {
+    if (d[0] == 0 || d[1] == 0 || d[2] == 0) break;  // a vertex on the boundary (a corner)
+    const double a = gx[0] - gx[1], b = gy[0] - gy[1], c = gx[0] - gx[2], e = gy[0] - gy[2];
+    const double det = a * e - b * c;
+    if (!(std::fabs(det) > 1e-12)) break;
+    const double f0 = d[0] - d[1], f1 = d[0] - d[2];
+    const Point y(x.x() - (e * f0 - b * f1) / det, x.y() - (a * f1 - c * f0) / det);
+    double d2[3], gx2[3], gy2[3];
+    const double res2 = residual(y, d2, gx2, gy2);
+    if (!(res2 < res)) break;
+    x = y;
+    res = res2;
+    std::copy(d2, d2 + 3, d);
+    std::copy(gx2, gx2 + 3, gx);
+    std::copy(gy2, gy2 + 3, gy);
+  }
+  return x;
+}
+
 void build(SDG& sdg, const Boundary& bd) {
   sdg.insert_segments(bd.pts.begin(), bd.pts.end(), bd.segs.begin(), bd.segs.end());
 }
@@ -194,12 +228,14 @@ RawMedialAxis medial_axis_raw(const double* xy, std::size_t n_points, const std:
       if (it != vid.end()) return it->second;
       const auto id = static_cast<std::int64_t>(vid.size());
       vid.emplace(f, id);
-      const Point x = sdg.primal(f);
+      std::size_t site[3];
+      for (int k = 0; k < 3; ++k) site[k] = bd.site_of(f->vertex(k)->site());
+      const Point x = refine_vertex(bd, site, sdg.primal(f));
       out.vertex_xy.push_back(x.x());
       out.vertex_xy.push_back(x.y());
       double r = 0.0;
       for (int k = 0; k < 3; ++k) {
-        const std::size_t s = bd.site_of(f->vertex(k)->site());
+        const std::size_t s = site[k];
         const Point t = bd.foot(s, x);
         out.vertex_touch_xy.push_back(t.x());
         out.vertex_touch_xy.push_back(t.y());
@@ -219,7 +255,6 @@ RawMedialAxis medial_axis_raw(const double* xy, std::size_t n_points, const std:
       const Site& sp = f->vertex(SDG::ccw(i))->site();
       const Site& sq = f->vertex(SDG::cw(i))->site();
       const std::size_t p = bd.site_of(sp), q = bd.site_of(sq);
-      const Point a = sdg.primal(f), b = sdg.primal(g);
 
       // R2: a segment and its own endpoint: the normal at that endpoint, never medial.
       std::size_t pt = n, sg = n;
@@ -234,7 +269,8 @@ RawMedialAxis medial_axis_raw(const double* xy, std::size_t n_points, const std:
         }
         continue;
       }
-      const Point mid((a.x() + b.x()) / 2, (a.y() + b.y()) / 2);
+      const Point a0 = sdg.primal(f), b0 = sdg.primal(g);
+      const Point mid((a0.x() + b0.x()) / 2, (a0.y() + b0.y()) / 2);
       bool keep;
       if (p >= n || q >= n) {
         // R3: on the domain side (left) of a segment site.
@@ -246,8 +282,11 @@ RawMedialAxis medial_axis_raw(const double* xy, std::size_t n_points, const std:
       if (!keep) continue;
 
       const bool parabola = (p < n) != (q < n);
-      out.edge_vertices.push_back(vertex_id(f));
-      out.edge_vertices.push_back(vertex_id(g));
+      const std::int64_t va = vertex_id(f), vb = vertex_id(g);
+      out.edge_vertices.push_back(va);
+      out.edge_vertices.push_back(vb);
+      const Point a(out.vertex_xy[2 * va], out.vertex_xy[2 * va + 1]);
+      const Point b(out.vertex_xy[2 * vb], out.vertex_xy[2 * vb + 1]);
       out.edge_sites.push_back(static_cast<std::int64_t>(p));
       out.edge_sites.push_back(static_cast<std::int64_t>(q));
       out.edge_kind.push_back(parabola ? 1 : 0);
