@@ -100,6 +100,55 @@ def check_defining_property(dom: Domain, pts: np.ndarray, radii: np.ndarray, tol
     return {"worst": worst, "single": single, "corner": corner, "n": len(pts)}
 
 
+def graph_segments(g) -> np.ndarray:
+    """(m, 2, 2) segments of the sampled polylines of every chain of a MedialGraph."""
+    out = [np.stack([x[:-1], x[1:]], axis=1) for x in (g.chain(c)[0] for c in range(g.n_chains)) if len(x) > 1]
+    return np.concatenate(out) if out else np.zeros((0, 2, 2))
+
+
+def _seg_dist(x: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    d = b - a
+    L2 = np.einsum("...j,...j->...", d, d)
+    t = np.clip(np.einsum("...j,...j->...", x - a, d) / np.where(L2 > 0, L2, 1.0), 0, 1)
+    return np.hypot(*np.moveaxis(x - (a + t[..., None] * d), -1, 0))
+
+
+def to_polyline_distance(x: np.ndarray, seg: np.ndarray, k: int = 16) -> np.ndarray:
+    """Exact distance from each point of x to the union of segments ``seg`` (m, 2, 2).
+
+    Long segments are split so that all are short; the k segments with the nearest midpoints
+    are checked exactly, and points where a farther segment could still be nearer (midpoint
+    bound) are checked against all segments.
+    """
+    from scipy.spatial import cKDTree
+
+    L = np.hypot(*(seg[:, 1] - seg[:, 0]).T)
+    h = 4 * float(np.median(L)) if len(L) else 1.0
+    parts = np.maximum(1, np.ceil(L / h).astype(int))
+    rep = np.repeat(np.arange(len(seg)), parts)
+    j = np.concatenate([np.arange(p) for p in parts])
+    t0, t1 = (j / parts[rep])[:, None], ((j + 1) / parts[rep])[:, None]
+    a0, d0 = seg[rep, 0], seg[rep, 1] - seg[rep, 0]
+    fine = np.stack([a0 + t0 * d0, a0 + t1 * d0], axis=1)
+    half = 0.5 * float(np.hypot(*(fine[:, 1] - fine[:, 0]).T).max())
+    tree = cKDTree(fine.mean(axis=1))
+    k = min(k, len(fine))
+    _, idx = tree.query(x, k=k)
+    idx = idx.reshape(len(x), k)
+    best = _seg_dist(x[:, None], fine[idx, 0], fine[idx, 1]).min(axis=1)
+    # Any nearer segment has its midpoint within best + half: check all of those exactly.
+    for i, cand in enumerate(tree.query_ball_point(x, best + half)):
+        if len(cand) > k:
+            c = np.asarray(cand)
+            best[i] = min(best[i], float(_seg_dist(x[i], fine[c, 0], fine[c, 1]).min()))
+    return best
+
+
+def hausdorff(pa: np.ndarray, sa: np.ndarray, pb: np.ndarray, sb: np.ndarray) -> float:
+    """Symmetric Hausdorff distance between two polyline sets, from their dense samples."""
+    return max(float(to_polyline_distance(pa, sb).max()), float(to_polyline_distance(pb, sa).max()))
+
+
 # --- the oracle's own tests ---------------------------------------------------------------------
 def test_distance_oracle_on_a_square():
     seg = segments(Domain(outer([[0, 0], [1, 0], [1, 1], [0, 1]])))
@@ -122,3 +171,12 @@ def test_real_cases_load(name: str):
     dom = real_domain(name)
     assert len(dom.elements) == len(REAL[name])
     assert 0.9 < chord_of(dom) < 1.5
+
+
+def test_hausdorff_of_two_offset_segments():
+    sa = np.array([[[0.0, 0.0], [1.0, 0.0]]])
+    sb = np.array([[[0.0, 0.1], [1.0, 0.1]]])
+    pa = np.c_[np.linspace(0, 1, 11), np.zeros(11)]
+    pb = pa + [0, 0.1]
+    assert hausdorff(pa, sa, pb, sb) == pytest.approx(0.1)
+    assert hausdorff(pa, sa, pa[::-1], sa) == 0.0
