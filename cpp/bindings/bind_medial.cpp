@@ -56,7 +56,7 @@ void bind_medial(py::module_& m) {
       "Build CGAL's segment Delaunay graph of closed loops and summarise it (smoke test).");
   m.def(
       "medial_axis_raw",
-      [](const Points& xy, const Index& offsets, std::size_t samples_per_edge) {
+      [](const Points& xy, const Index& offsets, std::size_t samples_per_edge, double sample_tol) {
         check_arrays("medial_axis_raw", xy, offsets);
         const double* p = xy.data();
         const std::int64_t* o = offsets.data();
@@ -65,7 +65,7 @@ void bind_medial(py::module_& m) {
         RawMedialAxis r;
         {
           py::gil_scoped_release release;
-          r = medial_axis_raw(p, n, o, nl, samples_per_edge);
+          r = medial_axis_raw(p, n, o, nl, samples_per_edge, sample_tol);
         }
         const auto nv = static_cast<py::ssize_t>(r.vertex_radius.size());
         const auto ne = static_cast<py::ssize_t>(r.edge_kind.size());
@@ -88,7 +88,7 @@ void bind_medial(py::module_& m) {
         d["normal_segment"] = as_array(r.normal_segment, {nn});
         return d;
       },
-      py::arg("xy"), py::arg("offsets"), py::arg("samples_per_edge"),
+      py::arg("xy"), py::arg("offsets"), py::arg("samples_per_edge"), py::arg("sample_tol") = 0.0,
       "Raw medial axis of closed loops (domain on the left): Voronoi vertices, kept edges with\n"
       "samples, reflex normals, as a dict of numpy arrays. Use mbtopo.medial.medial_axis.");
 }

@@ -162,7 +162,7 @@ void build(SDG& sdg, const Boundary& bd) {
 // s0-s1, between the Voronoi vertices a and b: X(u) = s0 + u tau + h(u) nrm with
 // h(u) = ((u - u_f)^2 + d^2) / (2 d). Falls back to the chord when f is (almost) on the line.
 void sample_parabola(const Point& f, const Point& s0, const Point& s1, const Point& a, const Point& b,
-                     std::size_t m, std::vector<double>& out) {
+                     std::size_t m, double sample_tol, std::vector<double>& out) {
   const double tx0 = s1.x() - s0.x(), ty0 = s1.y() - s0.y();
   const double len = std::hypot(tx0, ty0);
   const double tx = tx0 / len, ty = ty0 / len;
@@ -173,6 +173,11 @@ void sample_parabola(const Point& f, const Point& s0, const Point& s1, const Poi
   const double ua = tx * (a.x() - s0.x()) + ty * (a.y() - s0.y());
   const double ub = tx * (b.x() - s0.x()) + ty * (b.y() - s0.y());
   const bool flat = !(d > 1e-14 * len);
+  // Uniform steps du keep the chord within du^2 max|h''| / 8 = du^2 / (8 d) of the arc.
+  if (!flat && sample_tol > 0) {
+    const double need = std::ceil(std::fabs(ub - ua) / std::sqrt(8.0 * d * sample_tol)) + 1.0;
+    m = std::max(m, static_cast<std::size_t>(std::min(need, 1.0e6)));
+  }
   for (std::size_t j = 1; j + 1 < m; ++j) {
     const double t = static_cast<double>(j) / static_cast<double>(m - 1);
     if (flat) {
@@ -211,7 +216,7 @@ SdgSummary sdg_summary(const double* xy, std::size_t n_points, const std::int64_
 }
 
 RawMedialAxis medial_axis_raw(const double* xy, std::size_t n_points, const std::int64_t* off,
-                              std::size_t n_loops, std::size_t samples_per_edge) {
+                              std::size_t n_loops, std::size_t samples_per_edge, double sample_tol) {
   check_loops(n_points, off, n_loops);
   if (samples_per_edge < 2) throw ContractError("medial_axis_raw: samples_per_edge must be >= 2");
   const Boundary bd(xy, n_points, off, n_loops);
@@ -296,7 +301,7 @@ RawMedialAxis medial_axis_raw(const double* xy, std::size_t n_points, const std:
       if (parabola) {
         const std::size_t fp = p < n ? p : q, sq_ = (p < n ? q : p) - n;
         sample_parabola(bd.pts[fp], bd.pts[bd.segs[sq_].first], bd.pts[bd.segs[sq_].second], a, b,
-                        samples_per_edge, out.sample_xy);
+                        samples_per_edge, sample_tol, out.sample_xy);
       } else {
         for (std::size_t j = 1; j + 1 < samples_per_edge; ++j) {
           const double t = static_cast<double>(j) / static_cast<double>(samples_per_edge - 1);

@@ -31,7 +31,7 @@ def flatten(domain: Domain) -> tuple[np.ndarray, np.ndarray]:
 
 def medial_axis(domain: Domain, prune: bool | PruneOptions = True, *,
                 samples_per_edge: int = constants.MEDIAL_SAMPLES_PER_EDGE,
-                merge_tol: float | None = None) -> MedialGraph:
+                sample_tol: float | None = None, merge_tol: float | None = None) -> MedialGraph:
     """The medial axis of a polygonal domain, exact up to double-precision constructions.
 
     Parameters
@@ -43,6 +43,9 @@ def medial_axis(domain: Domain, prune: bool | PruneOptions = True, *,
         edge (the exact medial axis of the polygon), or pass options.
     samples_per_edge : int
         Samples on every Voronoi piece (line or parabolic arc), ends included; at least 2.
+    sample_tol : float, optional
+        If given, parabolic arcs get as many more samples as needed for every chord between two
+        samples to stay within ``sample_tol`` of the arc (for dense, accurate polylines).
     merge_tol : float, optional
         Voronoi vertices closer than this are merged; default
         :data:`mbtopo.constants.MEDIAL_MERGE_REL` times the domain's bounding-box diagonal.
@@ -92,8 +95,11 @@ def medial_axis(domain: Domain, prune: bool | PruneOptions = True, *,
     if not tol >= 0.0:
         raise MedialAxisError(f"merge_tol must be >= 0, got {merge_tol!r}")
 
+    stol = 0.0 if sample_tol is None else float(sample_tol)
+    if not stol >= 0.0:
+        raise MedialAxisError(f"sample_tol must be >= 0 or None, got {sample_tol!r}")
     xy, off = flatten(domain)
-    raw = _core.medial_axis_raw(xy, off, int(samples_per_edge))
+    raw = _core.medial_axis_raw(xy, off, int(samples_per_edge), stol)
     if not raw["valid"]:
         raise MedialAxisError("CGAL built an invalid segment Delaunay graph (is_valid() is false); "
                               "check that the loops do not intersect")

@@ -53,10 +53,11 @@ struct RawMedialAxis {
 
 // Build the SDG of the loops (domain on the left of every loop: outer CCW, holes CW) and
 // extract the medial axis. samples_per_edge >= 2 samples on every kept piece (line or
-// parabola, evaluated in closed form). Throws ContractError on a broken array contract,
+// parabola, evaluated in closed form); if sample_tol > 0, parabolic arcs get more samples, so
+// that every chord between samples stays within sample_tol of the arc. Throws ContractError on a broken array contract,
 // MedialAxisError when CGAL fails.
 RawMedialAxis medial_axis_raw(const double* xy, std::size_t n_points,
                               const std::int64_t* loop_offsets, std::size_t n_loops,
-                              std::size_t samples_per_edge);
+                              std::size_t samples_per_edge, double sample_tol = 0.0);
 
 }  // namespace mbtopo
