@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from .extract import flatten, medial_axis
 from .graph import MedialGraph, Pruned
+from .plot import plot, save_plot
 from .prune import PruneOptions
 
-__all__ = ["MedialGraph", "PruneOptions", "Pruned", "flatten", "medial_axis"]
+__all__ = ["MedialGraph", "PruneOptions", "Pruned", "flatten", "medial_axis", "plot", "save_plot"]
