@@ -54,12 +54,20 @@ struct Boundary {
   std::vector<Point> pts;
   std::vector<std::size_t> next, prev, loop;
   std::vector<std::pair<std::size_t, std::size_t>> segs;  // segment k: (k, next[k])
-  std::map<std::pair<double, double>, std::size_t> index;
+  struct PairHash {
+    std::size_t operator()(const std::pair<double, double>& p) const {
+      const std::size_t a = std::hash<double>()(p.first), b = std::hash<double>()(p.second);
+      return a ^ (b + 0x9e3779b97f4a7c15ULL + (a << 6) + (a >> 2));
+    }
+  };
+  std::unordered_map<std::pair<double, double>, std::size_t, PairHash> index;
   std::unordered_map<std::uint64_t, std::size_t> seg_index;  // key a * n + b -> k
 
   Boundary(const double* xy, std::size_t n, const std::int64_t* off, std::size_t n_loops)
       : next(n), prev(n), loop(n) {
     pts.reserve(n);
+    index.reserve(2 * n);
+    seg_index.reserve(4 * n);
     segs.reserve(n);
     for (std::size_t k = 0; k < n; ++k) {
       if (!std::isfinite(xy[2 * k]) || !std::isfinite(xy[2 * k + 1]))
@@ -227,15 +235,25 @@ RawMedialAxis medial_axis_raw(const double* xy, std::size_t n_points, const std:
     build(sdg, bd);
     out.valid = sdg.is_valid();
 
-    std::map<SDG::Face_handle, std::int64_t> vid;  // face -> compact vertex id
+    // Every finite face once: its Voronoi vertex as CGAL constructs it (for the side tests).
+    std::unordered_map<const void*, std::size_t> face_index;
+    std::vector<Point> centre;
+    face_index.reserve(2 * sdg.number_of_faces());
+    centre.reserve(sdg.number_of_faces());
+    for (auto f = sdg.finite_faces_begin(); f != sdg.finite_faces_end(); ++f) {
+      face_index.emplace(static_cast<const void*>(&*f), centre.size());
+      centre.push_back(sdg.primal(f));
+    }
+    auto centre_of = [&](SDG::Face_handle f) -> const Point& { return centre[face_index.at(&*f)]; };
+    std::vector<std::int64_t> vid(centre.size(), -1);  // face -> compact output vertex id
     auto vertex_id = [&](SDG::Face_handle f) -> std::int64_t {
-      auto it = vid.find(f);
-      if (it != vid.end()) return it->second;
-      const auto id = static_cast<std::int64_t>(vid.size());
-      vid.emplace(f, id);
+      const std::size_t fi = face_index.at(&*f);
+      if (vid[fi] >= 0) return vid[fi];
+      const auto id = static_cast<std::int64_t>(out.vertex_radius.size());
+      vid[fi] = id;
       std::size_t site[3];
       for (int k = 0; k < 3; ++k) site[k] = bd.site_of(f->vertex(k)->site());
-      const Point x = refine_vertex(bd, site, sdg.primal(f));
+      const Point x = refine_vertex(bd, site, centre[fi]);
       out.vertex_xy.push_back(x.x());
       out.vertex_xy.push_back(x.y());
       double r = 0.0;
@@ -274,7 +292,8 @@ RawMedialAxis medial_axis_raw(const double* xy, std::size_t n_points, const std:
         }
         continue;
       }
-      const Point a0 = sdg.primal(f), b0 = sdg.primal(g);
+      const Point& a0 = centre_of(f);
+      const Point& b0 = centre_of(g);
       const Point mid((a0.x() + b0.x()) / 2, (a0.y() + b0.y()) / 2);
       bool keep;
       if (p >= n || q >= n) {
