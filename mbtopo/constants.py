@@ -84,3 +84,13 @@ MEDIAL_SAMPLES_PER_EDGE = 9
 #: the prototype found it removed all 99 (NLR 7301) and 156 (30P-30N) spurious branches and
 #: kept the branches to trailing edges, cove lips and cusps.
 MEDIAL_PRUNE_MIN_ANGLE_DEG = 135.0
+
+#: Largest coordinate magnitude a file may hold. Areas and cross products square coordinates;
+#: 1e100 keeps those (1e200) far from float64 overflow (1.8e308), and no real geometry, in any
+#: unit, comes near it.
+MAX_COORDINATE = 1e100
+
+#: The crossing search stops after this many crossing segment pairs: a badly folded topology
+#: (everything collapsed onto a point is quadratic in the segment count) is reported quickly,
+#: and diagnostics()["crossings"] saturates at this value.
+MAX_CROSSINGS_LISTED = 10_000
