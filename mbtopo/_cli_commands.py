@@ -124,3 +124,41 @@ def _demo(args: argparse.Namespace) -> int:
 
     run_demo(args.out)
     return 0
+
+
+@command("medial", "compute the medial axis of aerofoil files in a far field; write JSON or a figure")
+def _medial_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("files", nargs="+", metavar="GEOMETRY", help="aerofoil coordinate files (Selig, Lednicer, x y)")
+    p.add_argument("--farfield", default="box:20", metavar="KIND:N",
+                   help="far field: box:N, circle:N or c:N, N in overall chords (default box:20)")
+    p.add_argument("--out", required=True, metavar="FILE", help="output .json (the graph) or .png/.svg/.pdf (a figure)")
+    p.add_argument("--no-prune", action="store_true", help="keep every medial edge (no artefact pruning)")
+    p.add_argument("--samples", type=int, default=None, metavar="N", help="samples per Voronoi piece (default 9)")
+    p.add_argument("--force", action="store_true", help="overwrite an existing output file")
+
+
+@_medial_args.run
+def _medial(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from . import constants
+    from ._atomic import atomic_write_text
+    from .errors import ExportError
+    from .geometry import Domain, parse_farfield
+    from .medial import medial_axis, save_plot
+    from .medial.export import graph_to_dict
+
+    out = Path(args.out)
+    suffix = out.suffix.lower()
+    if suffix not in (".json", ".png", ".svg", ".pdf"):
+        raise ExportError(f"--out {args.out}: unknown output type {suffix or '(none)'!r}; use .json, .png, .svg or .pdf")
+    dom = Domain.from_files(args.files, farfield=parse_farfield(args.farfield))
+    g = medial_axis(dom, prune=not args.no_prune,
+                    samples_per_edge=constants.MEDIAL_SAMPLES_PER_EDGE if args.samples is None else args.samples)
+    if suffix == ".json":
+        atomic_write_text(out, json.dumps(graph_to_dict(g)), overwrite=args.force)
+    else:
+        save_plot(g, dom, out, overwrite=args.force, pruned=not args.no_prune)
+    print(f"medial axis: {g.n_nodes} nodes ({len(g.branch_points)} branch points, {len(g.leaves)} leaves), "
+          f"{g.n_chains} chains, {len(g.normal_xy)} reflex normals, {len(g.pruned)} pruned -> {out}")
+    return 0
