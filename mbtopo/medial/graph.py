@@ -7,6 +7,7 @@ output by merging coincident Voronoi vertices and contracting degree-2 runs.
 
 from __future__ import annotations
 
+from collections.abc import Set as AbstractSet
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -256,8 +257,11 @@ class Chains:
     degree: dict[int, int]
 
 
-def contract(rp: RawPieces, alive: np.ndarray, keep_nodes: set[int] = frozenset()) -> Chains:  # type: ignore[assignment]
-    """Walk the live pieces into chains between nodes of degree other than 2."""
+def contract(rp: RawPieces, alive: np.ndarray, keep_nodes: AbstractSet[int] = frozenset()) -> Chains:
+    """Walk the live pieces into chains between nodes of degree other than 2.
+
+    ``keep_nodes`` are nodes kept even when no live piece reaches them (degree 0).
+    """
     inc: dict[int, list[tuple[int, int]]] = {}
     for j in np.flatnonzero(alive):
         u, v = int(rp.piece_nodes[j, 0]), int(rp.piece_nodes[j, 1])
@@ -272,7 +276,6 @@ def contract(rp: RawPieces, alive: np.ndarray, keep_nodes: set[int] = frozenset(
 
     def walk(start: int, j: int, end: int) -> None:
         seq: list[tuple[int, bool]] = []
-        u = start
         while True:
             used.add(j)
             seq.append((j, end == 1))
@@ -283,8 +286,6 @@ def contract(rp: RawPieces, alive: np.ndarray, keep_nodes: set[int] = frozenset(
             if not nxt:
                 break
             j, end = nxt[0]
-            u = v
-        del u
         nodes.append((start, v))
         pieces.append(seq)
 
