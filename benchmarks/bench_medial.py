@@ -87,7 +87,15 @@ def exponent(n: list[int], t: list[float]) -> float:
     return float(np.polyfit(np.log(n), np.log(t), 1)[0])
 
 
+def load() -> str:
+    try:
+        return "/".join(f"{x:.2f}" for x in os.getloadavg())
+    except OSError:
+        return "n/a"
+
+
 def run(sizes: tuple[int, ...], codes: tuple[str, ...]) -> str:
+    start_load = load()
     lines = [SECTION, "",
              f"Command: `python benchmarks/bench_medial.py --write-docs`. Machine: {machine()}.",
              "Medians of 3-7 repeats (fewer for the large cases) after one warm-up run. Time in ms.",
@@ -130,7 +138,9 @@ def run(sizes: tuple[int, ...], codes: tuple[str, ...]) -> str:
               f"medial_axis {t_ma * 1e3:.1f} ms, files to medial axis (read, far field, validate, medial axis) "
               f"{t_files * 1e3:.1f} ms; {g.n_chains} chains, {len(g.branch_points)} branch points, "
               f"{len(g.pruned)} pruned. Target: medial_axis under 50 ms.", ""]
-    print(lines[-2], flush=True)
+    lines += [f"Load average (1/5/15 min) at start {start_load}, at end {load()}: other jobs share this machine, "
+              "so the figures are upper bounds.", ""]
+    print(lines[-4], flush=True)
     return "\n".join(lines)
 
 
