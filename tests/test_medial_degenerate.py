@@ -121,9 +121,7 @@ def test_a_tiny_and_a_huge_domain_give_the_same_graph():
 
 
 @pytest.mark.slow
-def test_20000_segment_loop(request: pytest.FixtureRequest):
-    if "slow" not in (request.config.getoption("-m") or ""):
-        pytest.skip("slow (about 60 s): run with -m slow")
+def test_20000_segment_loop():
     dom = Domain(outer([[-2, -2], [3, -2], [3, 2], [-2, 2]], "box"), [naca("4412", 10000)])
     assert len(dom.elements[0]) > 19_990
     g = medial_axis(dom)
