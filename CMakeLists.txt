@@ -20,6 +20,12 @@ unset(CMAKE_POLICY_VERSION_MINIMUM)
 # --- the C++ core without CGAL: cost kernel, optimisers, elliptic smoother -----------------
 add_library(mbtopo_core STATIC
   cpp/src/version.cpp
+  cpp/src/cost_model.cpp
+  cpp/src/cost_eval.cpp
+  cpp/src/cost_validity.cpp
+  cpp/src/optimise_engine.cpp
+  cpp/src/optimise_random.cpp
+  cpp/src/optimise_lbfgs.cpp
 )
 target_include_directories(mbtopo_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
 target_compile_options(mbtopo_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
@@ -41,6 +47,7 @@ if(MBTOPO_BUILD_PYTHON)
     cpp/bindings/module.cpp
     cpp/bindings/bind_info.cpp
     cpp/bindings/bind_medial.cpp
+    cpp/bindings/bind_process.cpp
   )
   target_link_libraries(_core PRIVATE mbtopo_core mbtopo_medial)
   target_compile_definitions(_core PRIVATE

@@ -5,4 +5,5 @@
 namespace mbtopo {
 void bind_info(pybind11::module_& m);
 void bind_medial(pybind11::module_& m);
+void bind_process(pybind11::module_& m);
 }  // namespace mbtopo

@@ -36,4 +36,5 @@ PYBIND11_MODULE(_core, m) {
 
   mbtopo::bind_info(m);
   mbtopo::bind_medial(m);
+  mbtopo::bind_process(m);
 }

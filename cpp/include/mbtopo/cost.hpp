@@ -1,0 +1,106 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The topology-processing cost C_t = k_v C_v + k_s C_s + k_e C_e (paper eqs. 1-6, with the
+// interpretations of docs/cost-function.md). No Python, no CGAL: flat arrays in, numbers out.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace mbtopo {
+
+// The flat-array contract of Topology.kernel_arrays(), owned copies.
+struct TopologyArrays {
+  int64_t nc = 0, p = 0, nv = 0, nb = 0;
+  std::vector<double> points;          // nc*p*2, curve i from its v0 to v1
+  std::vector<uint8_t> curve_interior; // nc
+  std::vector<int64_t> curve_ends;     // nc*2
+  std::vector<double> vertex_xy;       // nv*2
+  std::vector<uint8_t> vertex_free;    // nv
+  std::vector<int64_t> block_corners;  // nb*4
+  std::vector<int64_t> block_sides;    // nb*4*2: [curve, reversed]
+};
+
+struct CostWeights {
+  double kv = 1e-3, ks = 1.0, ke = 1e-3;
+  bool degrees = false;  // C_v on angles in degrees instead of radians
+};
+
+// One block corner that carries a C_v term (at least one of its two curves is interior).
+struct Corner {
+  int64_t block = 0, corner = 0;
+  int64_t c_out = 0;  // curve of side `corner` (leaves the corner, CCW)
+  bool out_start = true;  // the corner is at the storage start of c_out
+  int64_t c_in = 0;   // curve of side `corner - 1` (arrives at the corner)
+  bool in_start = true;
+};
+
+// The opposite side of an interior curve in one of its two blocks.
+struct Opposite {
+  int64_t curve = 0;  // the opposite curve
+  bool flip = false;  // point k of the curve pairs with point p-1-k of `curve` (else k)
+  int64_t block = 0;
+  int side = 0;       // the side of `block` the curve itself occupies
+};
+
+struct CurveTerm {
+  double cs = 0.0, ce = 0.0;
+};
+
+// Derived tables (built once per job) and the cost evaluated on any point array of the same
+// shape. Lagged scales abar/bbar are arguments: the caller decides when to refresh them.
+class CostModel {
+ public:
+  explicit CostModel(TopologyArrays t);  // checks the contract; throws TopologyError/ContractError
+
+  const TopologyArrays& arrays() const { return t_; }
+  int64_t nc() const { return t_.nc; }
+  int64_t p() const { return t_.p; }
+  bool interior(int64_t c) const { return t_.curve_interior[c] != 0; }
+
+  const std::vector<std::array<Opposite, 2>>& opposites() const { return opp_; }
+  const std::vector<Corner>& corners() const { return corners_; }
+  const std::vector<int64_t>& interior_curves() const { return interior_; }
+  // Interior curves whose C_s/C_e read curve c (c itself if interior, and those opposite c).
+  const std::vector<int64_t>& dependents(int64_t c) const { return dep_[c]; }
+  // Active corners that read the first (end=0) or last (end=1) three points of curve c.
+  const std::vector<int64_t>& end_corners(int64_t c, int end) const { return endc_[2 * c + end]; }
+  // (block, side) pairs of curve c.
+  const std::vector<std::array<int64_t, 2>>& curve_blocks(int64_t c) const { return cblk_[c]; }
+  // Curves incident to vertex v, as curve*2 + end.
+  const std::vector<int64_t>& vertex_curve_ends(int64_t v) const { return vce_[v]; }
+  const std::vector<int64_t>& free_vertices() const { return freev_; }
+
+  // Storage index in curve c of CCW point t of side s of block b.
+  int64_t side_curve(int64_t b, int s) const { return t_.block_sides[(b * 4 + s) * 2]; }
+  bool side_reversed(int64_t b, int s) const { return t_.block_sides[(b * 4 + s) * 2 + 1] != 0; }
+
+  // --- evaluation on a point array x (nc*p*2) ----------------------------------------------
+  void scales(const double* x, std::vector<double>& abar, std::vector<double>& bbar) const;
+  double length(const double* x, int64_t c) const;
+  CurveTerm curve_term(const double* x, int64_t i, double abar, double bbar, double len_i,
+                       double len_a, double len_b) const;
+  double corner_theta(const double* x, const Corner& k) const;
+  // |theta - pi/2|^1.1 in the chosen unit; eps > 0 smooths the cusp: (d^2+eps^2)^0.55 - eps^1.1.
+  double corner_cost(double theta, bool degrees, double eps) const;
+
+  struct Totals {
+    double cv = 0, cs = 0, ce = 0, total = 0;
+  };
+  Totals evaluate(const double* x, const CostWeights& w, const std::vector<double>& abar,
+                  const std::vector<double>& bbar, double eps, std::vector<double>* curve_cs,
+                  std::vector<double>* curve_ce, std::vector<double>* corner_cost,
+                  std::vector<double>* corner_theta) const;
+  // Smoothed total (eps > 0) and its gradient with respect to every entry of x.
+  double gradient(const double* x, const CostWeights& w, const std::vector<double>& abar,
+                  const std::vector<double>& bbar, double eps, double* g) const;
+
+ private:
+  TopologyArrays t_;
+  std::vector<std::array<Opposite, 2>> opp_;
+  std::vector<Corner> corners_;
+  std::vector<int64_t> interior_, freev_;
+  std::vector<std::vector<int64_t>> dep_, endc_, vce_;
+  std::vector<std::vector<std::array<int64_t, 2>>> cblk_;
+};
+
+}  // namespace mbtopo

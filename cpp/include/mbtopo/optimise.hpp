@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Minimisers of C_t: the paper's random iterative improvement, simulated annealing, L-BFGS.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "mbtopo/cost.hpp"
+
+namespace mbtopo {
+
+enum class Method { lbfgs = 0, random = 1, anneal = 2 };
+
+struct ProcessOptions {
+  Method method = Method::lbfgs;
+  uint64_t seed = 0;
+  int64_t trials = 0;          // random/anneal: total trial moves (N per curve times curves)
+  int64_t refresh_every = 100; // accepted moves between refreshes of abar, bbar (paper)
+  bool respace = true;         // re-space interior curves by arclength at each refresh
+  bool early_stop = true;      // random: stop once C_t has converged to `conv_rel`
+  double conv_rel = 5e-4;      // 3 significant figures
+  double eps = 1e-3;           // smoothing of |x|^1.1 for lbfgs, radians
+  int64_t outer_iterations = 10;
+  int64_t inner_iterations = 400;
+  double d_scale = 0.25;       // initial d_max as a fraction of the curve's point spacing
+  double progress_seconds = 0.25;
+};
+
+struct HistoryRow {
+  int64_t trial = 0;  // trials so far (random/anneal) or inner iterations so far (lbfgs)
+  double cv = 0, cs = 0, ce = 0, total = 0;
+};
+
+struct ProcessResult {
+  std::vector<double> points;
+  std::vector<HistoryRow> history;
+  int64_t trials = 0, accepted = 0, refreshes = 0, rejected_invalid = 0;
+  std::string status;  // "converged", "budget", "interrupted", "stalled"
+};
+
+// Return false to stop the run; the state reached so far is returned.
+using ProgressFn = std::function<bool(int64_t trials, int64_t accepted, double total)>;
+
+ProcessResult process(const CostModel& model, const CostWeights& w, const ProcessOptions& opt,
+                      const ProgressFn& progress);
+
+// Test support: n random trial moves; for each, {incremental delta, full re-evaluation delta};
+// moves are accepted or rejected at random so that cached terms are exercised both ways.
+std::vector<std::array<double, 2>> check_moves(const CostModel& model, const CostWeights& w,
+                                               uint64_t seed, int64_t n);
+
+}  // namespace mbtopo

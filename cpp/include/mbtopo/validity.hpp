@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Validity of a processed topology: no crossing curves, no folded block, positive sub-quads.
+#pragma once
+#include <cstdint>
+
+#include "mbtopo/cost.hpp"
+
+namespace mbtopo {
+
+struct Diagnostics {
+  int64_t crossings = 0;          // pairs of curve segments that cross properly
+  int64_t hairpins = 0;           // consecutive segments of one curve with a negative dot product
+  double min_block_area = 0.0;    // smallest signed block area (CCW positive)
+  double min_subquad_area = 0.0;  // smallest signed area of the ruled sub-quads of any block
+};
+
+// Signed area of block b (shoelace over its four sides, CCW positive).
+double block_area(const CostModel& m, const double* x, int64_t b);
+// Point t (CCW order, 0..p-1) of side s of block b.
+const double* side_point(const CostModel& m, const double* x, int64_t b, int s, int64_t t);
+// Smallest signed area of the sub-quads (P_t, P_t+1, Q_p-2-t, Q_p-1-t) between side `pair` and
+// side `pair`+2 of block b, for t in [tlo, thi] (clipped to 0..p-2).
+double strip_min_area(const CostModel& m, const double* x, int64_t b, int pair, int64_t tlo, int64_t thi);
+// Strict (proper) crossing of segments ab and cd; segments sharing an end point never cross.
+bool segments_cross(const double* a, const double* b, const double* c, const double* d);
+// Whole-topology diagnostics (segment crossings via a uniform grid hash).
+Diagnostics diagnose(const CostModel& m, const double* x);
+// True iff no crossing, every block area and every sub-quad area is positive.
+bool is_valid(const CostModel& m, const double* x);
+
+}  // namespace mbtopo

@@ -1,0 +1,101 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// CostModel: derived tables from the flat arrays, checked once per job.
+#include <algorithm>
+#include <string>
+
+#include "mbtopo/cost.hpp"
+#include "mbtopo/errors.hpp"
+
+namespace mbtopo {
+
+namespace {
+std::string S(int64_t v) { return std::to_string(v); }
+}  // namespace
+
+CostModel::CostModel(TopologyArrays t) : t_(std::move(t)) {
+  const int64_t nc = t_.nc, p = t_.p, nv = t_.nv, nb = t_.nb;
+  if (p < 3) throw TopologyError("curves need at least p = 3 points for processing, got p = " + S(p));
+  if (nc < 1 || nb < 1) throw TopologyError("topology has no curves or no blocks");
+  if ((int64_t)t_.points.size() != nc * p * 2 || (int64_t)t_.curve_interior.size() != nc ||
+      (int64_t)t_.curve_ends.size() != nc * 2 || (int64_t)t_.vertex_xy.size() != nv * 2 ||
+      (int64_t)t_.vertex_free.size() != nv || (int64_t)t_.block_corners.size() != nb * 4 ||
+      (int64_t)t_.block_sides.size() != nb * 8)
+    throw ContractError("kernel arrays have inconsistent sizes");
+  for (int64_t c = 0; c < nc; ++c)
+    for (int e = 0; e < 2; ++e) {
+      int64_t v = t_.curve_ends[2 * c + e];
+      if (v < 0 || v >= nv) throw TopologyError("curve " + S(c) + " ends at vertex " + S(v) + ", out of range");
+      const double* q = &t_.points[(c * p + (e ? p - 1 : 0)) * 2];
+      if (q[0] != t_.vertex_xy[2 * v] || q[1] != t_.vertex_xy[2 * v + 1])
+        throw TopologyError("curve " + S(c) + (e ? " last" : " first") + " point differs from vertex " + S(v));
+    }
+  std::vector<int> uses(nc, 0);
+  cblk_.assign(nc, {});
+  for (int64_t b = 0; b < nb; ++b)
+    for (int s = 0; s < 4; ++s) {
+      int64_t c = side_curve(b, s), r = t_.block_sides[(b * 4 + s) * 2 + 1];
+      if (c < 0 || c >= nc) throw TopologyError("block " + S(b) + " side " + S(s) + ": curve " + S(c) + " out of range");
+      if (r != 0 && r != 1) throw TopologyError("block " + S(b) + " side " + S(s) + ": reversed flag must be 0 or 1");
+      int64_t v0 = t_.block_corners[b * 4 + s], v1 = t_.block_corners[b * 4 + (s + 1) % 4];
+      int64_t c0 = t_.curve_ends[2 * c + (r ? 1 : 0)], c1 = t_.curve_ends[2 * c + (r ? 0 : 1)];
+      if (v0 != c0 || v1 != c1)
+        throw TopologyError("block " + S(b) + " side " + S(s) + ": curve " + S(c) + " runs from vertex " + S(c0) +
+                            " to " + S(c1) + ", but the side runs from corner vertex " + S(v0) + " to " + S(v1));
+      ++uses[c];
+      cblk_[c].push_back({b, s});
+    }
+  opp_.assign(nc, {});
+  dep_.assign(nc, {});
+  for (int64_t c = 0; c < nc; ++c) {
+    if (!interior(c)) continue;
+    if (uses[c] != 2)
+      throw TopologyError("interior curve " + S(c) + " is a side of " + S(uses[c]) + " block(s); it needs exactly 2");
+    interior_.push_back(c);
+    for (int k = 0; k < 2; ++k) {
+      auto [b, s] = cblk_[c][k];
+      int s2 = (int(s) + 2) % 4;
+      Opposite o;
+      o.curve = side_curve(b, s2);
+      o.flip = !(side_reversed(b, int(s)) ^ side_reversed(b, s2));
+      o.block = b;
+      o.side = int(s);
+      if (o.curve == c) throw TopologyError("interior curve " + S(c) + " is opposite itself in block " + S(b));
+      opp_[c][k] = o;
+    }
+  }
+  auto add_unique = [](std::vector<int64_t>& v, int64_t x) {
+    if (std::find(v.begin(), v.end(), x) == v.end()) v.push_back(x);
+  };
+  for (int64_t i : interior_) {
+    add_unique(dep_[i], i);
+    for (auto& o : opp_[i]) add_unique(dep_[o.curve], i);
+  }
+  endc_.assign(2 * nc, {});
+  for (int64_t b = 0; b < nb; ++b)
+    for (int c = 0; c < 4; ++c) {
+      Corner k;
+      k.block = b;
+      k.corner = c;
+      k.c_out = side_curve(b, c);
+      k.out_start = !side_reversed(b, c);
+      k.c_in = side_curve(b, (c + 3) % 4);
+      k.in_start = side_reversed(b, (c + 3) % 4);
+      if (!interior(k.c_out) && !interior(k.c_in)) continue;
+      int64_t id = int64_t(corners_.size());
+      corners_.push_back(k);
+      add_unique(endc_[2 * k.c_out + (k.out_start ? 0 : 1)], id);
+      add_unique(endc_[2 * k.c_in + (k.in_start ? 0 : 1)], id);
+    }
+  vce_.assign(nv, {});
+  for (int64_t c = 0; c < nc; ++c)
+    for (int e = 0; e < 2; ++e) vce_[t_.curve_ends[2 * c + e]].push_back(2 * c + e);
+  for (int64_t v = 0; v < nv; ++v) {
+    if (!t_.vertex_free[v]) continue;
+    for (int64_t ce : vce_[v])
+      if (!interior(ce / 2))
+        throw TopologyError("vertex " + S(v) + " is free but lies on exterior curve " + S(ce / 2));
+    if (!vce_[v].empty()) freev_.push_back(v);
+  }
+}
+
+}  // namespace mbtopo

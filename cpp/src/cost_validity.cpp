@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Whole-topology validity checks and diagnostics.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+#include <vector>
+
+#include "mbtopo/validity.hpp"
+
+namespace mbtopo {
+
+const double* side_point(const CostModel& m, const double* x, int64_t b, int s, int64_t t) {
+  const int64_t p = m.p();
+  int64_t c = m.side_curve(b, s);
+  int64_t k = m.side_reversed(b, s) ? p - 1 - t : t;
+  return x + (c * p + k) * 2;
+}
+
+double block_area(const CostModel& m, const double* x, int64_t b) {
+  const int64_t p = m.p();
+  double s2 = 0.0;
+  for (int s = 0; s < 4; ++s)
+    for (int64_t t = 0; t + 1 < p; ++t) {
+      const double* a = side_point(m, x, b, s, t);
+      const double* c = side_point(m, x, b, s, t + 1);
+      s2 += a[0] * c[1] - a[1] * c[0];
+    }
+  return 0.5 * s2;
+}
+
+double strip_min_area(const CostModel& m, const double* x, int64_t b, int pair, int64_t tlo, int64_t thi) {
+  const int64_t p = m.p();
+  tlo = std::max<int64_t>(tlo, 0);
+  thi = std::min<int64_t>(thi, p - 2);
+  double mn = std::numeric_limits<double>::infinity();
+  for (int64_t t = tlo; t <= thi; ++t) {
+    const double* q[4] = {side_point(m, x, b, pair, t), side_point(m, x, b, pair, t + 1),
+                          side_point(m, x, b, pair + 2, p - 2 - t), side_point(m, x, b, pair + 2, p - 1 - t)};
+    double a2 = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      const double* u = q[k];
+      const double* v = q[(k + 1) % 4];
+      a2 += u[0] * v[1] - u[1] * v[0];
+    }
+    mn = std::min(mn, 0.5 * a2);
+  }
+  return mn;
+}
+
+namespace {
+inline double orient(const double* a, const double* b, const double* c) {
+  return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+}
+inline bool same(const double* a, const double* b) { return a[0] == b[0] && a[1] == b[1]; }
+}  // namespace
+
+bool segments_cross(const double* a, const double* b, const double* c, const double* d) {
+  if (same(a, c) || same(a, d) || same(b, c) || same(b, d)) return false;
+  if (std::max(a[0], b[0]) < std::min(c[0], d[0]) || std::max(c[0], d[0]) < std::min(a[0], b[0]) ||
+      std::max(a[1], b[1]) < std::min(c[1], d[1]) || std::max(c[1], d[1]) < std::min(a[1], b[1]))
+    return false;
+  double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+  return ((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0));
+}
+
+namespace {
+int64_t count_crossings(const CostModel& m, const double* x, bool stop_at_first) {
+  const int64_t nc = m.nc(), p = m.p(), ns = nc * (p - 1);
+  double lo[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  double hi[2] = {-lo[0], -lo[1]};
+  double total_len = 0.0;
+  for (int64_t k = 0; k < nc * p; ++k)
+    for (int a = 0; a < 2; ++a) {
+      lo[a] = std::min(lo[a], x[2 * k + a]);
+      hi[a] = std::max(hi[a], x[2 * k + a]);
+    }
+  for (int64_t c = 0; c < nc; ++c) total_len += m.length(x, c);
+  double h = std::max(total_len / double(ns), 1e-300);
+  int64_t nx = std::clamp<int64_t>(int64_t((hi[0] - lo[0]) / h) + 1, 1, 4096);
+  int64_t ny = std::clamp<int64_t>(int64_t((hi[1] - lo[1]) / h) + 1, 1, 4096);
+  double hx = (hi[0] - lo[0]) / double(nx) + 1e-300, hy = (hi[1] - lo[1]) / double(ny) + 1e-300;
+  auto cell = [&](double v, int a) {
+    double r = (v - lo[a]) / (a ? hy : hx);
+    return std::clamp<int64_t>(int64_t(r), 0, (a ? ny : nx) - 1);
+  };
+  std::unordered_map<int64_t, std::vector<int64_t>> grid;
+  grid.reserve(size_t(ns) * 2);
+  for (int64_t s = 0; s < ns; ++s) {
+    int64_t c = s / (p - 1), j = s % (p - 1);
+    const double* a = x + (c * p + j) * 2;
+    const double* b = a + 2;
+    int64_t i0 = cell(std::min(a[0], b[0]), 0), i1 = cell(std::max(a[0], b[0]), 0);
+    int64_t j0 = cell(std::min(a[1], b[1]), 1), j1 = cell(std::max(a[1], b[1]), 1);
+    for (int64_t ii = i0; ii <= i1; ++ii)
+      for (int64_t jj = j0; jj <= j1; ++jj) grid[ii * ny + jj].push_back(s);
+  }
+  int64_t count = 0;
+  for (auto& [key, segs] : grid) {
+    int64_t ci = key / ny, cj = key % ny;
+    for (size_t u = 0; u < segs.size(); ++u)
+      for (size_t v = u + 1; v < segs.size(); ++v) {
+        int64_t s1 = segs[u], s2 = segs[v];
+        const double* a = x + ((s1 / (p - 1)) * p + s1 % (p - 1)) * 2;
+        const double* c = x + ((s2 / (p - 1)) * p + s2 % (p - 1)) * 2;
+        // count each pair once: in the cell holding the low corner of the bbox overlap
+        double ox = std::max(std::min(a[0], a[2]), std::min(c[0], c[2]));
+        double oy = std::max(std::min(a[1], a[3]), std::min(c[1], c[3]));
+        if (cell(ox, 0) != ci || cell(oy, 1) != cj) continue;
+        if (segments_cross(a, a + 2, c, c + 2)) {
+          ++count;
+          if (stop_at_first) return count;
+        }
+      }
+  }
+  return count;
+}
+}  // namespace
+
+Diagnostics diagnose(const CostModel& m, const double* x) {
+  Diagnostics d;
+  const int64_t p = m.p();
+  d.crossings = count_crossings(m, x, false);
+  for (int64_t c = 0; c < m.nc(); ++c) {
+    const double* q = x + c * p * 2;
+    for (int64_t j = 1; j + 1 < p; ++j) {
+      double ax = q[2 * j] - q[2 * j - 2], ay = q[2 * j + 1] - q[2 * j - 1];
+      double bx = q[2 * j + 2] - q[2 * j], by = q[2 * j + 3] - q[2 * j + 1];
+      if (ax * bx + ay * by < 0.0) ++d.hairpins;
+    }
+  }
+  d.min_block_area = std::numeric_limits<double>::infinity();
+  d.min_subquad_area = std::numeric_limits<double>::infinity();
+  for (int64_t b = 0; b < m.arrays().nb; ++b) {
+    d.min_block_area = std::min(d.min_block_area, block_area(m, x, b));
+    for (int pair = 0; pair < 2; ++pair)
+      d.min_subquad_area = std::min(d.min_subquad_area, strip_min_area(m, x, b, pair, 0, p - 2));
+  }
+  return d;
+}
+
+bool is_valid(const CostModel& m, const double* x) {
+  const int64_t p = m.p();
+  for (int64_t b = 0; b < m.arrays().nb; ++b) {
+    if (!(block_area(m, x, b) > 0.0)) return false;
+    for (int pair = 0; pair < 2; ++pair)
+      if (!(strip_min_area(m, x, b, pair, 0, p - 2) > 0.0)) return false;
+  }
+  return count_crossings(m, x, true) == 0;
+}
+
+}  // namespace mbtopo

@@ -1,0 +1,335 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// TrialEngine: cached terms, incremental deltas, local validity, refresh.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "mbtopo/validity.hpp"
+#include "trial_engine.hpp"
+
+namespace mbtopo {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+void resample(const double* q, int64_t p, double* out) {
+  std::vector<double> s(p, 0.0);
+  for (int64_t j = 1; j < p; ++j)
+    s[j] = s[j - 1] + std::hypot(q[2 * j] - q[2 * j - 2], q[2 * j + 1] - q[2 * j - 1]);
+  const double L = s[p - 1];
+  out[0] = q[0];
+  out[1] = q[1];
+  out[2 * p - 2] = q[2 * p - 2];
+  out[2 * p - 1] = q[2 * p - 1];
+  int64_t seg = 0;
+  for (int64_t k = 1; k + 1 < p; ++k) {
+    double target = L * double(k) / double(p - 1);
+    while (seg + 2 < p && s[seg + 1] < target) ++seg;
+    double span = s[seg + 1] - s[seg];
+    double f = span > 0 ? (target - s[seg]) / span : 0.0;
+    f = std::clamp(f, 0.0, 1.0);
+    out[2 * k] = q[2 * seg] + f * (q[2 * seg + 2] - q[2 * seg]);
+    out[2 * k + 1] = q[2 * seg + 1] + f * (q[2 * seg + 3] - q[2 * seg + 1]);
+  }
+}
+}  // namespace
+
+TrialEngine::TrialEngine(const CostModel& model, const CostWeights& weights, std::vector<double> pts)
+    : m(model), w(weights), x(std::move(pts)), p_(model.p()) {
+  const int64_t nc = m.nc(), nb = m.arrays().nb;
+  normal.assign(nc * p_ * 2, 0.0);
+  spacing.assign(nc, 0.0);
+  len_.assign(nc, 0.0);
+  shoe_.assign(nc, 0.0);
+  bbox_.assign(nc * 4, 0.0);
+  ccs_.assign(nc, 0.0);
+  cce_.assign(nc, 0.0);
+  ccv_.assign(m.corners().size(), 0.0);
+  area_.assign(nb, 0.0);
+  pt_stamp_.assign(nc * p_, 0);
+  c_stamp_.assign(nc, 0);
+  dep_stamp_.assign(nc, 0);
+  cand_stamp_.assign(nc, 0);
+  k_stamp_.assign(m.corners().size(), 0);
+  b_stamp_.assign(nb, 0);
+  c_slot_.assign(nc, 0);
+  m.scales(x.data(), abar, bbar);
+}
+
+void TrialEngine::curve_stats(int64_t c, double& len, double& shoe, double* bb) const {
+  const double* q = x.data() + c * p_ * 2;
+  len = 0.0;
+  shoe = 0.0;
+  bb[0] = bb[2] = q[0];
+  bb[1] = bb[3] = q[1];
+  for (int64_t j = 0; j + 1 < p_; ++j) {
+    const double *a = q + 2 * j, *b = a + 2;
+    double dx = b[0] - a[0], dy = b[1] - a[1];
+    len += std::sqrt(dx * dx + dy * dy);
+    shoe += a[0] * b[1] - a[1] * b[0];
+    bb[0] = std::min(bb[0], b[0]);
+    bb[1] = std::min(bb[1], b[1]);
+    bb[2] = std::max(bb[2], b[0]);
+    bb[3] = std::max(bb[3], b[1]);
+  }
+}
+
+void TrialEngine::full_eval() {
+  const int64_t nc = m.nc();
+  for (int64_t c = 0; c < nc; ++c) curve_stats(c, len_[c], shoe_[c], &bbox_[4 * c]);
+  cs = ce = cv = 0.0;
+  for (int64_t i : m.interior_curves()) {
+    const auto& o = m.opposites()[i];
+    CurveTerm t = m.curve_term(x.data(), i, abar[i], bbar[i], len_[i], len_[o[0].curve], len_[o[1].curve]);
+    ccs_[i] = t.cs;
+    cce_[i] = t.ce;
+    cs += t.cs;
+    ce += t.ce;
+  }
+  for (size_t k = 0; k < m.corners().size(); ++k) {
+    ccv_[k] = m.corner_cost(m.corner_theta(x.data(), m.corners()[k]), w.degrees, 0.0);
+    cv += ccv_[k];
+  }
+  for (int64_t b = 0; b < m.arrays().nb; ++b) area_[b] = block_area(m, x.data(), b);
+}
+
+bool TrialEngine::refresh(bool respace) {
+  bool kept = false;
+  if (respace) {
+    std::vector<double> y = x;
+    for (int64_t c : m.interior_curves()) resample(x.data() + c * p_ * 2, p_, y.data() + c * p_ * 2);
+    if (is_valid(m, y.data())) {
+      x.swap(y);
+      kept = true;
+    }
+  }
+  m.scales(x.data(), abar, bbar);
+  for (int64_t c : m.interior_curves()) {
+    const double* q = x.data() + c * p_ * 2;
+    double* n = normal.data() + c * p_ * 2;
+    for (int64_t j = 1; j + 1 < p_; ++j) {
+      double tx = q[2 * j + 2] - q[2 * j - 2], ty = q[2 * j + 3] - q[2 * j - 1];
+      double l = std::sqrt(tx * tx + ty * ty);
+      n[2 * j] = l > 0 ? -ty / l : 0.0;
+      n[2 * j + 1] = l > 0 ? tx / l : 0.0;
+    }
+  }
+  full_eval();
+  for (int64_t c = 0; c < m.nc(); ++c) spacing[c] = len_[c] / double(p_ - 1);
+  return kept;
+}
+
+void TrialEngine::next_stamp() {
+  if (++stamp_ == 0) {
+    for (auto* v : {&pt_stamp_, &c_stamp_, &dep_stamp_, &k_stamp_, &b_stamp_, &cand_stamp_})
+      std::fill(v->begin(), v->end(), 0u);
+    stamp_ = 1;
+  }
+}
+
+void TrialEngine::begin() {
+  next_stamp();
+  moved_.clear();
+  saved_idx_.clear();
+  saved_xy_.clear();
+  aff_c_.clear();
+  aff_k_.clear();
+  aff_b_.clear();
+}
+
+void TrialEngine::displace(int64_t c, int64_t j, double dx, double dy) {
+  int64_t pt = c * p_ + j;
+  if (pt_stamp_[pt] != stamp_) {
+    pt_stamp_[pt] = stamp_;
+    saved_idx_.push_back(pt);
+    saved_xy_.push_back(x[2 * pt]);
+    saved_xy_.push_back(x[2 * pt + 1]);
+  }
+  x[2 * pt] += dx;
+  x[2 * pt + 1] += dy;
+  if (c_stamp_[c] != stamp_) {
+    c_stamp_[c] = stamp_;
+    c_slot_[c] = int64_t(moved_.size());
+    moved_.push_back({c, j, j});
+  } else {
+    Range& r = moved_[c_slot_[c]];
+    r.lo = std::min(r.lo, j);
+    r.hi = std::max(r.hi, j);
+  }
+}
+
+void TrialEngine::displace_vertex(int64_t v, double dx, double dy) {
+  for (int64_t ce : m.vertex_curve_ends(v)) {
+    int64_t c = ce / 2;
+    bool at_end = (ce % 2) == 1;
+    for (int64_t k = 0; k + 1 < p_; ++k) {
+      double wt = 1.0 - double(k) / double(p_ - 1);
+      displace(c, at_end ? p_ - 1 - k : k, wt * dx, wt * dy);
+    }
+  }
+}
+
+double TrialEngine::cur_len(int64_t c) const {
+  return c_stamp_[c] == stamp_ ? new_len_[c_slot_[c]] : len_[c];
+}
+
+double TrialEngine::delta() {
+  const size_t nm = moved_.size();
+  new_len_.resize(nm);
+  new_shoe_.resize(nm);
+  new_bbox_.resize(4 * nm);
+  for (size_t s = 0; s < nm; ++s) curve_stats(moved_[s].c, new_len_[s], new_shoe_[s], &new_bbox_[4 * s]);
+  for (const Range& r : moved_)
+    for (int64_t i : m.dependents(r.c))
+      if (dep_stamp_[i] != stamp_) {
+        dep_stamp_[i] = stamp_;
+        aff_c_.push_back(i);
+      }
+  new_ct_.resize(aff_c_.size());
+  d_cs_ = d_ce_ = d_cv_ = 0.0;
+  for (size_t a = 0; a < aff_c_.size(); ++a) {
+    int64_t i = aff_c_[a];
+    const auto& o = m.opposites()[i];
+    new_ct_[a] = m.curve_term(x.data(), i, abar[i], bbar[i], cur_len(i), cur_len(o[0].curve), cur_len(o[1].curve));
+    d_cs_ += new_ct_[a].cs - ccs_[i];
+    d_ce_ += new_ct_[a].ce - cce_[i];
+  }
+  for (const Range& r : moved_)
+    for (int e = 0; e < 2; ++e) {
+      if ((e == 0 && r.lo > 2) || (e == 1 && r.hi < p_ - 3)) continue;
+      for (int64_t k : m.end_corners(r.c, e))
+        if (k_stamp_[k] != stamp_) {
+          k_stamp_[k] = stamp_;
+          aff_k_.push_back(k);
+        }
+    }
+  new_cv_.resize(aff_k_.size());
+  for (size_t a = 0; a < aff_k_.size(); ++a) {
+    int64_t k = aff_k_[a];
+    new_cv_[a] = m.corner_cost(m.corner_theta(x.data(), m.corners()[k]), w.degrees, 0.0);
+    d_cv_ += new_cv_[a] - ccv_[k];
+  }
+  return w.kv * d_cv_ + w.ks * d_cs_ + w.ke * d_ce_;
+}
+
+bool TrialEngine::valid_local() {
+  const double* X = x.data();
+  // sub-quads next to the moved points, and the signed areas of the blocks touched
+  for (size_t s = 0; s < moved_.size(); ++s) {
+    const Range& r = moved_[s];
+    for (const auto& bs : m.curve_blocks(r.c)) {
+      int64_t b = bs[0];
+      int side = int(bs[1]);
+      bool rev = m.side_reversed(b, side);
+      int64_t ulo = rev ? p_ - 1 - r.hi : r.lo, uhi = rev ? p_ - 1 - r.lo : r.hi;
+      int64_t tlo = side < 2 ? ulo - 1 : p_ - 2 - uhi, thi = side < 2 ? uhi : p_ - 1 - ulo;
+      if (!(strip_min_area(m, X, b, side % 2, tlo, thi) > 0.0)) return false;
+      if (b_stamp_[b] != stamp_) {
+        b_stamp_[b] = stamp_;
+        aff_b_.push_back(b);
+      }
+    }
+  }
+  for (int64_t b : aff_b_) {
+    double a = area_[b];
+    for (int s = 0; s < 4; ++s) {
+      int64_t c = m.side_curve(b, s);
+      if (c_stamp_[c] != stamp_) continue;
+      double d = new_shoe_[c_slot_[c]] - shoe_[c];
+      a += 0.5 * (m.side_reversed(b, s) ? -d : d);
+    }
+    if (!(a > 0.0)) return false;
+  }
+  // crossings: moved segments against every segment bounding the blocks touched
+  for (size_t s = 0; s < moved_.size(); ++s) {
+    const Range& r = moved_[s];
+    int64_t slo = std::max<int64_t>(r.lo - 1, 0), shi = std::min<int64_t>(r.hi, p_ - 2);
+    const double* q = X + r.c * p_ * 2;
+    double bb[4] = {q[2 * slo], q[2 * slo + 1], q[2 * slo], q[2 * slo + 1]};
+    for (int64_t j = slo + 1; j <= shi + 1; ++j) {
+      bb[0] = std::min(bb[0], q[2 * j]);
+      bb[1] = std::min(bb[1], q[2 * j + 1]);
+      bb[2] = std::max(bb[2], q[2 * j]);
+      bb[3] = std::max(bb[3], q[2 * j + 1]);
+    }
+    for (int64_t b : aff_b_)
+      for (int sd = 0; sd < 4; ++sd) {
+        int64_t cc = m.side_curve(b, sd);
+        const double* cb = c_stamp_[cc] == stamp_ ? &new_bbox_[4 * c_slot_[cc]] : &bbox_[4 * cc];
+        if (cb[2] < bb[0] || cb[0] > bb[2] || cb[3] < bb[1] || cb[1] > bb[3]) continue;
+        const double* o = X + cc * p_ * 2;
+        for (int64_t j = slo; j <= shi; ++j)
+          for (int64_t k = 0; k + 1 < p_; ++k) {
+            if (cc == r.c && k == j) continue;
+            if (segments_cross(q + 2 * j, q + 2 * j + 2, o + 2 * k, o + 2 * k + 2)) return false;
+          }
+      }
+  }
+  return true;
+}
+
+void TrialEngine::accept() {
+  for (size_t s = 0; s < moved_.size(); ++s) {
+    int64_t c = moved_[s].c;
+    double d = new_shoe_[s] - shoe_[c];
+    for (const auto& bs : m.curve_blocks(c)) area_[bs[0]] += 0.5 * (m.side_reversed(bs[0], int(bs[1])) ? -d : d);
+    len_[c] = new_len_[s];
+    shoe_[c] = new_shoe_[s];
+    std::copy(&new_bbox_[4 * s], &new_bbox_[4 * s] + 4, &bbox_[4 * c]);
+  }
+  for (size_t a = 0; a < aff_c_.size(); ++a) {
+    ccs_[aff_c_[a]] = new_ct_[a].cs;
+    cce_[aff_c_[a]] = new_ct_[a].ce;
+  }
+  for (size_t a = 0; a < aff_k_.size(); ++a) ccv_[aff_k_[a]] = new_cv_[a];
+  cs += d_cs_;
+  ce += d_ce_;
+  cv += d_cv_;
+}
+
+void TrialEngine::reject() {
+  for (size_t s = 0; s < saved_idx_.size(); ++s) {
+    x[2 * saved_idx_[s]] = saved_xy_[2 * s];
+    x[2 * saved_idx_[s] + 1] = saved_xy_[2 * s + 1];
+  }
+}
+
+int64_t TrialEngine::n_targets() const {
+  return int64_t(m.interior_curves().size()) * (p_ - 2) + int64_t(m.free_vertices().size());
+}
+
+TrialEngine::MoveType TrialEngine::pick_type(Rng& rng) const {
+  double u = rng.uniform();
+  if (m.free_vertices().empty()) return u < 1.0 / 3.0 ? kPoint : kSection;
+  if (m.interior_curves().empty()) return kVertex;
+  return u < 0.25 ? kPoint : (u < 0.75 ? kSection : kVertex);
+}
+
+void TrialEngine::random_move(Rng& rng, MoveType type, double scale) {
+  const auto& ic = m.interior_curves();
+  if (type == kVertex) {
+    const auto& fv = m.free_vertices();
+    int64_t v = fv[rng.below(int64_t(fv.size()))];
+    double h = std::numeric_limits<double>::infinity();
+    for (int64_t ce : m.vertex_curve_ends(v)) h = std::min(h, spacing[ce / 2]);
+    double dx = scale * h * rng.symmetric(), dy = scale * h * rng.symmetric();
+    displace_vertex(v, dx, dy);
+    return;
+  }
+  int64_t i = ic[rng.below(int64_t(ic.size()))];
+  int64_t jc = 1 + rng.below(p_ - 2);
+  double d = scale * spacing[i] * rng.symmetric();
+  const double* n = normal.data() + i * p_ * 2;
+  if (type == kPoint) {
+    displace(i, jc, d * n[2 * jc], d * n[2 * jc + 1]);
+    return;
+  }
+  int64_t hw = 1 + rng.below(std::max<int64_t>(1, p_ / 2));
+  for (int64_t j = std::max<int64_t>(1, jc - hw); j <= std::min<int64_t>(p_ - 2, jc + hw); ++j) {
+    double c = std::cos(kPi * double(j - jc) / (2.0 * double(hw + 1)));
+    double wt = c * c;
+    displace(i, j, d * wt * n[2 * j], d * wt * n[2 * j + 1]);
+  }
+}
+
+}  // namespace mbtopo

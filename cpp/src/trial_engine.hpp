@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Incremental evaluation of trial moves: the current point array, cached per-curve and
+// per-corner terms, frozen normals, and a local validity test. Private to the optimisers.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "mbtopo/cost.hpp"
+#include "rng.hpp"
+
+namespace mbtopo {
+
+class TrialEngine {
+ public:
+  TrialEngine(const CostModel& m, const CostWeights& w, std::vector<double> x);
+
+  const CostModel& m;
+  CostWeights w;
+  std::vector<double> x;                // current points, nc*p*2
+  std::vector<double> abar, bbar;       // lagged scales
+  std::vector<double> normal;           // frozen unit normals, nc*p*2
+  std::vector<double> spacing;          // frozen l/(p-1) per curve
+  double cv = 0, cs = 0, ce = 0;
+  double total() const { return w.kv * cv + w.ks * cs + w.ke * ce; }
+
+  // Re-space interior curves (kept only if the result is valid), refresh abar/bbar, normals
+  // and spacing, and re-evaluate everything. Returns true if the re-spacing was kept.
+  bool refresh(bool respace);
+  void full_eval();
+
+  // --- one trial move: begin, displace points, delta, then accept or reject ---------------
+  void begin();
+  void displace(int64_t c, int64_t j, double dx, double dy);
+  void displace_vertex(int64_t v, double dx, double dy);  // carries curve points by (1 - s)
+  double delta();       // change of C_t (lagged scales); call once per trial
+  bool valid_local();   // after delta(): no fold, no crossing near the moved points
+  void accept();
+  void reject();
+
+  // random moves of the paper, along frozen normals (used by random search and annealing)
+  enum MoveType { kPoint = 0, kSection = 1, kVertex = 2 };
+  void random_move(Rng& rng, MoveType type, double scale);
+  MoveType pick_type(Rng& rng) const;
+  int64_t n_targets() const;
+
+ private:
+  struct Range {
+    int64_t c, lo, hi;
+  };
+  int64_t p_;
+  std::vector<double> len_, shoe_, bbox_, ccs_, cce_, ccv_, area_;
+  // trial scratch
+  uint32_t stamp_ = 1;
+  std::vector<uint32_t> pt_stamp_, c_stamp_, dep_stamp_, k_stamp_, b_stamp_, cand_stamp_;
+  std::vector<int64_t> c_slot_;
+  std::vector<Range> moved_;
+  std::vector<int64_t> saved_idx_;
+  std::vector<double> saved_xy_;
+  std::vector<double> new_len_, new_shoe_, new_bbox_;   // per moved slot
+  std::vector<int64_t> aff_c_, aff_k_, aff_b_;
+  std::vector<CurveTerm> new_ct_;
+  std::vector<double> new_cv_, new_area_;
+  double d_cv_ = 0, d_cs_ = 0, d_ce_ = 0;
+  void next_stamp();
+  void curve_stats(int64_t c, double& len, double& shoe, double* bb) const;
+  double cur_len(int64_t c) const;
+};
+
+}  // namespace mbtopo
