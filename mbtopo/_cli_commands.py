@@ -24,3 +24,90 @@ def _info(args: argparse.Namespace) -> int:
         for k, v in info.items():
             print(f"{k:13s} {v}")
     return 0
+
+
+@command("domain", "read aerofoil files, build and validate the flow domain, print a summary")
+def _domain_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("files", nargs="+", metavar="FILE", help="aerofoil coordinate files (Selig, Lednicer, x y)")
+    p.add_argument("--farfield", default="box:20", metavar="KIND:N",
+                   help="far field: box:N, circle:N or c:N, N in overall chords (default box:20)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+@_domain_args.run
+def _domain(args: argparse.Namespace) -> int:
+    from .geometry import Domain, parse_farfield
+
+    dom = Domain.from_files(args.files, farfield=parse_farfield(args.farfield))
+    loops = [{"name": lp.name, "kind": lp.kind, "points": len(lp), "features": [int(f) for f in lp.features],
+              "area": lp.area, "bbox": list(lp.bbox), "source": lp.source} for lp in dom.loops]
+    if args.json:
+        print(json.dumps({"farfield": args.farfield, "area": dom.area, "bbox": list(dom.bbox), "loops": loops}))
+    else:
+        print(f"domain: {len(dom.elements)} element(s) in far field {args.farfield}, flow area {dom.area:.9g}")
+        for d in loops:
+            print(f"  {d['name']:24s} {d['kind']:7s} {d['points']:6d} points  {len(d['features']):3d} features "
+                  f"(at {d['features'][:6]}{' ...' if len(d['features']) > 6 else ''})  area {d['area']:.6g}")
+    return 0
+
+
+@command("check", "validate a topology JSON file and print its summary (exit 0 valid, 1 invalid, 2 unreadable)")
+def _check_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("file", metavar="FILE", help="topology file (mbtopo-topology JSON)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+@_check_args.run
+def _check(args: argparse.Namespace) -> int:
+    from .topology import load
+    from .topology.report import check_report
+
+    rep = check_report(load(args.file))
+    if args.json:
+        print(json.dumps(rep))
+    else:
+        ang = rep["corner_angles_deg"]
+        print(f"{args.file}: {'valid' if rep['valid'] else 'INVALID'}: {rep['n_blocks']} blocks, "
+              f"{rep['n_curves']} curves, {rep['n_vertices']} vertices ({rep['n_free_vertices']} free), p = {rep['p']}")
+        print(f"  corner angles {ang['min']:.2f} .. {ang['max']:.2f} deg, mean |90 - angle| "
+              f"{ang['mean_abs_dev_from_90']:.2f}, max {ang['max_abs_dev_from_90']:.2f}")
+        print(f"  valences {rep['valence_histogram']}, chord classes {rep['n_chord_classes']}")
+        for e in rep["errors"]:
+            print(f"  error: {e}")
+    return 0 if rep["valid"] else 1
+
+
+@command("plot", "draw a topology JSON file as PNG or SVG")
+def _plot_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("file", metavar="FILE", help="topology file (mbtopo-topology JSON)")
+    p.add_argument("-o", "--out", metavar="OUT", help="output .png or .svg (default: FILE with .png)")
+    p.add_argument("--before", metavar="FILE0", help="overlay this earlier topology, dashed")
+    p.add_argument("--angles", action="store_true", help="label block corner angles")
+    p.add_argument("--labels", action="store_true", help="label block, curve and vertex ids")
+    p.add_argument("--no-shade", action="store_true", help="do not fill the blocks")
+    p.add_argument("--view", metavar="X0,Y0,X1,Y1", help="show only this window")
+
+
+@_plot_args.run
+def _plot(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from . import plot
+    from .errors import ExportError
+    from .topology import load
+
+    topo = load(args.file)
+    if args.before:
+        fig = plot.overlay(load(args.before), topo)
+    else:
+        fig = plot.topology(topo, show_angles=args.angles, shade=not args.no_shade, labels=args.labels)
+    if args.view:
+        try:
+            x0, y0, x1, y1 = (float(v) for v in args.view.split(","))
+        except ValueError as exc:
+            raise ExportError(f"--view {args.view!r}: expected four numbers X0,Y0,X1,Y1") from exc
+        fig.axes[0].set_xlim(x0, x1)
+        fig.axes[0].set_ylim(y0, y1)
+    out = plot.save(fig, args.out or Path(args.file).with_suffix(".png"))
+    print(out)
+    return 0
