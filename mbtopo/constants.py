@@ -66,3 +66,22 @@ CURVE_END_REL = 1e-7
 #: Around 2 keeps most cells to a handful of segments while long far-field segments cover few
 #: cells; it changes only speed, never the answer.
 CROSSING_GRID_FACTOR = 2.0
+
+# --- topology processing (mbtopo.process) -------------------------------------------------
+
+#: Smoothing of the corner-angle cost for gradient methods, radians: |x|^1.1 is replaced by
+#: (x^2 + eps^2)^0.55 - eps^1.1 (ALGORITHMS.md §5.5). 1e-3 rad = 0.06 degrees: far below any
+#: angle difference that matters for a grid, and large enough that the second derivative at
+#: x = 0 stays finite, so L-BFGS's line search does not stall at a right angle.
+PROCESS_SMOOTH_EPS = 1e-3
+
+#: Random search stops once C_t changed by less than this fraction over three consecutive
+#: windows of trials: "converged to three significant figures" (paper §2.5, ALGORITHMS §9.11).
+PROCESS_CONV_REL = 5e-4
+
+#: Initial d_max of random moves as a fraction of the curve's point spacing l/(p-1) (§9.10);
+#: adapted afterwards to keep the acceptance ratio within 0.2-0.5.
+PROCESS_D_SCALE = 0.25
+
+#: Seconds between calls of the progress callback (and of the Ctrl-C check) during a run.
+PROCESS_PROGRESS_SECONDS = 0.25

@@ -20,16 +20,17 @@ HistoryRow row(const TrialEngine& e, int64_t trial) { return {trial, e.cv, e.cs,
 
 // Step-size control per move type: keep the acceptance ratio within [0.2, 0.5].
 struct StepControl {
+  static constexpr int64_t kWindow = 100;
   double scale[3];
   int64_t tries[3] = {0, 0, 0}, acc[3] = {0, 0, 0};
   explicit StepControl(double s0) : scale{s0, s0, s0} {}
   void record(int t, bool ok) {
     ++tries[t];
     if (ok) ++acc[t];
-    if (tries[t] == 1000) {
-      double rate = double(acc[t]) / 1000.0;
-      if (rate < 0.2) scale[t] *= 0.7;
-      if (rate > 0.5) scale[t] *= 1.4;
+    if (tries[t] == kWindow) {
+      double rate = double(acc[t]) / double(kWindow);
+      if (rate < 0.2) scale[t] *= 0.8;
+      if (rate > 0.5) scale[t] *= 1.25;
       scale[t] = std::min(std::max(scale[t], 1e-9), 2.0);
       tries[t] = acc[t] = 0;
     }
@@ -72,8 +73,7 @@ ProcessResult search(const CostModel& model, const CostWeights& w, const Process
     temp = nup ? -(up / double(nup)) / std::log(0.8) : 0.0;
   }
   int64_t level_tries = 0, level_acc = 0;
-  const int64_t window = std::max<int64_t>(2000, 10 * e.n_targets());
-  double last_window_cost = e.total();
+  double last_refresh_cost = e.total();
   int calm = 0;
   int64_t since_refresh = 0;
   auto t_last = Clock::now();
@@ -104,6 +104,15 @@ ProcessResult search(const CostModel& model, const CostWeights& w, const Process
       ++res.refreshes;
       since_refresh = 0;
       res.history.push_back(row(e, t + 1));
+      // converged to 3 significant figures: C_t (after refresh) steady over 3 refreshes
+      double c = e.total();
+      calm = std::fabs(last_refresh_cost - c) <= opt.conv_rel * std::fabs(c) ? calm + 1 : 0;
+      last_refresh_cost = c;
+      if (!anneal && opt.early_stop && calm >= 3) {
+        res.status = "converged";
+        ++t;
+        break;
+      }
     }
     if (annealing) {
       ++level_tries;
@@ -112,16 +121,6 @@ ProcessResult search(const CostModel& model, const CostWeights& w, const Process
         if (double(level_acc) < 0.01 * double(level)) temp = 0.0;  // frozen: greedy from here
         temp *= 0.9;
         level_tries = level_acc = 0;
-      }
-    }
-    if (!anneal && opt.early_stop && (t + 1) % window == 0) {
-      double c = e.total();
-      calm = std::fabs(last_window_cost - c) <= opt.conv_rel * std::fabs(c) ? calm + 1 : 0;
-      last_window_cost = c;
-      if (calm >= 3) {
-        res.status = "converged";
-        ++t;
-        break;
       }
     }
     if ((t & 4095) == 0 && progress) {

@@ -1,0 +1,142 @@
+"""Minimise C_t over the free points of a topology: one call into the C++ kernel per run."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from .. import _core
+from ..constants import PROCESS_CONV_REL, PROCESS_D_SCALE, PROCESS_PROGRESS_SECONDS, PROCESS_SMOOTH_EPS
+from ..errors import ProcessingError
+from ._arrays import kernel_arrays
+from .cost import cost
+from .result import Result
+from .weights import Weights
+
+__all__ = ["optimise", "diagnostics", "METHODS"]
+
+#: Optimisers: L-BFGS on the smoothed cost (default), the paper's random iterative
+#: improvement, and simulated annealing with the same moves.
+METHODS = {"lbfgs": 0, "random": 1, "anneal": 2}
+
+#: Default trials per interior curve for the stochastic methods (the paper's N, §2.5).
+DEFAULT_TRIALS_PER_CURVE = 15_000
+
+Progress = Callable[[int, int, float], Any]
+
+
+def diagnostics(topology: Any) -> dict[str, float]:
+    """Crossings, hairpins and the smallest block and sub-quad areas of a topology.
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import two_block_shape
+    >>> d = diagnostics(two_block_shape(p=10))
+    >>> d["crossings"], d["hairpins"], d["min_block_area"] > 0
+    (0, 0, True)
+    """
+    r = _core.process_diagnostics(kernel_arrays(topology))
+    return {k: (int(v) if k in ("crossings", "hairpins") else float(v)) for k, v in r.items()}
+
+
+def _int_arg(name: str, v: Any, lo: int) -> int:
+    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < lo:
+        raise ProcessingError(f"{name} must be an integer >= {lo}, got {v!r}")
+    return int(v)
+
+
+def optimise(topology: Any, weights: Weights | None = None, method: str = "lbfgs", *, seed: int = 0,
+             trials_per_curve: int | None = None, progress: Progress | None = None,
+             slide_boundary: bool = False, refresh_every: int = 100, respace: bool = True,
+             early_stop: bool = True, outer_iterations: int = 10, inner_iterations: int = 400,
+             smooth_eps: float = PROCESS_SMOOTH_EPS) -> Result:
+    """Process a topology: minimise C_t = k_v C_v + k_s C_s + k_e C_e (paper §2.4).
+
+    Parameters
+    ----------
+    topology : Topology
+        The initial topology. Exterior curves and fixed vertices never move.
+    weights : Weights, optional
+        Defaults to ``Weights()`` (the paper's k_v = k_e = 0.001, k_s = 1, radians).
+    method : {"lbfgs", "random", "anneal"}
+        ``"lbfgs"``: L-BFGS on the smoothed cost, a-bar and b-bar frozen per outer iteration.
+        ``"random"``: the paper's iterative improvement (random point, section and vertex moves
+        kept only if C_t falls). ``"anneal"``: simulated annealing with the same moves,
+        finished by greedy descent.
+    seed : int
+        Seed of the kernel's own PRNG (xoshiro256**): a run is reproducible for a seed.
+    trials_per_curve : int, optional
+        N of the paper: random/anneal make N times (number of interior curves) trials.
+        Default 15,000. Ignored by lbfgs.
+    progress : callable, optional
+        ``progress(trials, accepted, cost)`` called about every 0.25 s; returning ``False``
+        stops the run. Ctrl-C also stops it; either way the state reached is returned with
+        ``status == "interrupted"``.
+    slide_boundary : bool
+        Sliding boundary vertices along the geometry is not implemented; ``True`` raises.
+    refresh_every : int
+        Accepted moves between refreshes of a-bar, b-bar (and re-spacing); the paper's 100.
+    respace : bool
+        Re-space interior curves by arclength at each refresh (the tangential rule).
+    early_stop : bool
+        random: stop once C_t has converged to three significant figures.
+    outer_iterations, inner_iterations : int
+        lbfgs: refreshes of a-bar/b-bar, and iterations between them.
+    smooth_eps : float
+        lbfgs: smoothing of ``|x|^1.1`` at ``x = 0``, radians.
+
+    Returns
+    -------
+    Result
+
+    Raises
+    ------
+    ProcessingError
+        An unknown method, a bad parameter, or ``slide_boundary=True``.
+    TopologyError
+        A topology the kernel cannot process (see :func:`mbtopo.process.cost`).
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import two_block_shape
+    >>> r = optimise(two_block_shape(p=10), Weights(kv=1e-3, ke=0.0))
+    >>> r.final.total < r.initial.total, r.diagnostics["crossings"]
+    (True, 0)
+    """
+    w = weights if weights is not None else Weights()
+    if not isinstance(w, Weights):
+        raise ProcessingError(f"weights must be a mbtopo.process.Weights, got {type(w).__name__}")
+    if method not in METHODS:
+        raise ProcessingError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    if slide_boundary:
+        raise ProcessingError("slide_boundary=True is not implemented: boundary vertices stay fixed "
+                              "(the paper's rule); use slide_boundary=False")
+    n_per = DEFAULT_TRIALS_PER_CURVE if trials_per_curve is None else _int_arg("trials_per_curve", trials_per_curve, 0)
+    refresh_every = _int_arg("refresh_every", refresh_every, 1)
+    outer_iterations = _int_arg("outer_iterations", outer_iterations, 1)
+    inner_iterations = _int_arg("inner_iterations", inner_iterations, 1)
+    seed = _int_arg("seed", seed, 0)
+    if not (np.isfinite(smooth_eps) and smooth_eps > 0):
+        raise ProcessingError(f"smooth_eps must be a positive number, got {smooth_eps!r}")
+    if progress is not None and not callable(progress):
+        raise ProcessingError("progress must be callable or None")
+    arrays = kernel_arrays(topology)
+    initial = cost(topology, w)
+    n_interior = int(arrays["curve_interior"].sum())
+    t0 = time.perf_counter()
+    r = _core.process_optimise(
+        arrays, w.kv, w.ks, w.ke, w.degrees, METHODS[method], seed % (1 << 64), n_per * max(n_interior, 1),
+        refresh_every, respace, early_stop, PROCESS_CONV_REL, float(smooth_eps), outer_iterations,
+        inner_iterations, PROCESS_D_SCALE, PROCESS_PROGRESS_SECONDS, progress)
+    seconds = time.perf_counter() - t0
+    processed = topology.with_points(r["points"])
+    h = np.asarray(r["history"])
+    history = {"trial": h[:, 0].astype(np.int64), "cv": h[:, 1], "cs": h[:, 2], "ce": h[:, 3], "total": h[:, 4]}
+    return Result(topology=processed, initial=initial, final=cost(processed, w), history=history,
+                  method=method, status=str(r["status"]), trials=int(r["trials"]),
+                  accepted=int(r["accepted"]), refreshes=int(r["refreshes"]),
+                  rejected_invalid=int(r["rejected_invalid"]), seconds=seconds,
+                  diagnostics=diagnostics(processed))

@@ -1,0 +1,69 @@
+"""The outcome of one processing run: the processed topology, histories and diagnostics."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .cost import CostBreakdown
+
+__all__ = ["Result"]
+
+
+@dataclass(frozen=True)
+class Result:
+    """What :func:`mbtopo.process.optimise` returns.
+
+    Attributes
+    ----------
+    topology : Topology
+        The processed topology (same structure, curves reshaped, free vertices moved).
+    initial, final : CostBreakdown
+        Cost of the input and of the result, each with a-bar, b-bar computed on its own shape.
+    history : dict of ndarray
+        ``trial`` (trials, or L-BFGS iterations, so far), ``cv``, ``cs``, ``ce``, ``total``,
+        recorded at every refresh of the lagged scales.
+    method, status : str
+        The optimiser; ``"converged"``, ``"budget"`` (all trials used) or ``"interrupted"``.
+    trials, accepted, refreshes, rejected_invalid : int
+        Trial moves (iterations for L-BFGS), accepted ones, a-bar/b-bar refreshes, and moves
+        rejected only because they would fold or cross.
+    seconds : float
+        Wall time of the run.
+    diagnostics : dict
+        ``crossings``, ``hairpins``, ``min_block_area``, ``min_subquad_area`` of the result.
+    """
+
+    topology: Any
+    initial: CostBreakdown
+    final: CostBreakdown
+    history: dict[str, np.ndarray] = field(repr=False)
+    method: str
+    status: str
+    trials: int
+    accepted: int
+    refreshes: int
+    rejected_invalid: int
+    seconds: float
+    diagnostics: dict[str, float]
+
+    def table(self) -> str:
+        """A before/after table of the cost terms and corner-angle statistics."""
+        rows = [("C_t", "total"), ("C_v", "cv"), ("C_s", "cs"), ("C_e", "ce")]
+        lines = [f"{'term':<22s}{'before':>14s}{'after':>14s}"]
+        for label, key in rows:
+            lines.append(f"{label:<22s}{getattr(self.initial, key):>14.6g}{getattr(self.final, key):>14.6g}")
+        for label, fn in (("corner angle min (deg)", np.min), ("corner angle max (deg)", np.max)):
+            a, b = self.initial.corner_degrees, self.final.corner_degrees
+            if a.size:
+                lines.append(f"{label:<22s}{float(fn(a)):>14.2f}{float(fn(b)):>14.2f}")
+        for label, cb in (("before", self.initial), ("after", self.final)):
+            if cb.corner_theta.size:
+                dev = np.abs(cb.corner_degrees - 90.0)
+                lines.append(f"|angle - 90| {label:<9s} mean {dev.mean():.2f}  max {dev.max():.2f} deg")
+        lines.append(f"{self.method}: {self.status}, {self.trials} trials, {self.accepted} accepted, "
+                     f"{self.seconds:.3f} s; crossings {self.diagnostics['crossings']}, "
+                     f"hairpins {self.diagnostics['hairpins']}")
+        return "\n".join(lines)
