@@ -86,6 +86,10 @@ CostModel::CostModel(TopologyArrays t) : t_(std::move(t)) {
       add_unique(endc_[2 * k.c_out + (k.out_start ? 0 : 1)], id);
       add_unique(endc_[2 * k.c_in + (k.in_start ? 0 : 1)], id);
     }
+  strip_ok_.assign(2 * nb, 1);
+  for (int64_t b = 0; b < nb; ++b)
+    for (int k = 0; k < 4; ++k)
+      if (t_.block_corners[b * 4 + k] == t_.block_corners[b * 4 + (k + 1) % 4]) strip_ok_[2 * b + (k + 1) % 2] = 0;
   vce_.assign(nv, {});
   for (int64_t c = 0; c < nc; ++c)
     for (int e = 0; e < 2; ++e) vce_[t_.curve_ends[2 * c + e]].push_back(2 * c + e);

@@ -31,6 +31,7 @@ double block_area(const CostModel& m, const double* x, int64_t b) {
 
 double strip_min_area(const CostModel& m, const double* x, int64_t b, int pair, int64_t tlo, int64_t thi) {
   const int64_t p = m.p();
+  if (!m.strip_checked(b, pair)) return std::numeric_limits<double>::infinity();
   tlo = std::max<int64_t>(tlo, 0);
   thi = std::min<int64_t>(thi, p - 2);
   double mn = std::numeric_limits<double>::infinity();

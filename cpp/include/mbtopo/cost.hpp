@@ -69,6 +69,10 @@ class CostModel {
   // Curves incident to vertex v, as curve*2 + end.
   const std::vector<int64_t>& vertex_curve_ends(int64_t v) const { return vce_[v]; }
   const std::vector<int64_t>& free_vertices() const { return freev_; }
+  // False for the strip between the two sides next to a pinch (a closed side from a vertex to
+  // itself, as in a C-block): those sides face each other across the closed side's loop, so
+  // their ruled sub-quads do not describe the block.
+  bool strip_checked(int64_t b, int pair) const { return strip_ok_[2 * b + pair] != 0; }
 
   // Storage index in curve c of CCW point t of side s of block b.
   int64_t side_curve(int64_t b, int s) const { return t_.block_sides[(b * 4 + s) * 2]; }
@@ -99,6 +103,7 @@ class CostModel {
   std::vector<std::array<Opposite, 2>> opp_;
   std::vector<Corner> corners_;
   std::vector<int64_t> interior_, freev_;
+  std::vector<uint8_t> strip_ok_;
   std::vector<std::vector<int64_t>> dep_, endc_, vce_;
   std::vector<std::vector<std::array<int64_t, 2>>> cblk_;
 };

@@ -19,7 +19,8 @@ double block_area(const CostModel& m, const double* x, int64_t b);
 // Point t (CCW order, 0..p-1) of side s of block b.
 const double* side_point(const CostModel& m, const double* x, int64_t b, int s, int64_t t);
 // Smallest signed area of the sub-quads (P_t, P_t+1, Q_p-2-t, Q_p-1-t) between side `pair` and
-// side `pair`+2 of block b, for t in [tlo, thi] (clipped to 0..p-2).
+// side `pair`+2 of block b, for t in [tlo, thi] (clipped to 0..p-2); +inf for a strip that
+// is not checked (CostModel::strip_checked).
 double strip_min_area(const CostModel& m, const double* x, int64_t b, int pair, int64_t tlo, int64_t thi);
 // Strict (proper) crossing of segments ab and cd; segments sharing an end point never cross.
 bool segments_cross(const double* a, const double* b, const double* c, const double* d);
