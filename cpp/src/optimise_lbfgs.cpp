@@ -98,6 +98,8 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
   auto t_last = Clock::now();
   int64_t iters = 0;
   double prev_outer = e.total();
+  double best_cost = e.total();  // C_t right after a refresh: abar, bbar of that shape
+  std::vector<double> best_x = e.x;
   bool stop = false;
   for (int64_t outer = 0; outer < opt.outer_iterations && !stop; ++outer) {
     Dofs dofs(model, e);
@@ -194,12 +196,16 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
     ++res.refreshes;
     res.history.push_back({iters, e.cv, e.cs, e.ce, e.total()});
     double now_cost = e.total();
+    if (now_cost < best_cost) {
+      best_cost = now_cost;
+      best_x = e.x;
+    }
     if (std::fabs(prev_outer - now_cost) <= 1e-9 * std::fabs(now_cost)) break;
     prev_outer = now_cost;
   }
   res.trials = iters;
   res.accepted = iters;
-  res.points = e.x;
+  res.points = e.total() <= best_cost ? e.x : best_x;
   return res;
 }
 

@@ -55,8 +55,10 @@ ProcessResult search(const CostModel& model, const CostWeights& w, const Process
   const int64_t T = std::max<int64_t>(opt.trials, 0);
   // annealing schedule: T0 from 200 sample moves (uphill acceptance 0.8), geometric cooling
   double temp = 0.0;
-  const int64_t level = std::max<int64_t>(10 * e.n_targets(), 100);
   const int64_t anneal_end = anneal ? int64_t(0.8 * double(T)) : 0;
+  // levels of 10 trials per target, at least 20 levels; cool geometrically to 1e-4 T0
+  const int64_t level = std::max<int64_t>(1, std::min<int64_t>(10 * e.n_targets(), anneal_end / 20));
+  const double cooling = std::pow(1e-4, 1.0 / std::max(1.0, double(anneal_end) / double(level)));
   if (anneal) {
     double up = 0.0;
     int64_t nup = 0;
@@ -73,7 +75,10 @@ ProcessResult search(const CostModel& model, const CostWeights& w, const Process
     temp = nup ? -(up / double(nup)) / std::log(0.8) : 0.0;
   }
   int64_t level_tries = 0, level_acc = 0;
-  double last_refresh_cost = e.total();
+  const int64_t window = 2000 * std::max<int64_t>(1, int64_t(model.interior_curves().size()));
+  double last_window_cost = e.total();
+  double best_cost = e.total();
+  std::vector<double> best_x = e.x;
   int calm = 0;
   int64_t since_refresh = 0;
   auto t_last = Clock::now();
@@ -104,11 +109,17 @@ ProcessResult search(const CostModel& model, const CostWeights& w, const Process
       ++res.refreshes;
       since_refresh = 0;
       res.history.push_back(row(e, t + 1));
-      // converged to 3 significant figures: C_t (after refresh) steady over 3 refreshes
+      if (e.total() < best_cost) {  // C_t right after a refresh: abar, bbar of this shape
+        best_cost = e.total();
+        best_x = e.x;
+      }
+    }
+    // converged to 3 significant figures: C_t steady over two consecutive windows of trials
+    if (!anneal && opt.early_stop && (t + 1) % window == 0) {
       double c = e.total();
-      calm = std::fabs(last_refresh_cost - c) <= opt.conv_rel * std::fabs(c) ? calm + 1 : 0;
-      last_refresh_cost = c;
-      if (!anneal && opt.early_stop && calm >= 3) {
+      calm = std::fabs(last_window_cost - c) <= opt.conv_rel * std::fabs(c) ? calm + 1 : 0;
+      last_window_cost = c;
+      if (calm >= 2) {
         res.status = "converged";
         ++t;
         break;
@@ -119,7 +130,7 @@ ProcessResult search(const CostModel& model, const CostWeights& w, const Process
       if (ok) ++level_acc;
       if (level_tries == level) {
         if (double(level_acc) < 0.01 * double(level)) temp = 0.0;  // frozen: greedy from here
-        temp *= 0.9;
+        temp *= cooling;
         level_tries = level_acc = 0;
       }
     }
@@ -138,6 +149,11 @@ ProcessResult search(const CostModel& model, const CostWeights& w, const Process
   res.trials = t;
   e.refresh(false);
   res.history.push_back(row(e, t));
+  // the best state met at a refresh (annealing may end above it)
+  if (best_cost < e.total()) {
+    e.x = best_x;
+    e.refresh(false);
+  }
   res.points = e.x;
   return res;
 }

@@ -1,0 +1,109 @@
+"""The optimisers: validity guards, fixed points, determinism, progress/interruption, and the
+equal-angle property at 3- and 5-valent vertices."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from mbtopo.errors import ProcessingError
+from mbtopo.process import Weights, optimise
+from mbtopo.process.cases import patch, star
+from mbtopo.topology.examples import c3_naca0012, o8_naca0012
+
+CASES = {
+    "o8": lambda: o8_naca0012(p=12, n=40),
+    "c3": lambda: c3_naca0012(p=16, n=40, lean_deg=17.0),
+    "patch": lambda: patch(3, 3, p=10, seed=1),
+}
+
+
+@pytest.mark.parametrize("method", ["lbfgs", "random", "anneal"])
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_result_is_valid_and_fixed_points_do_not_move(name: str, method: str) -> None:
+    topo = CASES[name]()
+    # the paper's C_e drives O8's middle ring to the far field (ALGORITHMS.md §13.4): k_e = 0 there
+    w = Weights(ke=0.0) if name == "o8" else Weights()
+    res = optimise(topo, w, method=method, trials_per_curve=2000, inner_iterations=100)
+    assert res.final.total < res.initial.total
+    d = res.diagnostics
+    assert d["crossings"] == 0 and d["min_block_area"] > 0 and d["min_subquad_area"] > 0
+    res.topology.validate()
+    a, b = topo.kernel_arrays(), res.topology.kernel_arrays()
+    ext = ~a["curve_interior"].astype(bool)
+    assert np.array_equal(a["points"][ext], b["points"][ext])
+    fixed = ~a["vertex_free"].astype(bool)
+    assert np.array_equal(a["vertex_xy"][fixed], b["vertex_xy"][fixed])
+    assert not np.array_equal(a["points"], b["points"])
+    h = res.history
+    assert len(h["total"]) >= 2 and set(h) == {"trial", "cv", "cs", "ce", "total"}
+    np.testing.assert_allclose(h["total"], w.kv * h["cv"] + w.ks * h["cs"] + w.ke * h["ce"], rtol=1e-12)
+
+
+@pytest.mark.parametrize("method", ["lbfgs", "random", "anneal"])
+def test_never_worse_than_the_start_with_the_paper_expansion_term(method: str) -> None:
+    # With k_e > 0 the lagged scales let O8's ring run to the far field; measured with a-bar,
+    # b-bar of each shape the run is then uphill. The best state at a refresh is returned.
+    topo = o8_naca0012(p=12, n=40)
+    res = optimise(topo, Weights(ke=1e-2), method=method, trials_per_curve=2000, inner_iterations=100)
+    assert res.final.total <= res.history["total"][0] * (1 + 1e-12)
+    assert res.diagnostics["crossings"] == 0 and res.diagnostics["min_subquad_area"] > 0
+
+
+@pytest.mark.parametrize("method", ["random", "anneal"])
+def test_stochastic_methods_are_deterministic_for_a_seed(method: str) -> None:
+    topo = patch(3, 2, p=8, seed=2)
+    r1 = optimise(topo, method=method, seed=7, trials_per_curve=1000)
+    r2 = optimise(topo, method=method, seed=7, trials_per_curve=1000)
+    r3 = optimise(topo, method=method, seed=8, trials_per_curve=1000)
+    assert np.array_equal(r1.topology.kernel_arrays()["points"], r2.topology.kernel_arrays()["points"])
+    assert r1.accepted == r2.accepted and r1.trials == r2.trials
+    assert not np.array_equal(r1.topology.kernel_arrays()["points"], r3.topology.kernel_arrays()["points"])
+
+
+def test_progress_can_stop_a_run_and_the_state_is_returned() -> None:
+    topo = patch(4, 4, p=12, seed=3)
+    calls: list[tuple[int, int, float]] = []
+
+    def stop(trials: int, accepted: int, c: float) -> bool:
+        calls.append((trials, accepted, c))
+        return False
+
+    res = optimise(topo, method="random", trials_per_curve=10_000_000, progress=stop, early_stop=False)
+    assert res.status == "interrupted" and len(calls) == 1
+    assert 0 < res.trials < 10_000_000 * 24
+    assert res.final.total < res.initial.total and res.diagnostics["crossings"] == 0
+
+
+def test_progress_errors_propagate() -> None:
+    def bad(trials: int, accepted: int, c: float) -> None:
+        raise RuntimeError("progress failed")
+
+    with pytest.raises(RuntimeError, match="progress failed"):
+        optimise(patch(4, 4, p=12), method="random", trials_per_curve=10_000_000, progress=bad, early_stop=False)
+
+
+def test_bad_arguments() -> None:
+    t = patch(2, 2, p=6)
+    with pytest.raises(ProcessingError, match="unknown method 'newton'"):
+        optimise(t, method="newton")
+    with pytest.raises(ProcessingError, match="slide_boundary=True is not implemented"):
+        optimise(t, slide_boundary=True)
+    with pytest.raises(ProcessingError, match="trials_per_curve must be an integer >= 0"):
+        optimise(t, method="random", trials_per_curve=-5)
+    with pytest.raises(ProcessingError, match="weights must be a mbtopo.process.Weights"):
+        optimise(t, weights={"kv": 1})  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("n,offset", [(3, (0.12, 0.05)), (5, (0.1, -0.06))])
+@pytest.mark.parametrize("method", ["lbfgs", "random"])
+def test_equal_corner_angles_at_an_n_valent_vertex(n: int, offset: tuple[float, float], method: str) -> None:
+    topo = star(n, p=10, offset=offset)
+    w = Weights(kv=1.0, ks=0.0, ke=0.0)  # nothing but the corner angles pulls the centre
+    res = optimise(topo, w, method=method, trials_per_curve=20_000)
+    c = res.final
+    centre = c.corner_degrees[c.corner_index == 0]  # corner 0 of every block is the centre
+    start = res.initial.corner_degrees[res.initial.corner_index == 0]
+    assert len(centre) == n
+    assert np.ptp(start) > 5.0
+    np.testing.assert_allclose(centre, 360.0 / n, atol=0.5)
