@@ -50,22 +50,6 @@ double strip_min_area(const CostModel& m, const double* x, int64_t b, int pair, 
 }
 
 namespace {
-inline double orient(const double* a, const double* b, const double* c) {
-  return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
-}
-inline bool same(const double* a, const double* b) { return a[0] == b[0] && a[1] == b[1]; }
-}  // namespace
-
-bool segments_cross(const double* a, const double* b, const double* c, const double* d) {
-  if (same(a, c) || same(a, d) || same(b, c) || same(b, d)) return false;
-  if (std::max(a[0], b[0]) < std::min(c[0], d[0]) || std::max(c[0], d[0]) < std::min(a[0], b[0]) ||
-      std::max(a[1], b[1]) < std::min(c[1], d[1]) || std::max(c[1], d[1]) < std::min(a[1], b[1]))
-    return false;
-  double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
-  return ((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0));
-}
-
-namespace {
 int64_t count_crossings(const CostModel& m, const double* x, bool stop_at_first) {
   const int64_t nc = m.nc(), p = m.p(), ns = nc * (p - 1);
   double lo[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};

@@ -240,29 +240,52 @@ bool TrialEngine::valid_local() {
     }
     if (!(a > 0.0)) return false;
   }
-  // crossings: moved segments against every segment bounding the blocks touched
+  // crossings: moved segments against every segment bounding the blocks touched, culled by
+  // the bounding boxes of the candidate curve, of the moved range and of chunks of it
+  constexpr int64_t kChunk = 6;
   for (size_t s = 0; s < moved_.size(); ++s) {
     const Range& r = moved_[s];
     int64_t slo = std::max<int64_t>(r.lo - 1, 0), shi = std::min<int64_t>(r.hi, p_ - 2);
     const double* q = X + r.c * p_ * 2;
+    chunk_box_.clear();
     double bb[4] = {q[2 * slo], q[2 * slo + 1], q[2 * slo], q[2 * slo + 1]};
-    for (int64_t j = slo + 1; j <= shi + 1; ++j) {
-      bb[0] = std::min(bb[0], q[2 * j]);
-      bb[1] = std::min(bb[1], q[2 * j + 1]);
-      bb[2] = std::max(bb[2], q[2 * j]);
-      bb[3] = std::max(bb[3], q[2 * j + 1]);
+    for (int64_t c0 = slo; c0 <= shi; c0 += kChunk) {
+      int64_t c1 = std::min(shi, c0 + kChunk - 1);
+      double cb[4] = {q[2 * c0], q[2 * c0 + 1], q[2 * c0], q[2 * c0 + 1]};
+      for (int64_t j = c0 + 1; j <= c1 + 1; ++j) {
+        cb[0] = std::min(cb[0], q[2 * j]);
+        cb[1] = std::min(cb[1], q[2 * j + 1]);
+        cb[2] = std::max(cb[2], q[2 * j]);
+        cb[3] = std::max(cb[3], q[2 * j + 1]);
+      }
+      chunk_box_.insert(chunk_box_.end(), cb, cb + 4);
+      bb[0] = std::min(bb[0], cb[0]);
+      bb[1] = std::min(bb[1], cb[1]);
+      bb[2] = std::max(bb[2], cb[2]);
+      bb[3] = std::max(bb[3], cb[3]);
     }
+    const int64_t nchunk = int64_t(chunk_box_.size() / 4);
     for (int64_t b : aff_b_)
       for (int sd = 0; sd < 4; ++sd) {
         int64_t cc = m.side_curve(b, sd);
         const double* cb = c_stamp_[cc] == stamp_ ? &new_bbox_[4 * c_slot_[cc]] : &bbox_[4 * cc];
         if (cb[2] < bb[0] || cb[0] > bb[2] || cb[3] < bb[1] || cb[1] > bb[3]) continue;
         const double* o = X + cc * p_ * 2;
-        for (int64_t j = slo; j <= shi; ++j)
-          for (int64_t k = 0; k + 1 < p_; ++k) {
-            if (cc == r.c && k == j) continue;
-            if (segments_cross(q + 2 * j, q + 2 * j + 2, o + 2 * k, o + 2 * k + 2)) return false;
+        for (int64_t k = 0; k + 1 < p_; ++k) {
+          const double *e0 = o + 2 * k, *e1 = e0 + 2;
+          double lx = std::min(e0[0], e1[0]), hx = std::max(e0[0], e1[0]);
+          double ly = std::min(e0[1], e1[1]), hy = std::max(e0[1], e1[1]);
+          if (hx < bb[0] || lx > bb[2] || hy < bb[1] || ly > bb[3]) continue;
+          for (int64_t ch = 0; ch < nchunk; ++ch) {
+            const double* kb = &chunk_box_[4 * ch];
+            if (hx < kb[0] || lx > kb[2] || hy < kb[1] || ly > kb[3]) continue;
+            int64_t j1 = std::min(shi, slo + (ch + 1) * kChunk - 1);
+            for (int64_t j = slo + ch * kChunk; j <= j1; ++j) {
+              if (cc == r.c && k == j) continue;
+              if (segments_cross(q + 2 * j, q + 2 * j + 2, e0, e1)) return false;
+            }
           }
+        }
       }
   }
   return true;

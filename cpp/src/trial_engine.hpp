@@ -59,7 +59,7 @@ class TrialEngine {
   std::vector<double> new_len_, new_shoe_, new_bbox_;   // per moved slot
   std::vector<int64_t> aff_c_, aff_k_, aff_b_;
   std::vector<CurveTerm> new_ct_;
-  std::vector<double> new_cv_, new_area_;
+  std::vector<double> new_cv_, new_area_, chunk_box_;
   double d_cv_ = 0, d_cs_ = 0, d_ce_ = 0;
   void next_stamp();
   void curve_stats(int64_t c, double& len, double& shoe, double* bb) const;

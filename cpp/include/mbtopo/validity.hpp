@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Validity of a processed topology: no crossing curves, no folded block, positive sub-quads.
 #pragma once
+#include <algorithm>
 #include <cstdint>
 
 #include "mbtopo/cost.hpp"
@@ -23,7 +24,18 @@ const double* side_point(const CostModel& m, const double* x, int64_t b, int s, 
 // is not checked (CostModel::strip_checked).
 double strip_min_area(const CostModel& m, const double* x, int64_t b, int pair, int64_t tlo, int64_t thi);
 // Strict (proper) crossing of segments ab and cd; segments sharing an end point never cross.
-bool segments_cross(const double* a, const double* b, const double* c, const double* d);
+inline bool segments_cross(const double* a, const double* b, const double* c, const double* d) {
+  if (std::max(a[0], b[0]) < std::min(c[0], d[0]) || std::max(c[0], d[0]) < std::min(a[0], b[0]) ||
+      std::max(a[1], b[1]) < std::min(c[1], d[1]) || std::max(c[1], d[1]) < std::min(a[1], b[1]))
+    return false;
+  auto same = [](const double* u, const double* v) { return u[0] == v[0] && u[1] == v[1]; };
+  if (same(a, c) || same(a, d) || same(b, c) || same(b, d)) return false;
+  auto orient = [](const double* u, const double* v, const double* w) {
+    return (v[0] - u[0]) * (w[1] - u[1]) - (v[1] - u[1]) * (w[0] - u[0]);
+  };
+  double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+  return ((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0));
+}
 // Whole-topology diagnostics (segment crossings via a uniform grid hash).
 Diagnostics diagnose(const CostModel& m, const double* x);
 // True iff no crossing, every block area and every sub-quad area is positive.
