@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <unordered_map>
 #include <vector>
 
 #include "mbtopo/validity.hpp"
@@ -69,22 +68,33 @@ int64_t count_crossings(const CostModel& m, const double* x, bool stop_at_first)
     double r = (v - lo[a]) / (a ? hy : hx);
     return std::clamp<int64_t>(int64_t(r), 0, (a ? ny : nx) - 1);
   };
-  std::unordered_map<int64_t, std::vector<int64_t>> grid;
-  grid.reserve(size_t(ns) * 2);
-  for (int64_t s = 0; s < ns; ++s) {
-    int64_t c = s / (p - 1), j = s % (p - 1);
-    const double* a = x + (c * p + j) * 2;
-    const double* b = a + 2;
-    int64_t i0 = cell(std::min(a[0], b[0]), 0), i1 = cell(std::max(a[0], b[0]), 0);
-    int64_t j0 = cell(std::min(a[1], b[1]), 1), j1 = cell(std::max(a[1], b[1]), 1);
-    for (int64_t ii = i0; ii <= i1; ++ii)
-      for (int64_t jj = j0; jj <= j1; ++jj) grid[ii * ny + jj].push_back(s);
+  // uniform grid as compressed rows: cell -> segments whose bounding box touches it
+  auto cells_of = [&](int64_t sg, int64_t* r) {
+    const double* a = x + ((sg / (p - 1)) * p + sg % (p - 1)) * 2;
+    r[0] = cell(std::min(a[0], a[2]), 0);
+    r[1] = cell(std::max(a[0], a[2]), 0);
+    r[2] = cell(std::min(a[1], a[3]), 1);
+    r[3] = cell(std::max(a[1], a[3]), 1);
+  };
+  std::vector<int64_t> start(size_t(nx * ny + 1), 0);
+  int64_t r[4];
+  for (int64_t sg = 0; sg < ns; ++sg) {
+    cells_of(sg, r);
+    for (int64_t ii = r[0]; ii <= r[1]; ++ii)
+      for (int64_t jj = r[2]; jj <= r[3]; ++jj) ++start[ii * ny + jj + 1];
+  }
+  for (size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
+  std::vector<int64_t> fill(start.begin(), start.end() - 1), segs(size_t(start.back()));
+  for (int64_t sg = 0; sg < ns; ++sg) {
+    cells_of(sg, r);
+    for (int64_t ii = r[0]; ii <= r[1]; ++ii)
+      for (int64_t jj = r[2]; jj <= r[3]; ++jj) segs[fill[ii * ny + jj]++] = sg;
   }
   int64_t count = 0;
-  for (auto& [key, segs] : grid) {
+  for (int64_t key = 0; key < nx * ny; ++key) {
     int64_t ci = key / ny, cj = key % ny;
-    for (size_t u = 0; u < segs.size(); ++u)
-      for (size_t v = u + 1; v < segs.size(); ++v) {
+    for (int64_t u = start[key]; u < start[key + 1]; ++u)
+      for (int64_t v = u + 1; v < start[key + 1]; ++v) {
         int64_t s1 = segs[u], s2 = segs[v];
         const double* a = x + ((s1 / (p - 1)) * p + s1 % (p - 1)) * 2;
         const double* c = x + ((s2 / (p - 1)) * p + s2 % (p - 1)) * 2;
