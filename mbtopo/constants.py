@@ -67,6 +67,16 @@ CURVE_END_REL = 1e-7
 #: cells; it changes only speed, never the answer.
 CROSSING_GRID_FACTOR = 2.0
 
+#: Largest coordinate magnitude a file may hold. Areas and cross products square coordinates;
+#: 1e100 keeps those (1e200) far from float64 overflow (1.8e308), and no real geometry, in any
+#: unit, comes near it.
+MAX_COORDINATE = 1e100
+
+#: The crossing search stops after this many crossing segment pairs: a badly folded topology
+#: (everything collapsed onto a point is quadratic in the segment count) is reported quickly,
+#: and diagnostics()["crossings"] saturates at this value.
+MAX_CROSSINGS_LISTED = 10_000
+
 # --- topology processing (mbtopo.process) -------------------------------------------------
 
 #: Smoothing of the corner-angle cost for gradient methods, radians: |x|^1.1 is replaced by
@@ -75,8 +85,8 @@ CROSSING_GRID_FACTOR = 2.0
 #: x = 0 stays finite, so L-BFGS's line search does not stall at a right angle.
 PROCESS_SMOOTH_EPS = 1e-3
 
-#: Random search stops once C_t changed by less than this fraction over three consecutive
-#: windows of trials: "converged to three significant figures" (paper §2.5, ALGORITHMS §9.11).
+#: Random search stops once C_t changed by less than this fraction over two consecutive
+#: windows of 2000 trials per interior curve: "converged to three significant figures" (paper §2.5, ALGORITHMS §9.11).
 PROCESS_CONV_REL = 5e-4
 
 #: Initial d_max of random moves as a fraction of the curve's point spacing l/(p-1) (§9.10);

@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
+from .. import constants
 from ..errors import TopologyError
 from ..geometry.domain import Domain
 
@@ -205,8 +206,25 @@ class Topology:
         if not np.isfinite(pts).all():
             bad = int(np.flatnonzero(~np.isfinite(pts).all(axis=(1, 2)))[0])
             raise TopologyError(f"curve {bad}: points not finite")
+        big = constants.MAX_COORDINATE
+        if (np.abs(xy) > big).any():
+            raise TopologyError(f"vertex {int(np.flatnonzero((np.abs(xy) > big).any(axis=1))[0])}: coordinate "
+                                f"beyond constants.MAX_COORDINATE = {big:g}")
+        if (np.abs(pts) > big).any():
+            raise TopologyError(f"curve {int(np.flatnonzero((np.abs(pts) > big).any(axis=(1, 2)))[0])}: a point "
+                                f"beyond constants.MAX_COORDINATE = {big:g}")
         for v in np.flatnonzero((vloop < -1) | (vloop >= nloops)):
             raise TopologyError(f"vertex {v}: loop index {vloop[v]} out of range (domain has {nloops} loops)")
+        on_tol = constants.ON_LOOP_REL * domain.diagonal
+        for v in np.flatnonzero(vloop >= 0):
+            lp = domain.loops[vloop[v]]
+            if not (np.isfinite(vs[v]) and 0.0 <= vs[v] < lp.length):
+                raise TopologyError(f"vertex {v}: arclength {float(vs[v])!r} is not in [0, {lp.length!r}) of "
+                                    f"loop {lp.name!r}")
+            off = float(np.hypot(*(lp.point_at(vs[v]) - xy[v])))
+            if off > on_tol:
+                raise TopologyError(f"vertex {v}: lies {off:.3g} from its loop {lp.name!r} at arclength "
+                                    f"{float(vs[v])!r} (more than ON_LOOP_REL * diagonal = {on_tol:.3g})")
         for c in range(nc):
             for e in ends[c]:
                 if not 0 <= e < nv:
@@ -220,8 +238,8 @@ class Topology:
                         raise TopologyError(f"exterior curve {c} lies on loop {domain.loops[lp].name!r} but its "
                                             f"end vertex {e} is not on that loop")
                     if s != vs[e]:
-                        raise TopologyError(f"exterior curve {c}: parameter {s!r} differs from vertex {e}'s "
-                                            f"arclength {vs[e]!r} on loop {domain.loops[lp].name!r}")
+                        raise TopologyError(f"exterior curve {c}: parameter {float(s)!r} differs from vertex {e}'s "
+                                            f"arclength {float(vs[e])!r} on loop {domain.loops[lp].name!r}")
             if not (np.array_equal(pts[c, 0], xy[ends[c, 0]]) and np.array_equal(pts[c, -1], xy[ends[c, 1]])):
                 raise TopologyError(f"curve {c}: end points differ from the coordinates of its vertices "
                                     f"{ends[c, 0]} and {ends[c, 1]}")
@@ -235,6 +253,9 @@ class Topology:
                     raise TopologyError(f"block {b} side {s}: curve {c} out of range 0..{nc - 1}")
                 if rev not in (0, 1):
                     raise TopologyError(f"block {b} side {s}: reversed flag must be 0 or 1, got {rev}")
+                if rev and cloop[c] >= 0:
+                    raise TopologyError(f"block {b} side {s} uses exterior curve {c} reversed; a block side on a "
+                                        f"loop runs in the loop direction (the domain lies on its left)")
                 a, z = blk[b, s], blk[b, (s + 1) % 4]
                 want = (z, a) if rev else (a, z)
                 if tuple(ends[c]) != want:
@@ -477,9 +498,10 @@ class Topology:
             raise TopologyError(f"with_points: points are not numeric ({exc})") from exc
         if pts.shape != self._points.shape:
             raise TopologyError(f"with_points: points must have shape {self._points.shape}, got {pts.shape}")
-        bad = ~np.isfinite(pts).all(axis=(1, 2))
+        bad = ~(np.isfinite(pts) & (np.abs(pts) <= constants.MAX_COORDINATE)).all(axis=(1, 2))
         if bad.any():
-            raise TopologyError(f"with_points: curve {int(np.flatnonzero(bad)[0])} has non-finite points")
+            raise TopologyError(f"with_points: curve {int(np.flatnonzero(bad)[0])} has non-finite points or "
+                                f"points beyond constants.MAX_COORDINATE")
         ext = ~st.curve_interior
         changed = ext & ~(pts == self._points).all(axis=(1, 2))
         if changed.any():
@@ -525,8 +547,8 @@ class Topology:
         """
         errs = self.errors()
         if errs:
-            more = f" (and {len(errs) - 1} more: {'; '.join(errs[1:4])})" if len(errs) > 1 else ""
-            raise TopologyError(f"invalid topology: {errs[0]}{more}")
+            raise TopologyError(f"invalid topology ({len(errs)} problem{'s' if len(errs) > 1 else ''}): "
+                                + "; ".join(errs))
         return self
 
     def diagnostics(self) -> dict[str, float | int]:
