@@ -60,7 +60,9 @@ int64_t count_crossings(const CostModel& m, const double* x, bool stop_at_first)
       hi[a] = std::max(hi[a], x[2 * k + a]);
     }
   for (int64_t c = 0; c < nc; ++c) total_len += m.length(x, c);
-  double h = std::max(total_len / double(ns), 1e-300);
+  // about one cell per segment, cells no smaller than the mean segment length
+  double area = std::max((hi[0] - lo[0]) * (hi[1] - lo[1]), 1e-300);
+  double h = std::max({std::sqrt(area / double(ns)), total_len / double(ns), 1e-300});
   int64_t nx = std::clamp<int64_t>(int64_t((hi[0] - lo[0]) / h) + 1, 1, 4096);
   int64_t ny = std::clamp<int64_t>(int64_t((hi[1] - lo[1]) / h) + 1, 1, 4096);
   double hx = (hi[0] - lo[0]) / double(nx) + 1e-300, hy = (hi[1] - lo[1]) / double(ny) + 1e-300;
