@@ -124,3 +124,31 @@ def _demo(args: argparse.Namespace) -> int:
 
     run_demo(args.out)
     return 0
+
+
+@command("process", "minimise the topology cost C_t = kv Cv + ks Cs + ke Ce (paper §2.3-2.4)")
+def _process_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("file", help="topology JSON file (mbtopo-topology format)")
+    p.add_argument("--out", required=True, metavar="FILE", help="processed topology JSON to write")
+    p.add_argument("--method", choices=["lbfgs", "random", "anneal"], default="lbfgs")
+    p.add_argument("--kv", type=float, default=0.001, help="corner-angle weight (default 0.001)")
+    p.add_argument("--ks", type=float, default=1.0, help="shape-following weight (default 1)")
+    p.add_argument("--ke", type=float, default=0.001, help="block-expansion weight (default 0.001)")
+    p.add_argument("--degrees", action="store_true", help="measure C_v in degrees instead of radians")
+    p.add_argument("--trials-per-curve", type=int, default=None, metavar="N",
+                   help="random/anneal: N trials per interior curve (default 15000)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the kernel's PRNG (default 0)")
+
+
+@_process_args.run
+def _process(args: argparse.Namespace) -> int:
+    from .process import Weights, optimise
+    from .topology import load
+
+    topo = load(args.file)
+    w = Weights(kv=args.kv, ks=args.ks, ke=args.ke, angle_unit="deg" if args.degrees else "rad")
+    res = optimise(topo, w, method=args.method, seed=args.seed, trials_per_curve=args.trials_per_curve)
+    out = res.topology.save(args.out)
+    print(res.table())
+    print(out)
+    return 0

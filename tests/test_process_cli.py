@@ -1,0 +1,37 @@
+"""``mbtopo process``: files in, processed topology out, a before/after table printed."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from mbtopo.cli import main
+from mbtopo.process import cost, diagnostics
+from mbtopo.topology import load
+from mbtopo.topology.examples import c3_naca0012
+
+
+@pytest.mark.parametrize("method", ["lbfgs", "random", "anneal"])
+def test_process_command(tmp_path: Path, capsys: pytest.CaptureFixture[str], method: str) -> None:
+    src = c3_naca0012(p=12, n=40, lean_deg=17.0)
+    src.save(tmp_path / "c3.json")
+    out = tmp_path / "c3p.json"
+    rc = main(["process", str(tmp_path / "c3.json"), "--out", str(out), "--method", method,
+               "--trials-per-curve", "500", "--seed", "3", "--ke", "0"])
+    assert rc == 0
+    text = capsys.readouterr().out
+    for label in ("C_t", "C_v", "C_s", "C_e", "corner angle min (deg)", f"{method}: "):
+        assert label in text
+    done = load(out)
+    assert cost(done).total != cost(src).total
+    assert diagnostics(done)["crossings"] == 0
+
+
+def test_process_command_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    c3_naca0012(p=12, n=40).save(tmp_path / "c3.json")
+    assert main(["process", str(tmp_path / "missing.json"), "--out", str(tmp_path / "o.json")]) == 2
+    assert "cannot read topology file" in capsys.readouterr().err
+    assert main(["process", str(tmp_path / "c3.json"), "--out", str(tmp_path / "o.json"), "--kv", "-1"]) == 1
+    assert "weight kv must be a finite number >= 0" in capsys.readouterr().err
+    assert not (tmp_path / "o.json").exists()
