@@ -107,3 +107,43 @@ def test_equal_corner_angles_at_an_n_valent_vertex(n: int, offset: tuple[float, 
     assert len(centre) == n
     assert np.ptp(start) > 5.0
     np.testing.assert_allclose(centre, 360.0 / n, atol=0.5)
+
+
+def test_ctrl_c_stops_the_run_cleanly() -> None:
+    import os
+    import signal
+    import threading
+
+    topo = patch(6, 6, p=20, seed=4)
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        # 3.6e8 trials: far more than can run before the signal arrives
+        res = optimise(topo, method="random", trials_per_curve=10_000_000, early_stop=False)
+    finally:
+        timer.cancel()
+    assert res.status == "interrupted"
+    assert res.final.total < res.initial.total and res.diagnostics["crossings"] == 0
+
+
+def test_keyboard_interrupt_in_progress_is_an_interruption() -> None:
+    def ctrl_c(trials: int, accepted: int, c: float) -> None:
+        raise KeyboardInterrupt
+
+    res = optimise(patch(4, 4, p=12), method="random", trials_per_curve=10_000_000, progress=ctrl_c,
+                   early_stop=False)
+    assert res.status == "interrupted" and res.diagnostics["crossings"] == 0
+
+
+def test_lbfgs_stops_when_progress_says_so() -> None:
+    calls: list[int] = []
+
+    def stop(iterations: int, accepted: int, c: float) -> bool:
+        calls.append(iterations)
+        return False
+
+    res = optimise(patch(6, 6, p=20, seed=4), progress=stop, outer_iterations=1000, inner_iterations=1_000_000)
+    assert res.status in ("interrupted", "converged")  # converged only if done within 0.25 s
+    if res.status == "interrupted":
+        assert len(calls) == 1
+    assert res.final.total < res.initial.total and res.diagnostics["crossings"] == 0
