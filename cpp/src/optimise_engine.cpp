@@ -53,7 +53,35 @@ TrialEngine::TrialEngine(const CostModel& model, const CostWeights& weights, std
   k_stamp_.assign(m.corners().size(), 0);
   b_stamp_.assign(nb, 0);
   c_slot_.assign(nc, 0);
+  dist_.assign(nc * 2 * p_, 0.0);
+  sq_.assign(nc * 2, 0.0);
+  const int64_t wmax = std::max<int64_t>(1, p_ / 2);
+  cos2_.assign(wmax * (p_ + 1), 0.0);
+  for (int64_t hw = 1; hw <= wmax; ++hw)
+    for (int64_t d = 0; d <= hw; ++d) {
+      double c = std::cos(kPi * double(d) / (2.0 * double(hw + 1)));
+      cos2_[(hw - 1) * (p_ + 1) + d] = c * c;
+    }
   m.scales(x.data(), abar, bbar);
+}
+
+void TrialEngine::pair_distances(int64_t i, int k, int64_t jlo, int64_t jhi, double* out) const {
+  const Opposite& o = m.opposites()[i][k];
+  const double* xi = x.data() + i * p_ * 2;
+  const double* xo = x.data() + o.curve * p_ * 2;
+  for (int64_t j = jlo; j <= jhi; ++j) {
+    int64_t mm = o.flip ? p_ - 1 - j : j;
+    double dx = xi[2 * j] - xo[2 * mm], dy = xi[2 * j + 1] - xo[2 * mm + 1];
+    out[j - jlo] = std::sqrt(dx * dx + dy * dy);
+  }
+}
+
+CurveTerm TrialEngine::term_from(int64_t i, double sq0, double sq1, double li, double la, double lb) const {
+  const double ab = abar[i], bb = bbar[i];
+  CurveTerm r;
+  r.cs = (bb / (ab + bb)) * sq0 / (ab * ab) + (ab / (ab + bb)) * sq1 / (bb * bb);
+  r.ce = (li - la) * (li - la) / (li * ab) + (li - lb) * (li - lb) / (li * bb);
+  return r;
 }
 
 void TrialEngine::curve_stats(int64_t c, double& len, double& shoe, double* bb) const {
@@ -80,7 +108,17 @@ void TrialEngine::full_eval() {
   cs = ce = cv = 0.0;
   for (int64_t i : m.interior_curves()) {
     const auto& o = m.opposites()[i];
-    CurveTerm t = m.curve_term(x.data(), i, abar[i], bbar[i], len_[i], len_[o[0].curve], len_[o[1].curve]);
+    for (int k = 0; k < 2; ++k) {
+      double* d = &dist_[(i * 2 + k) * p_];
+      pair_distances(i, k, 0, p_ - 1, d);
+      double sq = 0.0;
+      for (int64_t j = 1; j + 1 < p_; ++j) {
+        double A = d[j + 1] - 2.0 * d[j] + d[j - 1];
+        sq += A * A;
+      }
+      sq_[i * 2 + k] = sq;
+    }
+    CurveTerm t = term_from(i, sq_[i * 2], sq_[i * 2 + 1], len_[i], len_[o[0].curve], len_[o[1].curve]);
     ccs_[i] = t.cs;
     cce_[i] = t.ce;
     cs += t.cs;
@@ -186,11 +224,47 @@ double TrialEngine::delta() {
         aff_c_.push_back(i);
       }
   new_ct_.resize(aff_c_.size());
+  upd_.clear();
+  dscratch_.clear();
   d_cs_ = d_ce_ = d_cv_ = 0.0;
   for (size_t a = 0; a < aff_c_.size(); ++a) {
     int64_t i = aff_c_[a];
     const auto& o = m.opposites()[i];
-    new_ct_[a] = m.curve_term(x.data(), i, abar[i], bbar[i], cur_len(i), cur_len(o[0].curve), cur_len(o[1].curve));
+    double sq[2];
+    for (int k = 0; k < 2; ++k) {
+      // points j of the pair (i, opposite k) whose distance changed: hull of both moved ranges
+      int64_t jlo = p_, jhi = -1;
+      if (c_stamp_[i] == stamp_) {
+        const Range& r = moved_[c_slot_[i]];
+        jlo = std::min(jlo, r.lo);
+        jhi = std::max(jhi, r.hi);
+      }
+      int64_t oc = o[k].curve;
+      if (c_stamp_[oc] == stamp_) {
+        const Range& r = moved_[c_slot_[oc]];
+        int64_t lo = o[k].flip ? p_ - 1 - r.hi : r.lo, hi = o[k].flip ? p_ - 1 - r.lo : r.hi;
+        jlo = std::min(jlo, lo);
+        jhi = std::max(jhi, hi);
+      }
+      sq[k] = sq_[i * 2 + k];
+      if (jhi < jlo) continue;
+      size_t off = dscratch_.size();
+      dscratch_.resize(off + size_t(jhi - jlo + 1));
+      double* nd = &dscratch_[off];
+      pair_distances(i, k, jlo, jhi, nd);
+      const double* od = &dist_[(i * 2 + k) * p_];
+      auto dnew = [&](int64_t j) { return (j >= jlo && j <= jhi) ? nd[j - jlo] : od[j]; };
+      double s_old = 0.0, s_new = 0.0;
+      for (int64_t t = std::max<int64_t>(1, jlo - 1); t <= std::min<int64_t>(p_ - 2, jhi + 1); ++t) {
+        double A0 = od[t + 1] - 2.0 * od[t] + od[t - 1];
+        double A1 = dnew(t + 1) - 2.0 * dnew(t) + dnew(t - 1);
+        s_old += A0 * A0;
+        s_new += A1 * A1;
+      }
+      sq[k] = sq[k] - s_old + s_new;
+      upd_.push_back({i, jlo, jhi, k, off, sq[k]});
+    }
+    new_ct_[a] = term_from(i, sq[0], sq[1], cur_len(i), cur_len(o[0].curve), cur_len(o[1].curve));
     d_cs_ += new_ct_[a].cs - ccs_[i];
     d_ce_ += new_ct_[a].ce - cce_[i];
   }
@@ -305,6 +379,10 @@ void TrialEngine::accept() {
     cce_[aff_c_[a]] = new_ct_[a].ce;
   }
   for (size_t a = 0; a < aff_k_.size(); ++a) ccv_[aff_k_[a]] = new_cv_[a];
+  for (const PairUpdate& u : upd_) {
+    std::copy(&dscratch_[u.off], &dscratch_[u.off] + (u.jhi - u.jlo + 1), &dist_[(u.i * 2 + u.k) * p_ + u.jlo]);
+    sq_[u.i * 2 + u.k] = u.sq;
+  }
   cs += d_cs_;
   ce += d_ce_;
   cv += d_cv_;
@@ -349,8 +427,7 @@ void TrialEngine::random_move(Rng& rng, MoveType type, double scale) {
   }
   int64_t hw = 1 + rng.below(std::max<int64_t>(1, p_ / 2));
   for (int64_t j = std::max<int64_t>(1, jc - hw); j <= std::min<int64_t>(p_ - 2, jc + hw); ++j) {
-    double c = std::cos(kPi * double(j - jc) / (2.0 * double(hw + 1)));
-    double wt = c * c;
+    double wt = cos2_[(hw - 1) * (p_ + 1) + (j > jc ? j - jc : jc - j)];
     displace(i, j, d * wt * n[2 * j], d * wt * n[2 * j + 1]);
   }
 }

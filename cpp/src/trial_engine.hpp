@@ -59,6 +59,19 @@ class TrialEngine {
   std::vector<double> new_len_, new_shoe_, new_bbox_;   // per moved slot
   std::vector<int64_t> aff_c_, aff_k_, aff_b_;
   std::vector<CurveTerm> new_ct_;
+  // cached distances a_j (k = 0) and b_j (k = 1) of each interior curve, and sum of A_j^2
+  std::vector<double> dist_, sq_;
+  struct PairUpdate {
+    int64_t i, jlo, jhi;
+    int k;
+    size_t off;
+    double sq;
+  };
+  std::vector<PairUpdate> upd_;
+  std::vector<double> dscratch_;
+  std::vector<double> cos2_;  // cos^2 section weights, [(w - 1) * (p + 1) + |j - j_c|]
+  void pair_distances(int64_t i, int k, int64_t jlo, int64_t jhi, double* out) const;
+  CurveTerm term_from(int64_t i, double sq0, double sq1, double li, double la, double lb) const;
   std::vector<double> new_cv_, new_area_, chunk_box_;
   double d_cv_ = 0, d_cs_ = 0, d_ce_ = 0;
   void next_stamp();
