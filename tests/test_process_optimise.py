@@ -147,3 +147,31 @@ def test_lbfgs_stops_when_progress_says_so() -> None:
     if res.status == "interrupted":
         assert len(calls) == 1
     assert res.final.total < res.initial.total and res.diagnostics["crossings"] == 0
+
+
+def test_invalid_start_is_refused_with_its_location() -> None:
+    from mbtopo.errors import TopologyError
+
+    topo = patch(3, 3, p=8, jitter=0.0)
+    a = topo.kernel_arrays()
+    c = int(np.flatnonzero(a["curve_interior"])[0])
+    pts = a["points"].copy()
+    q = pts[c]
+    n = np.array([-(q[-1] - q[0])[1], (q[-1] - q[0])[0]])
+    pts[c, 3] += 3.0 * n  # one point far through the neighbouring curves
+    bad = topo.with_points(pts)
+    with pytest.raises(TopologyError, match="cannot process: the initial topology has [0-9]+ crossing"):
+        optimise(bad)
+
+
+def test_topology_without_free_points_is_returned_unchanged() -> None:
+    topo = patch(1, 1, p=6)
+    for method in ("lbfgs", "random", "anneal"):
+        res = optimise(topo, method=method)
+        assert np.array_equal(res.topology.kernel_arrays()["points"], topo.kernel_arrays()["points"])
+        assert res.final.total == res.initial.total
+
+
+def test_smallest_curves_p3() -> None:
+    res = optimise(patch(2, 2, p=3, seed=5), method="random", trials_per_curve=500)
+    assert res.diagnostics["crossings"] == 0 and res.final.total <= res.initial.total

@@ -154,6 +154,9 @@ void bind_process(py::module_& m) {
         r["hairpins"] = d.hairpins;
         r["min_block_area"] = d.min_block_area;
         r["min_subquad_area"] = d.min_subquad_area;
+        r["min_block"] = d.min_block;
+        r["min_subquad_block"] = d.min_subquad_block;
+        r["min_subquad_side"] = d.min_subquad_side;
         return r;
       },
       py::arg("arrays"), "Crossings, hairpins, smallest block area and sub-quad area.");

@@ -129,9 +129,19 @@ Diagnostics diagnose(const CostModel& m, const double* x) {
   d.min_block_area = std::numeric_limits<double>::infinity();
   d.min_subquad_area = std::numeric_limits<double>::infinity();
   for (int64_t b = 0; b < m.arrays().nb; ++b) {
-    d.min_block_area = std::min(d.min_block_area, block_area(m, x, b));
-    for (int pair = 0; pair < 2; ++pair)
-      d.min_subquad_area = std::min(d.min_subquad_area, strip_min_area(m, x, b, pair, 0, p - 2));
+    double a = block_area(m, x, b);
+    if (a < d.min_block_area) {
+      d.min_block_area = a;
+      d.min_block = b;
+    }
+    for (int pair = 0; pair < 2; ++pair) {
+      double q = strip_min_area(m, x, b, pair, 0, p - 2);
+      if (q < d.min_subquad_area) {
+        d.min_subquad_area = q;
+        d.min_subquad_block = b;
+        d.min_subquad_side = pair;
+      }
+    }
   }
   return d;
 }

@@ -10,7 +10,7 @@ import numpy as np
 
 from .. import _core
 from ..constants import PROCESS_CONV_REL, PROCESS_D_SCALE, PROCESS_PROGRESS_SECONDS, PROCESS_SMOOTH_EPS
-from ..errors import ProcessingError
+from ..errors import ProcessingError, TopologyError
 from ._arrays import kernel_arrays
 from .cost import cost
 from .result import Result
@@ -39,7 +39,22 @@ def diagnostics(topology: Any) -> dict[str, float]:
     (0, 0, True)
     """
     r = _core.process_diagnostics(kernel_arrays(topology))
-    return {k: (int(v) if k in ("crossings", "hairpins") else float(v)) for k, v in r.items()}
+    return {k: (float(v) if k.startswith("min_") and k.endswith("area") else int(v)) for k, v in r.items()}
+
+
+def _check_start(topology: Any) -> None:
+    """Refuse a start the validity guards could never leave (they keep a valid state valid)."""
+    d = diagnostics(topology)
+    if d["crossings"]:
+        raise TopologyError(f"cannot process: the initial topology has {d['crossings']} crossing segment pair(s)")
+    if not d["min_block_area"] > 0:
+        raise TopologyError(f"cannot process: block {d['min_block']} has signed area {d['min_block_area']:.3g} "
+                            "(corners must be counter-clockwise)")
+    if not d["min_subquad_area"] > 0:
+        b, s = d["min_subquad_block"], d["min_subquad_side"]
+        raise TopologyError(f"cannot process: block {b} has a folded sub-quad (area {d['min_subquad_area']:.3g}) "
+                            f"between sides {s} and {s + 2}: a curve crosses the line joining "
+                            "corresponding points of its opposite side")
 
 
 def _int_arg(name: str, v: Any, lo: int) -> int:
@@ -97,7 +112,8 @@ def optimise(topology: Any, weights: Weights | None = None, method: str = "lbfgs
     ProcessingError
         An unknown method, a bad parameter, or ``slide_boundary=True``.
     TopologyError
-        A topology the kernel cannot process (see :func:`mbtopo.process.cost`).
+        A topology the kernel cannot process (see :func:`mbtopo.process.cost`), or a start that
+        is not valid: crossing curves, a non-positive block area or a folded sub-quad.
 
     Examples
     --------
@@ -125,6 +141,7 @@ def optimise(topology: Any, weights: Weights | None = None, method: str = "lbfgs
         raise ProcessingError("progress must be callable or None")
     arrays = kernel_arrays(topology)
     initial = cost(topology, w)
+    _check_start(topology)
     n_interior = int(arrays["curve_interior"].sum())
     t0 = time.perf_counter()
     r = _core.process_optimise(

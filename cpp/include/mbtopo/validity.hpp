@@ -13,6 +13,8 @@ struct Diagnostics {
   int64_t hairpins = 0;           // consecutive segments of one curve with a negative dot product
   double min_block_area = 0.0;    // smallest signed block area (CCW positive)
   double min_subquad_area = 0.0;  // smallest signed area of the ruled sub-quads of any block
+  int64_t min_block = -1;         // the block with the smallest area
+  int64_t min_subquad_block = -1, min_subquad_side = -1;  // where the smallest sub-quad is
 };
 
 // Signed area of block b (shoelace over its four sides, CCW positive).
