@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// C++ unit tests of the processing kernel (no Python): two blocks side by side, the shared
+// curve bent; cost zero when straight, incremental deltas, gradient, a valid L-BFGS result.
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "mbtopo/cost.hpp"
+#include "mbtopo/optimise.hpp"
+#include "mbtopo/validity.hpp"
+
+static int failures = 0, checks = 0;
+#define CHECK(cond)                                                                  \
+  do {                                                                               \
+    ++checks;                                                                        \
+    if (!(cond)) {                                                                   \
+      std::fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
+      ++failures;                                                                    \
+    }                                                                                \
+  } while (0)
+
+// Vertices (0,0) (1,0) (2,0) (2,1) (1,1) (0,1); blocks [0,1,4,5] and [1,2,3,4]; curve 1 (1 -> 4)
+// is the shared interior curve, bent by `bend` * sin(pi t).
+static mbtopo::TopologyArrays two_blocks(int64_t p, double bend) {
+  mbtopo::TopologyArrays t;
+  t.p = p;
+  t.nv = 6;
+  t.nb = 2;
+  t.vertex_xy = {0, 0, 1, 0, 2, 0, 2, 1, 1, 1, 0, 1};
+  t.vertex_free.assign(6, 0);
+  const int64_t ends[7][2] = {{0, 1}, {1, 4}, {4, 5}, {5, 0}, {1, 2}, {2, 3}, {3, 4}};
+  t.nc = 7;
+  for (auto& e : ends) {
+    t.curve_ends.push_back(e[0]);
+    t.curve_ends.push_back(e[1]);
+    const double* a = &t.vertex_xy[2 * e[0]];
+    const double* b = &t.vertex_xy[2 * e[1]];
+    for (int64_t j = 0; j < p; ++j) {
+      double s = double(j) / double(p - 1);
+      double bx = (&e == &ends[1]) ? bend * std::sin(3.14159265358979 * s) : 0.0;
+      t.points.push_back(j == p - 1 ? b[0] : a[0] + s * (b[0] - a[0]) + bx);
+      t.points.push_back(j == p - 1 ? b[1] : a[1] + s * (b[1] - a[1]));
+    }
+  }
+  t.curve_interior = {0, 1, 0, 0, 0, 0, 0};
+  t.block_corners = {0, 1, 4, 5, 1, 2, 3, 4};
+  t.block_sides = {0, 0, 1, 0, 2, 0, 3, 0, 4, 0, 5, 0, 6, 0, 1, 1};
+  return t;
+}
+
+int main() {
+  mbtopo::CostWeights w{1e-2, 1.0, 1e-2, false};
+  {
+    mbtopo::CostModel m(two_blocks(10, 0.0));
+    std::vector<double> a, b;
+    m.scales(m.arrays().points.data(), a, b);
+    auto t = m.evaluate(m.arrays().points.data(), w, a, b, 0.0, nullptr, nullptr, nullptr, nullptr);
+    CHECK(std::fabs(t.total) < 1e-15);
+    CHECK(m.corners().size() == 4);
+  }
+  mbtopo::CostModel m(two_blocks(10, 0.2));
+  const double* x = m.arrays().points.data();
+  std::vector<double> a, b;
+  m.scales(x, a, b);
+  auto t = m.evaluate(x, w, a, b, 0.0, nullptr, nullptr, nullptr, nullptr);
+  CHECK(t.total > 0 && t.cv > 0 && t.cs > 0 && t.ce > 0);
+  for (auto d : mbtopo::check_moves(m, w, 3, 200)) CHECK(std::fabs(d[0] - d[1]) <= 1e-12 * t.total);
+  // gradient of the smoothed cost against central differences, interior points of curve 1
+  std::vector<double> g(m.arrays().points.size()), y(m.arrays().points);
+  m.gradient(x, w, a, b, 1e-3, g.data());
+  for (int64_t j = 1; j < 9; ++j)
+    for (int ax = 0; ax < 2; ++ax) {
+      size_t k = size_t((1 * 10 + j) * 2 + ax);
+      double h = 1e-6, v0 = y[k];
+      y[k] = v0 + h;
+      double fp = m.evaluate(y.data(), w, a, b, 1e-3, nullptr, nullptr, nullptr, nullptr).total;
+      y[k] = v0 - h;
+      double fm = m.evaluate(y.data(), w, a, b, 1e-3, nullptr, nullptr, nullptr, nullptr).total;
+      y[k] = v0;
+      CHECK(std::fabs(g[k] - (fp - fm) / (2 * h)) <= 1e-5 * std::fabs(g[k]) + 1e-8);
+    }
+  mbtopo::ProcessOptions o;
+  auto r = mbtopo::process(m, w, o, nullptr);
+  CHECK(mbtopo::is_valid(m, r.points.data()));
+  std::vector<double> a2, b2;
+  m.scales(r.points.data(), a2, b2);
+  CHECK(m.evaluate(r.points.data(), w, a2, b2, 0.0, nullptr, nullptr, nullptr, nullptr).total < t.total);
+  std::printf("%d checks, %d failed\n", checks, failures);
+  return failures ? 1 : 0;
+}
