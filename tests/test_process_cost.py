@@ -218,3 +218,11 @@ def test_bad_weights_and_inputs() -> None:
     a["points"][1, 0] += 0.1
     with pytest.raises(TopologyError, match="curve 1 first point differs from vertex 1"):
         cost(Arrays(a))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", range(5))
+def test_incremental_deltas_exhaustive(case: Arrays, seed: int) -> None:
+    for w in WEIGHTS:
+        d = _core.process_check_moves(case.kernel_arrays(), w.kv, w.ks, w.ke, w.degrees, 100 + seed, 20_000)
+        np.testing.assert_allclose(d[:, 0], d[:, 1], rtol=0, atol=1e-12 * cost(case, w).total)

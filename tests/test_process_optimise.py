@@ -175,3 +175,14 @@ def test_topology_without_free_points_is_returned_unchanged() -> None:
 def test_smallest_curves_p3() -> None:
     res = optimise(patch(2, 2, p=3, seed=5), method="random", trials_per_curve=500)
     assert res.diagnostics["crossings"] == 0 and res.final.total <= res.initial.total
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("method", ["random", "anneal"])
+def test_many_seeds_stay_valid(seed: int, method: str) -> None:
+    for topo in (o8_naca0012(p=20, n=60), c3_naca0012(p=30, n=60, lean_deg=17.0), patch(5, 4, p=16, seed=seed)):
+        res = optimise(topo, Weights(kv=1e-2, ke=1e-2), method=method, seed=seed, trials_per_curve=20_000)
+        d = res.diagnostics
+        assert d["crossings"] == 0 and d["min_block_area"] > 0 and d["min_subquad_area"] > 0
+        res.topology.validate()
