@@ -9,13 +9,6 @@
 
 namespace mbtopo {
 
-const double* side_point(const CostModel& m, const double* x, int64_t b, int s, int64_t t) {
-  const int64_t p = m.p();
-  int64_t c = m.side_curve(b, s);
-  int64_t k = m.side_reversed(b, s) ? p - 1 - t : t;
-  return x + (c * p + k) * 2;
-}
-
 double block_area(const CostModel& m, const double* x, int64_t b) {
   const int64_t p = m.p();
   double s2 = 0.0;

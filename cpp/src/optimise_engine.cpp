@@ -15,7 +15,8 @@ constexpr double kPi = 3.14159265358979323846;
 void resample(const double* q, int64_t p, double* out) {
   std::vector<double> s(p, 0.0);
   for (int64_t j = 1; j < p; ++j)
-    s[j] = s[j - 1] + std::hypot(q[2 * j] - q[2 * j - 2], q[2 * j + 1] - q[2 * j - 1]);
+    s[j] = s[j - 1] + std::sqrt((q[2 * j] - q[2 * j - 2]) * (q[2 * j] - q[2 * j - 2]) +
+                                (q[2 * j + 1] - q[2 * j - 1]) * (q[2 * j + 1] - q[2 * j - 1]));
   const double L = s[p - 1];
   out[0] = q[0];
   out[1] = q[1];
@@ -286,6 +287,13 @@ double TrialEngine::delta() {
   return w.kv * d_cv_ + w.ks * d_cs_ + w.ke * d_ce_;
 }
 
+bool TrialEngine::monotone(const double* q) const {
+  const double dx = q[2 * p_ - 2] - q[0], dy = q[2 * p_ - 1] - q[1];
+  for (int64_t j = 0; j + 1 < p_; ++j)
+    if (!((q[2 * j + 2] - q[2 * j]) * dx + (q[2 * j + 3] - q[2 * j + 1]) * dy > 0.0)) return false;
+  return true;
+}
+
 bool TrialEngine::valid_local() {
   const double* X = x.data();
   // sub-quads next to the moved points, and the signed areas of the blocks touched
@@ -345,6 +353,8 @@ bool TrialEngine::valid_local() {
         const double* cb = c_stamp_[cc] == stamp_ ? &new_bbox_[4 * c_slot_[cc]] : &bbox_[4 * cc];
         if (cb[2] < bb[0] || cb[0] > bb[2] || cb[3] < bb[1] || cb[1] > bb[3]) continue;
         const double* o = X + cc * p_ * 2;
+        // a curve whose segments all advance along its chord cannot cross itself
+        if (cc == r.c && monotone(q)) continue;
         for (int64_t k = 0; k + 1 < p_; ++k) {
           const double *e0 = o + 2 * k, *e1 = e0 + 2;
           double lx = std::min(e0[0], e1[0]), hx = std::max(e0[0], e1[0]);

@@ -77,6 +77,7 @@ class TrialEngine {
   void next_stamp();
   void curve_stats(int64_t c, double& len, double& shoe, double* bb) const;
   double cur_len(int64_t c) const;
+  bool monotone(const double* q) const;  // every segment has a positive dot with the chord
 };
 
 }  // namespace mbtopo

@@ -20,7 +20,10 @@ struct Diagnostics {
 // Signed area of block b (shoelace over its four sides, CCW positive).
 double block_area(const CostModel& m, const double* x, int64_t b);
 // Point t (CCW order, 0..p-1) of side s of block b.
-const double* side_point(const CostModel& m, const double* x, int64_t b, int s, int64_t t);
+inline const double* side_point(const CostModel& m, const double* x, int64_t b, int s, int64_t t) {
+  const int64_t p = m.p();
+  return x + (m.side_curve(b, s) * p + (m.side_reversed(b, s) ? p - 1 - t : t)) * 2;
+}
 // Smallest signed area of the sub-quads (P_t, P_t+1, Q_p-2-t, Q_p-1-t) between side `pair` and
 // side `pair`+2 of block b, for t in [tlo, thi] (clipped to 0..p-2); +inf for a strip that
 // is not checked (CostModel::strip_checked).
