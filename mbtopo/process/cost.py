@@ -51,7 +51,14 @@ class CostBreakdown:
 
     @property
     def corner_degrees(self) -> np.ndarray:
-        """Corner angles in degrees."""
+        """Corner angles in degrees.
+
+        Examples
+        --------
+        >>> from mbtopo.topology.examples import two_block_shape
+        >>> cost(two_block_shape(p=10, amp=0.0)).corner_degrees.round(6).tolist()
+        [90.0, 90.0, 90.0, 90.0]
+        """
         return np.degrees(self.corner_theta)
 
 

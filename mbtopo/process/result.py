@@ -50,7 +50,15 @@ class Result:
     diagnostics: dict[str, float]
 
     def table(self) -> str:
-        """A before/after table of the cost terms and corner-angle statistics."""
+        """A before/after table of the cost terms and corner-angle statistics.
+
+        Examples
+        --------
+        >>> from mbtopo.process import optimise
+        >>> from mbtopo.topology.examples import two_block_shape
+        >>> print(optimise(two_block_shape(p=10)).table().splitlines()[0])
+        term                          before         after
+        """
         rows = [("C_t", "total"), ("C_v", "cv"), ("C_s", "cs"), ("C_e", "ce")]
         lines = [f"{'term':<22s}{'before':>14s}{'after':>14s}"]
         for label, key in rows:
