@@ -77,9 +77,11 @@ def numpy_random_trials(topo, w: Weights, n: int, seed: int) -> float:
 def run(repeats: int, n_per_curve: int, numpy_trials: int) -> dict[str, float]:
     topo = patch(9, 9, p=30, seed=0)
     w = Weights()
-    rate, secs, costs = [], [], []
+    rate, cpu_rate, secs, costs = [], [], [], []
     for r in range(repeats):
+        c0 = time.thread_time()
         res = optimise(topo, w, method="random", seed=r, trials_per_curve=n_per_curve, early_stop=False)
+        cpu_rate.append(res.trials / (time.thread_time() - c0))
         rate.append(res.trials / res.seconds)
         secs.append(res.seconds)
         costs.append(res.final.total)
@@ -96,7 +98,8 @@ def run(repeats: int, n_per_curve: int, numpy_trials: int) -> dict[str, float]:
             break
     np_rate = statistics.median(numpy_random_trials(topo, w, numpy_trials, seed=s) for s in range(repeats))
     return {"initial": optimise(topo, w, outer_iterations=1).initial.total, "random_rate": statistics.median(rate),
-            "random_seconds": statistics.median(secs), "random_cost": target, "lbfgs_reach": reach,
+            "random_seconds": statistics.median(secs),
+            "random_cpu_rate": statistics.median(cpu_rate), "random_cost": target, "lbfgs_reach": reach,
             "lbfgs_cost": lb_cost, "lbfgs_seconds": lb_secs, "numpy_rate": np_rate,
             "trials": 144 * n_per_curve}
 
@@ -112,13 +115,25 @@ def markdown(f: dict[str, float], command: str) -> str:
         "| figure | value |", "|---|---|",
         f"| initial C_t | {f['initial']:.5g} |",
         f"| random search, N = 20,000 per curve ({f['trials']:,} trials): time | {f['random_seconds']:.2f} s |",
-        f"| random search: trial moves per second (target >= 2 million) | {f['random_rate'] / 1e6:.3f} million/s |",
+        f"| random search: trial moves per second, wall clock (target >= 2 million) | {f['random_rate'] / 1e6:.3f} million/s |",
+        f"| random search: trial moves per CPU-second of the calling thread | {f['random_cpu_rate'] / 1e6:.3f} million/s |",
         f"| random search: final C_t (a-bar, b-bar on the final shape) | {f['random_cost']:.5g} |",
         f"| L-BFGS: time to reach that C_t | {reach} |",
         f"| numpy reference, same kind of random trials with full re-evaluation | {f['numpy_rate']:.0f} trials/s |",
         f"| kernel / numpy reference trial rate | {f['random_rate'] / f['numpy_rate']:.0f}x |",
         "",
-        f"Command: `{command}`  ", f"Machine: {machine()}", ""])
+        "The trial rate includes the refreshes (every 100 accepted moves: re-spacing, whole-topology "
+        "validity check, a-bar/b-bar, full re-evaluation). Vertex moves (a quarter of the trials) carry "
+        "whole curves and cost several times a section move; they dominate the time.",
+        "",
+        f"Command: `{command}`  ", f"Machine: {machine()}  ", f"Load average when run: {load()}", ""])
+
+
+def load() -> str:
+    try:
+        return " ".join(Path("/proc/loadavg").read_text().split()[:3])
+    except OSError:
+        return "unknown"
 
 
 def write_section(text: str) -> None:
