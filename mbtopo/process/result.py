@@ -33,7 +33,9 @@ class Result:
     seconds : float
         Wall time of the run.
     diagnostics : dict
-        ``crossings``, ``hairpins``, ``min_block_area``, ``min_subquad_area`` of the result.
+        ``crossings``, ``hairpins``, ``min_block_area``, ``min_subquad_area`` of the result, and
+        where the minima are: ``min_block``, ``min_subquad_block``, ``min_subquad_side`` (0 for
+        the sides 0/2 strip, 1 for 1/3).
     """
 
     topology: Any
