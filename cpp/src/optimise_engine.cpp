@@ -54,6 +54,7 @@ TrialEngine::TrialEngine(const CostModel& model, const CostWeights& weights, std
   k_stamp_.assign(m.corners().size(), 0);
   b_stamp_.assign(nb, 0);
   c_slot_.assign(nc, 0);
+  dirty_.assign(nc, 1);
   dist_.assign(nc * 2 * p_, 0.0);
   sq_.assign(nc * 2, 0.0);
   const int64_t wmax = std::max<int64_t>(1, p_ / 2);
@@ -134,14 +135,33 @@ void TrialEngine::full_eval() {
 
 bool TrialEngine::refresh(bool respace) {
   bool kept = false;
+  if (all_dirty_) full_eval();  // x was set from outside: make the caches consistent first
   if (respace) {
-    std::vector<double> y = x;
-    for (int64_t c : m.interior_curves()) resample(x.data() + c * p_ * 2, p_, y.data() + c * p_ * 2);
-    if (is_valid(m, y.data())) {
-      x.swap(y);
-      kept = true;
+    // re-spacing the curves changed since the last refresh is one trial move: the local
+    // validity test applies, and it is kept only as a whole
+    begin();
+    std::vector<double>& y = resample_buf_;
+    y.resize(size_t(p_ * 2));
+    for (int64_t c : m.interior_curves()) {
+      if (!all_dirty_ && !dirty_[c]) continue;
+      const double* q = x.data() + c * p_ * 2;
+      resample(q, p_, y.data());
+      for (int64_t j = 1; j + 1 < p_; ++j) {
+        double dx = y[2 * j] - q[2 * j], dy = y[2 * j + 1] - q[2 * j + 1];
+        if (dx != 0.0 || dy != 0.0) displace(c, j, dx, dy);
+      }
+    }
+    if (!moved_.empty()) {
+      delta();
+      kept = valid_local();
+      if (kept)
+        accept();
+      else
+        reject();
     }
   }
+  std::fill(dirty_.begin(), dirty_.end(), 0);
+  all_dirty_ = false;
   m.scales(x.data(), abar, bbar);
   for (int64_t c : m.interior_curves()) {
     const double* q = x.data() + c * p_ * 2;
@@ -376,6 +396,7 @@ bool TrialEngine::valid_local() {
 }
 
 void TrialEngine::accept() {
+  for (const Range& r : moved_) dirty_[r.c] = 1;
   for (size_t s = 0; s < moved_.size(); ++s) {
     int64_t c = moved_[s].c;
     double d = new_shoe_[s] - shoe_[c];

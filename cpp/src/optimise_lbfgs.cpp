@@ -192,6 +192,7 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
     }
     dofs.apply(z, x);
     e.x = x;
+    e.mark_all_dirty();
     e.refresh(opt.respace && !stop);
     ++res.refreshes;
     res.history.push_back({iters, e.cv, e.cs, e.ce, e.total()});

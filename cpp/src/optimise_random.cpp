@@ -152,6 +152,7 @@ ProcessResult search(const CostModel& model, const CostWeights& w, const Process
   // the best state met at a refresh (annealing may end above it)
   if (best_cost < e.total()) {
     e.x = best_x;
+    e.mark_all_dirty();
     e.refresh(false);
   }
   res.points = e.x;

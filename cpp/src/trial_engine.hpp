@@ -26,6 +26,8 @@ class TrialEngine {
   // Re-space interior curves (kept only if the result is valid), refresh abar/bbar, normals
   // and spacing, and re-evaluate everything. Returns true if the re-spacing was kept.
   bool refresh(bool respace);
+  // Call after changing x from outside (all caches and spacing are rebuilt at the next refresh).
+  void mark_all_dirty() { all_dirty_ = true; }
   void full_eval();
 
   // --- one trial move: begin, displace points, delta, then accept or reject ---------------
@@ -54,6 +56,9 @@ class TrialEngine {
   std::vector<uint32_t> pt_stamp_, c_stamp_, dep_stamp_, k_stamp_, b_stamp_, cand_stamp_;
   std::vector<int64_t> c_slot_;
   std::vector<Range> moved_;
+  std::vector<uint8_t> dirty_;  // curves moved since the last refresh
+  bool all_dirty_ = true;
+  std::vector<double> resample_buf_;
   std::vector<int64_t> saved_idx_;
   std::vector<double> saved_xy_;
   std::vector<double> new_len_, new_shoe_, new_bbox_;   // per moved slot
