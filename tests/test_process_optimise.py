@@ -186,3 +186,11 @@ def test_many_seeds_stay_valid(seed: int, method: str) -> None:
         d = res.diagnostics
         assert d["crossings"] == 0 and d["min_block_area"] > 0 and d["min_subquad_area"] > 0
         res.topology.validate()
+
+
+@pytest.mark.parametrize("method", ["lbfgs", "random", "anneal"])
+def test_last_history_row_is_the_returned_state(method: str) -> None:
+    # the kernel's cached terms, after its last refresh, against a fresh evaluation
+    res = optimise(patch(4, 3, p=12, seed=6), method=method, trials_per_curve=3000)
+    for key in ("total", "cv", "cs", "ce"):
+        assert res.history[key][-1] == pytest.approx(getattr(res.final, key), rel=1e-12)

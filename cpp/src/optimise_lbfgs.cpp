@@ -206,7 +206,13 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
   }
   res.trials = iters;
   res.accepted = iters;
-  res.points = e.total() <= best_cost ? e.x : best_x;
+  if (best_cost < e.total()) {
+    e.x = best_x;
+    e.mark_all_dirty();
+    e.refresh(false);
+    res.history.push_back({iters, e.cv, e.cs, e.ce, e.total()});  // the state returned
+  }
+  res.points = e.x;
   return res;
 }
 

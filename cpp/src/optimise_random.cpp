@@ -148,13 +148,13 @@ ProcessResult search(const CostModel& model, const CostWeights& w, const Process
   }
   res.trials = t;
   e.refresh(false);
-  res.history.push_back(row(e, t));
   // the best state met at a refresh (annealing may end above it)
   if (best_cost < e.total()) {
     e.x = best_x;
     e.mark_all_dirty();
     e.refresh(false);
   }
+  res.history.push_back(row(e, t));  // the state returned
   res.points = e.x;
   return res;
 }
