@@ -53,7 +53,9 @@ CASES = {
     "patch": lambda: patch(4, 3, p=9, seed=3),
     "star5": lambda: star(5, p=8, offset=(0.1, -0.05)),
 }
-WEIGHTS = [Weights(), Weights(kv=0.01, ks=0.5, ke=0.1), Weights(kv=2e-5, ks=1.0, ke=0.003, angle_unit="deg")]
+WEIGHTS = [Weights(), Weights(kv=0.01, ks=0.5, ke=0.1), Weights(kv=2e-5, ks=1.0, ke=0.003, angle_unit="deg"),
+           Weights(kv=3e-3, ks=0.7, ke=0.05, expansion="log", normalise_cs=True)]
+W_IDS = ["default", "heavy", "degrees", "log-normalised"]
 
 
 @pytest.fixture(params=sorted(CASES), scope="module")
@@ -61,7 +63,7 @@ def case(request: pytest.FixtureRequest) -> Arrays:
     return perturbed(CASES[request.param](), amp=0.2, seed=11)
 
 
-@pytest.mark.parametrize("w", WEIGHTS, ids=["default", "heavy", "degrees"])
+@pytest.mark.parametrize("w", WEIGHTS, ids=W_IDS)
 def test_kernel_matches_reference(case: Arrays, w: Weights) -> None:
     for seed in range(3):
         t = perturbed(Arrays(case.kernel_arrays()), amp=0.1, seed=seed)
@@ -69,7 +71,8 @@ def test_kernel_matches_reference(case: Arrays, w: Weights) -> None:
         r = reference_cost(t.kernel_arrays(), w)
         for key in ("total", "cv", "cs", "ce"):
             assert getattr(k, key) == pytest.approx(r[key], rel=1e-12, abs=1e-300), key
-        assert k.total == pytest.approx(w.kv * k.cv + w.ks * k.cs + w.ke * k.ce, rel=1e-14)
+        ks = w.ks_for(t.kernel_arrays()["points"].shape[1])
+        assert k.total == pytest.approx(w.kv * k.cv + ks * k.cs + w.ke * k.ce, rel=1e-14)
         assert k.cs == pytest.approx(k.curve_cs.sum(), rel=1e-12)
         assert k.cv == pytest.approx(k.corner_cost.sum(), rel=1e-12)
 
@@ -84,9 +87,9 @@ def test_lagged_scales_are_used(case: Arrays) -> None:
     assert k.total != pytest.approx(cost(case).total, rel=1e-6)
 
 
-@pytest.mark.parametrize("w", WEIGHTS, ids=["default", "heavy", "degrees"])
+@pytest.mark.parametrize("w", WEIGHTS, ids=W_IDS)
 def test_incremental_deltas_equal_full_reevaluation(case: Arrays, w: Weights) -> None:
-    d = _core.process_check_moves(case.kernel_arrays(), w.kv, w.ks, w.ke, w.degrees, 5, 400)
+    d = _core.process_check_moves(case.kernel_arrays(), w.kv, w.ks, w.ke, w.flags, 5, 400)
     total = cost(case, w).total
     assert len(d) == 400
     assert np.abs(d[:, 0]).max() > 0  # the moves did change the cost
@@ -94,16 +97,16 @@ def test_incremental_deltas_equal_full_reevaluation(case: Arrays, w: Weights) ->
 
 
 def _fd_cost(arrays: dict[str, np.ndarray], w: Weights, eps: float, ab: np.ndarray, bb: np.ndarray) -> float:
-    return _core.process_cost(arrays, w.kv, w.ks, w.ke, w.degrees, eps, list(ab), list(bb))["total"]
+    return _core.process_cost(arrays, w.kv, w.ks, w.ke, w.flags, eps, list(ab), list(bb))["total"]
 
 
-@pytest.mark.parametrize("w", [Weights(kv=0.01, ks=1.0, ke=0.1), Weights(kv=1e-4, ke=0.01, angle_unit="deg")],
-                         ids=["rad", "deg"])
+@pytest.mark.parametrize("w", [Weights(kv=0.01, ks=1.0, ke=0.1), Weights(kv=1e-4, ke=0.01, angle_unit="deg"),
+                               Weights(kv=0.01, ke=0.1, expansion="log")], ids=["rad", "deg", "log"])
 def test_gradient_matches_central_differences(case: Arrays, w: Weights) -> None:
     a = case.kernel_arrays()
     eps = 1e-3 * (180 / np.pi if w.degrees else 1.0)
-    value, g = _core.process_gradient(a, w.kv, w.ks, w.ke, w.degrees, eps)
-    base = _core.process_cost(a, w.kv, w.ks, w.ke, w.degrees, eps)
+    value, g = _core.process_gradient(a, w.kv, w.ks, w.ke, w.flags, eps)
+    base = _core.process_cost(a, w.kv, w.ks, w.ke, w.flags, eps)
     ab, bb = base["abar"], base["bbar"]
     assert value == pytest.approx(base["total"], rel=1e-12)
     p = a["points"].shape[1]
@@ -197,6 +200,10 @@ def test_bad_weights_and_inputs() -> None:
         Weights(ks=float("nan"))
     with pytest.raises(ProcessingError, match="angle_unit must be 'rad' or 'deg'"):
         Weights(angle_unit="grad")
+    with pytest.raises(ProcessingError, match="expansion must be 'paper' or 'log'"):
+        Weights(expansion="quadratic")
+    with pytest.raises(ProcessingError, match="normalise_cs must be True or False"):
+        Weights(normalise_cs=1)  # type: ignore[arg-type]
     with pytest.raises(ProcessingError, match="expected a Topology"):
         cost(object())
     t = two_block_shape(p=10)
@@ -224,5 +231,18 @@ def test_bad_weights_and_inputs() -> None:
 @pytest.mark.parametrize("seed", range(5))
 def test_incremental_deltas_exhaustive(case: Arrays, seed: int) -> None:
     for w in WEIGHTS:
-        d = _core.process_check_moves(case.kernel_arrays(), w.kv, w.ks, w.ke, w.degrees, 100 + seed, 20_000)
+        d = _core.process_check_moves(case.kernel_arrays(), w.kv, w.ks, w.ke, w.flags, 100 + seed, 20_000)
         np.testing.assert_allclose(d[:, 0], d[:, 1], rtol=0, atol=1e-12 * cost(case, w).total)
+
+
+def test_normalised_shape_term_is_the_paper_one_at_p10() -> None:
+    t = perturbed(two_block_shape(p=10), amp=0.2, seed=1)
+    assert cost(t, Weights(normalise_cs=True)).total == cost(t, Weights()).total
+    t = perturbed(two_block_shape(p=19), amp=0.2, seed=1)
+    plain, norm = cost(t, Weights(kv=0, ke=0)), cost(t, Weights(kv=0, ke=0, normalise_cs=True))
+    assert norm.total == pytest.approx(16.0 * plain.total, rel=1e-14)
+
+
+def test_log_expansion_is_zero_for_equal_lengths_and_scale_free() -> None:
+    t = two_block_shape(p=10, amp=0.0)  # all opposite sides equally long
+    assert cost(t, Weights(kv=0, ks=0, ke=1.0, expansion="log")).total == pytest.approx(0.0, abs=1e-28)

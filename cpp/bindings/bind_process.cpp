@@ -53,7 +53,10 @@ TopologyArrays to_arrays(const py::dict& d) {
   return t;
 }
 
-CostWeights weights(double kv, double ks, double ke, bool degrees) { return CostWeights{kv, ks, ke, degrees}; }
+// `degrees` and the expansion form travel together as one int: bit 0 degrees, bit 1 log form.
+CostWeights weights(double kv, double ks, double ke, int flags) {
+  return CostWeights{kv, ks, ke, (flags & 1) != 0, (flags & 2) ? Expansion::log : Expansion::paper};
+}
 
 py::array_t<double> vec(const std::vector<double>& v) {
   py::array_t<double> a(py::ssize_t(v.size()));
@@ -98,19 +101,19 @@ py::dict cost_dict(const CostModel& m, const CostWeights& w, double eps, std::op
 void bind_process(py::module_& m) {
   m.def(
       "process_cost",
-      [](const py::dict& arrays, double kv, double ks, double ke, bool degrees, double eps,
+      [](const py::dict& arrays, double kv, double ks, double ke, int flags, double eps,
          std::optional<std::vector<double>> abar, std::optional<std::vector<double>> bbar) {
         CostModel model(to_arrays(arrays));
         if ((abar && int64_t(abar->size()) != model.nc()) || (bbar && int64_t(bbar->size()) != model.nc()))
           throw ContractError("process_cost: abar/bbar must have one entry per curve");
-        return cost_dict(model, weights(kv, ks, ke, degrees), eps, abar, bbar);
+        return cost_dict(model, weights(kv, ks, ke, flags), eps, abar, bbar);
       },
-      py::arg("arrays"), py::arg("kv"), py::arg("ks"), py::arg("ke"), py::arg("degrees"), py::arg("eps") = 0.0,
+      py::arg("arrays"), py::arg("kv"), py::arg("ks"), py::arg("ke"), py::arg("flags"), py::arg("eps") = 0.0,
       py::arg("abar") = py::none(), py::arg("bbar") = py::none(),
       "C_t and its terms, per curve and per corner (abar, bbar from the shape unless given).");
   m.def(
       "process_gradient",
-      [](const py::dict& arrays, double kv, double ks, double ke, bool degrees, double eps) {
+      [](const py::dict& arrays, double kv, double ks, double ke, int flags, double eps) {
         CostModel model(to_arrays(arrays));
         std::vector<double> a, b;
         py::array_t<double> g({model.nc(), model.p(), int64_t(2)});
@@ -119,26 +122,26 @@ void bind_process(py::module_& m) {
         {
           py::gil_scoped_release release;
           model.scales(model.arrays().points.data(), a, b);
-          v = model.gradient(model.arrays().points.data(), weights(kv, ks, ke, degrees), a, b, eps, gp);
+          v = model.gradient(model.arrays().points.data(), weights(kv, ks, ke, flags), a, b, eps, gp);
         }
         return py::make_tuple(v, g);
       },
-      py::arg("arrays"), py::arg("kv"), py::arg("ks"), py::arg("ke"), py::arg("degrees"), py::arg("eps"),
+      py::arg("arrays"), py::arg("kv"), py::arg("ks"), py::arg("ke"), py::arg("flags"), py::arg("eps"),
       "Smoothed C_t (abar, bbar frozen at the given shape) and its gradient wrt every point entry.");
   m.def(
       "process_check_moves",
-      [](const py::dict& arrays, double kv, double ks, double ke, bool degrees, uint64_t seed, int64_t n) {
+      [](const py::dict& arrays, double kv, double ks, double ke, int flags, uint64_t seed, int64_t n) {
         CostModel model(to_arrays(arrays));
         std::vector<std::array<double, 2>> r;
         {
           py::gil_scoped_release release;
-          r = check_moves(model, weights(kv, ks, ke, degrees), seed, n);
+          r = check_moves(model, weights(kv, ks, ke, flags), seed, n);
         }
         py::array_t<double> a({int64_t(r.size()), int64_t(2)});
         std::copy(&r[0][0], &r[0][0] + 2 * r.size(), a.mutable_data());
         return a;
       },
-      py::arg("arrays"), py::arg("kv"), py::arg("ks"), py::arg("ke"), py::arg("degrees"), py::arg("seed"),
+      py::arg("arrays"), py::arg("kv"), py::arg("ks"), py::arg("ke"), py::arg("flags"), py::arg("seed"),
       py::arg("n"), "Test support: (incremental delta, full re-evaluation delta) of n random trial moves.");
   m.def(
       "process_diagnostics",
@@ -162,7 +165,7 @@ void bind_process(py::module_& m) {
       py::arg("arrays"), "Crossings, hairpins, smallest block area and sub-quad area.");
   m.def(
       "process_optimise",
-      [](const py::dict& arrays, double kv, double ks, double ke, bool degrees, int method, uint64_t seed,
+      [](const py::dict& arrays, double kv, double ks, double ke, int flags, int method, uint64_t seed,
          int64_t trials, int64_t refresh_every, bool respace, bool early_stop, double conv_rel, double eps,
          int64_t outer, int64_t inner, double d_scale, double progress_seconds, py::object progress) {
         CostModel model(to_arrays(arrays));
@@ -198,7 +201,7 @@ void bind_process(py::module_& m) {
         ProcessResult r;
         {
           py::gil_scoped_release release;
-          r = process(model, weights(kv, ks, ke, degrees), o, relay);
+          r = process(model, weights(kv, ks, ke, flags), o, relay);
         }
         if (failure) throw *failure;
         py::array_t<double> pts({model.nc(), model.p(), int64_t(2)});
@@ -222,7 +225,7 @@ void bind_process(py::module_& m) {
         d["status"] = interrupted ? std::string("interrupted") : r.status;
         return d;
       },
-      py::arg("arrays"), py::arg("kv"), py::arg("ks"), py::arg("ke"), py::arg("degrees"), py::arg("method"),
+      py::arg("arrays"), py::arg("kv"), py::arg("ks"), py::arg("ke"), py::arg("flags"), py::arg("method"),
       py::arg("seed"), py::arg("trials"), py::arg("refresh_every"), py::arg("respace"), py::arg("early_stop"),
       py::arg("conv_rel"), py::arg("eps"), py::arg("outer"), py::arg("inner"), py::arg("d_scale"),
       py::arg("progress_seconds"), py::arg("progress"),

@@ -54,7 +54,7 @@ void CostModel::scales(const double* x, std::vector<double>& abar, std::vector<d
 }
 
 CurveTerm CostModel::curve_term(const double* x, int64_t i, double abar, double bbar, double li,
-                                double la, double lb) const {
+                                double la, double lb, Expansion e) const {
   const int64_t p = t_.p;
   const double* xi = x + i * p * 2;
   double sum[2] = {0.0, 0.0};
@@ -78,7 +78,7 @@ CurveTerm CostModel::curve_term(const double* x, int64_t i, double abar, double 
   CurveTerm r;
   double wa = bbar / (abar + bbar), wb = abar / (abar + bbar);
   r.cs = wa * sum[0] / (abar * abar) + wb * sum[1] / (bbar * bbar);
-  r.ce = (li - la) * (li - la) / (li * abar) + (li - lb) * (li - lb) / (li * bbar);
+  r.ce = expansion_term(li, la, abar, e) + expansion_term(li, lb, bbar, e);
   return r;
 }
 
@@ -109,7 +109,8 @@ CostModel::Totals CostModel::evaluate(const double* x, const CostWeights& w, con
   if (ccs) ccs->assign(t_.nc, 0.0);
   if (cce) cce->assign(t_.nc, 0.0);
   for (int64_t i : interior_) {
-    CurveTerm r = curve_term(x, i, abar[i], bbar[i], len[i], len[opp_[i][0].curve], len[opp_[i][1].curve]);
+    CurveTerm r = curve_term(x, i, abar[i], bbar[i], len[i], len[opp_[i][0].curve], len[opp_[i][1].curve],
+                             w.expansion);
     t.cs += r.cs;
     t.ce += r.ce;
     if (ccs) (*ccs)[i] = r.cs;
@@ -184,11 +185,11 @@ double CostModel::gradient(const double* x, const CostWeights& w, const std::vec
         go[2 * m + 1] -= gk * uy[j];
       }
       // C_e: (l - lo)^2 / (l * sep)
-      double l = len[i], lo = len[o.curve];
-      value += w.ke * (l - lo) * (l - lo) / (l * sep[k]);
+      double dl = 0, dlo = 0;
+      value += w.ke * expansion_term(len[i], len[o.curve], sep[k], w.expansion, &dl, &dlo);
       if (w.ke != 0.0) {
-        add_length_grad(i, w.ke * (l * l - lo * lo) / (l * l * sep[k]));
-        add_length_grad(o.curve, -w.ke * 2.0 * (l - lo) / (l * sep[k]));
+        add_length_grad(i, w.ke * dl);
+        add_length_grad(o.curve, w.ke * dlo);
       }
     }
   }

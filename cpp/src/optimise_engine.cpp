@@ -82,7 +82,7 @@ CurveTerm TrialEngine::term_from(int64_t i, double sq0, double sq1, double li, d
   const double ab = abar[i], bb = bbar[i];
   CurveTerm r;
   r.cs = (bb / (ab + bb)) * sq0 / (ab * ab) + (ab / (ab + bb)) * sq1 / (bb * bb);
-  r.ce = (li - la) * (li - la) / (li * ab) + (li - lb) * (li - lb) / (li * bb);
+  r.ce = expansion_term(li, la, ab, w.expansion) + expansion_term(li, lb, bb, w.expansion);
   return r;
 }
 

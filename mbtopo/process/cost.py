@@ -21,7 +21,8 @@ class CostBreakdown:
     Attributes
     ----------
     total, cv, cs, ce : float
-        ``C_t = kv*cv + ks*cs + ke*ce`` and the unweighted elements C_v, C_s, C_e.
+        ``C_t = kv*cv + ks*cs + ke*ce`` and the unweighted elements C_v, C_s, C_e (with
+        ``normalise_cs``, ``ks`` is ``weights.ks_for(p)`` and ``cs`` stays the raw C_s).
     weights : Weights
     curve_cs, curve_ce : ndarray, shape (nc,)
         C_s and C_e of each curve (zero for exterior curves).
@@ -106,7 +107,8 @@ def cost(topology: Any, weights: Weights | None = None, *, abar: Any = None, bba
     def lag(v: Any) -> list[float] | None:
         return None if v is None else [float(t) for t in np.broadcast_to(np.asarray(v, float), (nc,))]
 
-    r = _core.process_cost(arrays, w.kv, w.ks, w.ke, w.degrees, 0.0, lag(abar), lag(bbar))
+    ks = w.ks_for(arrays["points"].shape[1])
+    r = _core.process_cost(arrays, w.kv, ks, w.ke, w.flags, 0.0, lag(abar), lag(bbar))
     return CostBreakdown(
         total=float(r["total"]), cv=float(r["cv"]), cs=float(r["cs"]), ce=float(r["ce"]), weights=w,
         curve_cs=np.asarray(r["curve_cs"]), curve_ce=np.asarray(r["curve_ce"]),

@@ -145,7 +145,7 @@ def optimise(topology: Any, weights: Weights | None = None, method: str = "lbfgs
     n_interior = int(arrays["curve_interior"].sum())
     t0 = time.perf_counter()
     r = _core.process_optimise(
-        arrays, w.kv, w.ks, w.ke, w.degrees, METHODS[method], seed % (1 << 64), n_per * max(n_interior, 1),
+        arrays, w.kv, w.ks_for(arrays["points"].shape[1]), w.ke, w.flags, METHODS[method], seed % (1 << 64), n_per * max(n_interior, 1),
         refresh_every, respace, early_stop, PROCESS_CONV_REL, float(smooth_eps), outer_iterations,
         inner_iterations, PROCESS_D_SCALE, PROCESS_PROGRESS_SECONDS, progress)
     seconds = time.perf_counter() - t0

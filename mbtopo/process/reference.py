@@ -104,7 +104,10 @@ def reference_cost(arrays: dict[str, np.ndarray], weights: Weights, abar: Any = 
         (b0, s0), (b1, s1) = uses[i]
         la = _polyline_length(_side_points(arrays, b0, (s0 + 2) % 4))
         lb = _polyline_length(_side_points(arrays, b1, (s1 + 2) % 4))
-        ce += (li - la) ** 2 / (li * ab[i]) + (li - lb) ** 2 / (li * bb[i])
+        if weights.expansion == "log":
+            ce += np.log(li / la) ** 2 + np.log(li / lb) ** 2
+        else:
+            ce += (li - la) ** 2 / (li * ab[i]) + (li - lb) ** 2 / (li * bb[i])
 
     cv = 0.0
     for b in range(sides.shape[0]):
@@ -119,5 +122,6 @@ def reference_cost(arrays: dict[str, np.ndarray], weights: Weights, abar: Any = 
                 theta += 2 * np.pi
             cv += _angle_cost(float(theta), weights.degrees, eps)
 
-    total = weights.kv * cv + weights.ks * cs + weights.ke * ce
+    ks = weights.ks_for(pts.shape[1])
+    total = weights.kv * cv + ks * cs + weights.ke * ce
     return {"total": float(total), "cv": float(cv), "cs": float(cs), "ce": float(ce), "abar": ab, "bbar": bb}

@@ -25,6 +25,13 @@ class Weights:
     angle_unit : {"rad", "deg"}
         Unit of the corner-angle deviation in C_v. The paper's calibration is reproduced in
         radians (docs/cost-function.md); ``k_v,deg = k_v,rad / (180/pi)^1.1``.
+    expansion : {"paper", "log"}
+        Form of C_e per side: the paper's ``(l - l_o)^2 / (l a-bar)`` (default), or
+        ``log^2(l / l_o)``, whose optimum is a geometric progression of lengths and which does
+        not push O-type rings to the far field (ALGORITHMS.md §13.4).
+    normalise_cs : bool
+        Scale C_s by ``((p - 1) / 9)^4``, i.e. measure the second differences as if the curves
+        had the paper's p = 10 (ALGORITHMS.md §9.13). Off by default (the paper's form).
 
     Raises
     ------
@@ -34,7 +41,9 @@ class Weights:
     Examples
     --------
     >>> Weights()
-    Weights(kv=0.001, ks=1.0, ke=0.001, angle_unit='rad')
+    Weights(kv=0.001, ks=1.0, ke=0.001, angle_unit='rad', expansion='paper', normalise_cs=False)
+    >>> Weights(normalise_cs=True).ks_for(p=19)
+    16.0
     >>> Weights(kv=-1)
     Traceback (most recent call last):
     ...
@@ -45,6 +54,8 @@ class Weights:
     ks: float = 1.0
     ke: float = 0.001
     angle_unit: str = "rad"
+    expansion: str = "paper"
+    normalise_cs: bool = False
 
     def __post_init__(self) -> None:
         for name in ("kv", "ks", "ke"):
@@ -53,8 +64,21 @@ class Weights:
                 raise ProcessingError(f"weight {name} must be a finite number >= 0, got {v!r}")
         if self.angle_unit not in ("rad", "deg"):
             raise ProcessingError(f"angle_unit must be 'rad' or 'deg', got {self.angle_unit!r}")
+        if self.expansion not in ("paper", "log"):
+            raise ProcessingError(f"expansion must be 'paper' or 'log', got {self.expansion!r}")
+        if not isinstance(self.normalise_cs, bool):
+            raise ProcessingError(f"normalise_cs must be True or False, got {self.normalise_cs!r}")
 
     @property
     def degrees(self) -> bool:
         """True if C_v is measured in degrees."""
         return self.angle_unit == "deg"
+
+    @property
+    def flags(self) -> int:
+        """The unit and the expansion form as the kernel's flag bits (1: degrees, 2: log form)."""
+        return int(self.degrees) | (2 if self.expansion == "log" else 0)
+
+    def ks_for(self, p: int) -> float:
+        """The weight applied to the raw C_s for curves of ``p`` points."""
+        return self.ks * ((p - 1) / 9.0) ** 4 if self.normalise_cs else float(self.ks)

@@ -3,6 +3,7 @@
 // interpretations of docs/cost-function.md). No Python, no CGAL: flat arrays in, numbers out.
 #pragma once
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -20,10 +21,29 @@ struct TopologyArrays {
   std::vector<int64_t> block_sides;    // nb*4*2: [curve, reversed]
 };
 
+// Form of the block-expansion term of one side: the paper's (l - l_o)^2 / (l * sep), or
+// log^2(l / l_o), whose optimum is a geometric progression of lengths (ALGORITHMS.md §13.4).
+enum class Expansion { paper = 0, log = 1 };
+
 struct CostWeights {
   double kv = 1e-3, ks = 1.0, ke = 1e-3;
   bool degrees = false;  // C_v on angles in degrees instead of radians
+  Expansion expansion = Expansion::paper;
 };
+
+// One side's expansion term; with dl/dlo non-null, also its derivatives wrt l and l_o.
+inline double expansion_term(double l, double lo, double sep, Expansion e, double* dl = nullptr,
+                             double* dlo = nullptr) {
+  if (e == Expansion::log) {
+    double r = std::log(l / lo);
+    if (dl) *dl = 2.0 * r / l;
+    if (dlo) *dlo = -2.0 * r / lo;
+    return r * r;
+  }
+  if (dl) *dl = (l * l - lo * lo) / (l * l * sep);
+  if (dlo) *dlo = -2.0 * (l - lo) / (l * sep);
+  return (l - lo) * (l - lo) / (l * sep);
+}
 
 // One block corner that carries a C_v term (at least one of its two curves is interior).
 struct Corner {
@@ -82,7 +102,7 @@ class CostModel {
   void scales(const double* x, std::vector<double>& abar, std::vector<double>& bbar) const;
   double length(const double* x, int64_t c) const;
   CurveTerm curve_term(const double* x, int64_t i, double abar, double bbar, double len_i,
-                       double len_a, double len_b) const;
+                       double len_a, double len_b, Expansion e) const;
   double corner_theta(const double* x, const Corner& k) const;
   // |theta - pi/2|^1.1 in the chosen unit; eps > 0 smooths the cusp: (d^2+eps^2)^0.55 - eps^1.1.
   double corner_cost(double theta, bool degrees, double eps) const;
