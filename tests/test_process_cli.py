@@ -18,7 +18,8 @@ def test_process_command(tmp_path: Path, capsys: pytest.CaptureFixture[str], met
     src.save(tmp_path / "c3.json")
     out = tmp_path / "c3p.json"
     rc = main(["process", str(tmp_path / "c3.json"), "--out", str(out), "--method", method,
-               "--trials-per-curve", "500", "--seed", "3", "--ke", "0"])
+               "--trials-per-curve", "500", "--seed", "3", "--ke", "0.01", "--expansion", "log",
+               "--normalise-cs"])
     assert rc == 0
     text = capsys.readouterr().out
     for label in ("C_t", "C_v", "C_s", "C_e", "corner angle min (deg)", f"{method}: "):
