@@ -13,6 +13,9 @@ option(MBTOPO_BUILD_TESTS "Build the C++ unit tests (ctest)" OFF)
 
 # CGAL 5.5's CMake files declare an old minimum version; CMake 4 refuses those
 # unless told which policy baseline to assume.
+if(POLICY CMP0167)
+  cmake_policy(SET CMP0167 NEW)  # Boost (pulled in by CGAL) from its own BoostConfig.cmake
+endif()
 set(CMAKE_POLICY_VERSION_MINIMUM 3.5)
 find_package(CGAL REQUIRED)
 unset(CMAKE_POLICY_VERSION_MINIMUM)
@@ -26,6 +29,7 @@ add_library(mbtopo_core STATIC
   cpp/src/optimise_engine.cpp
   cpp/src/optimise_random.cpp
   cpp/src/optimise_lbfgs.cpp
+  cpp/src/elliptic.cpp
 )
 target_include_directories(mbtopo_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
 target_compile_options(mbtopo_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
@@ -48,6 +52,7 @@ if(MBTOPO_BUILD_PYTHON)
     cpp/bindings/bind_info.cpp
     cpp/bindings/bind_medial.cpp
     cpp/bindings/bind_process.cpp
+    cpp/bindings/bind_grid.cpp
   )
   target_link_libraries(_core PRIVATE mbtopo_core mbtopo_medial)
   target_compile_definitions(_core PRIVATE

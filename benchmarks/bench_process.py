@@ -6,7 +6,7 @@ Measures, in one run:
   - L-BFGS: the time it takes to reach that cost (outer iterations swept 1..10);
   - the numpy reference doing the same kind of random trials with full re-evaluation
     (trials per second), and the kernel's speed-up over it.
-Medians of repeats. Run with ``make bench`` (never by the tests).
+Medians of repeats. Run with ``make bench`` (never by the tests); it rewrites its section of docs/benchmarks.md.
 """
 
 from __future__ import annotations
@@ -148,10 +148,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--trials-per-curve", type=int, default=20_000)
     ap.add_argument("--numpy-trials", type=int, default=200)
-    ap.add_argument("--write-docs", action="store_true", help=f"update '{SECTION}' in docs/benchmarks.md")
+    ap.add_argument("--no-write-docs", dest="write_docs", action="store_false",
+                    help=f"only print; by default '{SECTION}' in docs/benchmarks.md is updated")
     args = ap.parse_args(argv)
     figures = run(args.repeats, args.trials_per_curve, args.numpy_trials)
-    text = markdown(figures, "make bench  (benchmarks/run_all.py -> bench_process.py --write-docs)")
+    text = markdown(figures, "make bench  (benchmarks/run_all.py runs benchmarks/bench_process.py)")
     print(text)
     if args.write_docs:
         write_section(text)

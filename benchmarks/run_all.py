@@ -1,17 +1,19 @@
-"""Run every benchmark and update docs/benchmarks.md (``make bench``)."""
+"""Run every benchmarks/bench_*.py in turn (``make bench``); each prints its own figures."""
 
 from __future__ import annotations
 
+import runpy
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-import bench_process  # noqa: E402
-
 
 def main() -> int:
-    return bench_process.main(["--write-docs"])
+    here = Path(__file__).parent
+    for path in sorted(here.glob("bench_*.py")):
+        print(f"== {path.name}", flush=True)
+        sys.argv = [str(path)]
+        runpy.run_path(str(path), run_name="__main__")
+    return 0
 
 
 if __name__ == "__main__":

@@ -123,6 +123,107 @@ def _demo(args: argparse.Namespace) -> int:
     from .demo import run_demo
 
     run_demo(args.out)
+@command("export", "write a grid (.npz) or topology (.json, openfoam only) in a solver format")
+def _export_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("file", metavar="FILE", help="grid .npz (from mbtopo grid) or topology .json")
+    p.add_argument("--format", required=True,
+                   choices=["openfoam", "cgns", "plot3d", "vtk", "su2", "gmsh"],
+                   help="openfoam: a .json gives system/blockMeshDict, a .npz constant/polyMesh")
+    p.add_argument("--out", required=True, metavar="PATH", help="output file (case folder for openfoam)")
+    p.add_argument("--force", action="store_true", help="replace existing output")
+    p.add_argument("--cells", type=int, default=None, help="blockMeshDict: cell budget (default 20000)")
+    p.add_argument("--wall-spacing", type=float, default=1e-5, help="blockMeshDict: first-cell height")
+    p.add_argument("--binary", action="store_true", help="plot3d: Fortran unformatted")
+    p.add_argument("--3d", dest="three_d", action="store_true", help="cgns/plot3d: extrude one cell in z")
+
+
+@_export_args.run
+def _export(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from . import io
+    from .errors import ExportError
+
+    src = Path(args.file)
+    if src.suffix == ".json":
+        if args.format != "openfoam":
+            raise ExportError(f"{src}: a topology exports only as --format openfoam (blockMeshDict); "
+                              "generate a grid (.npz) for the other formats")
+        from .topology import load
+
+        out = io.write_blockmeshdict(load(src), args.out, cells=args.cells,
+                                     wall_spacing=args.wall_spacing, overwrite=args.force)
+        print(out)
+        return 0
+    from .grid import MultiBlockGrid
+
+    grid = MultiBlockGrid.load(src)
+    f = args.format
+    if f == "openfoam":
+        res: object = io.write_polymesh(grid, args.out, overwrite=args.force)
+    elif f == "cgns":
+        res = io.write_cgns(grid, args.out, three_d=args.three_d, overwrite=args.force)
+    elif f == "plot3d":
+        res = " ".join(map(str, io.write_plot3d(grid, args.out, binary=args.binary,
+                                                three_d=args.three_d, overwrite=args.force)))
+    elif f == "vtk":
+        res = io.write_vtk(grid, args.out, overwrite=args.force)
+    elif f == "su2":
+        res = io.write_su2(grid, args.out, overwrite=args.force)
+    else:
+        res = io.write_gmsh(grid, args.out, overwrite=args.force)
+    print(res)
+    return 0
+
+
+@command("grid", "build the multiblock grid of a topology JSON file; print a summary and quality table")
+def _grid_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("file", help="topology JSON file")
+    p.add_argument("--out", required=True, help="grid file to write (.npz)")
+    p.add_argument("--wall-spacing", type=float, default=1e-5,
+                   help="first-cell height on wall-normal lines (absolute length; default 1e-5)")
+    size = p.add_mutually_exclusive_group()
+    size.add_argument("--max-cells", type=int, default=None, help="total cell budget (default 20000)")
+    size.add_argument("--spacing", type=float, default=None, help="target cell size instead of a budget")
+    p.add_argument("--count", action="append", default=[], metavar="CURVE=N",
+                   help="hard cell count of a curve (repeatable)")
+    p.add_argument("--no-smooth", action="store_true", help="TFI only, no elliptic smoothing")
+    p.add_argument("--sweeps", type=int, default=500, help="elliptic smoothing sweeps (default 500)")
+    p.add_argument("--plot", default=None, help="also draw the grid to this PNG/SVG file")
+    p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+
+
+@_grid_args.run
+def _grid(args: argparse.Namespace) -> int:
+    from .errors import TopologyError
+    from .grid import generate, quality
+    from .topology import load
+
+    counts = {}
+    for item in args.count:
+        try:
+            c, n = item.split("=")
+            counts[int(c)] = int(n)
+        except ValueError as exc:
+            raise TopologyError(f"--count {item!r}: expected CURVE=N with two whole numbers") from exc
+    topo = load(args.file)
+    g = generate(topo, wall_spacing=args.wall_spacing if args.wall_spacing > 0 else None,
+                 max_cells=args.max_cells, spacing=args.spacing, smooth=not args.no_smooth,
+                 counts=counts or None, sweeps=args.sweeps)
+    g.save(args.out)
+    if args.plot:
+        from .grid.plot import plot_grid, save_figure
+
+        save_figure(plot_grid(g), args.plot)
+    q = quality(g)
+    if args.json:
+        print(json.dumps({"out": str(args.out), **q}))
+    else:
+        print(f"{args.out}: {g.n_blocks} blocks, {g.n_nodes} nodes, {g.n_cells} cells, "
+              f"{len(g.interfaces)} interfaces, {len(g.patches)} boundary patches")
+        for k, v in q.items():
+            if not k.startswith("n_"):
+                print(f"  {k:30s} {v:.6g}")
     return 0
 
 

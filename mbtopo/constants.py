@@ -57,6 +57,48 @@ FARFIELD_CIRCLE_POINTS = 256
 #: main element's chord. brentq converges to this; the tests ask for 1e-9 absolute at chord 1.
 DEPLOY_XTOL_REL = 1e-13
 
+# --- export (mbtopo.io) --------------------------------------------------------------------
+
+#: A curve distribution whose intervals differ by less than this fraction of their mean is
+#: written to blockMesh as uniform (expansion ratio 1). 1e-9 only catches numerically uniform
+#: distributions: a real 1.001 stretching over 100 cells spreads its intervals by 10 %.
+GRADING_UNIFORM_RTOL = 1e-9
+
+#: Default spanwise thickness of a 2-D grid extruded one cell for OpenFOAM and 3-D formats,
+#: as a fraction of the largest in-plane extent of the grid. The value never enters a 2-D
+#: solution (frontAndBack is empty); 1e-2 keeps checkMesh's 3-D aspect-ratio term harmless.
+EXTRUDE_THICKNESS_REL = 1e-2
+
+# --- grid generation (mbtopo.grid) ---------------------------------------------------------
+
+#: Vinokur stretching falls back to the identity map u = xi when |B - 1| is below this, where
+#: B = 1/(N sqrt(s0 s1)). Below it the root of sinh(y)/y = B is y < 2.5e-6, and the end
+#: spacings of the identity differ from the requested ones by under 1e-12 relative.
+VINOKUR_UNIFORM_TOL = 1e-12
+
+#: Absolute tolerance on the root y of sinh(y)/y = B (or sin(y)/y = B) in Vinokur's stretching.
+#: End spacings depend on y smoothly, so a root to 1e-15 gives them to ~1e-13 relative.
+VINOKUR_ROOT_XTOL = 1e-15
+
+#: Relative tolerance to which :func:`mbtopo.grid.distribution.cluster` matches the ACTUAL
+#: first and last interval lengths (not the end derivatives) to the requested ones. 1e-10 is
+#: far inside the 5 % the wall spacing must be kept to, and reached in under 20 iterations.
+CLUSTER_SPACING_RTOL = 1e-10
+
+#: Samples per processed-polyline segment used to measure the arclength of an interior curve's
+#: spline (for placing nodes by arclength). 16 gives the arclength to ~1e-7 relative on the
+#: gently curved curves of a processed topology, far finer than any cell.
+SPLINE_ARCLENGTH_SAMPLES = 16
+
+#: Elliptic smoothing stops when the largest node move of a sweep, relative to the local cell
+#: size, falls below this (ALGORITHMS.md 6.3 recommends 1e-6).
+SMOOTH_TOL = 1e-6
+
+#: Relative tolerance for matching interface nodes of a MultiBlockGrid (fraction of the grid's
+#: bounding-box diagonal). Shared nodes are copied, so they agree bit for bit; 1e-12 only
+#: absorbs a save/load through text formats.
+INTERFACE_MATCH_REL = 1e-12
+
 #: Given interior curve points (``interior_points`` of ``Topology.from_blocks``) must start and
 #: end within this fraction of the domain diagonal of the curve's two vertices; they are then
 #: moved onto the vertices exactly. Same reasoning and value as ON_LOOP_REL.
@@ -71,6 +113,11 @@ CROSSING_GRID_FACTOR = 2.0
 #: 1e100 keeps those (1e200) far from float64 overflow (1.8e308), and no real geometry, in any
 #: unit, comes near it.
 MAX_COORDINATE = 1e100
+
+#: Control functions phi, psi taken from the algebraic grid are clipped to [-CONTROL_CLIP,
+#: CONTROL_CLIP]. |phi| < 2 keeps every neighbour weight of the point update positive; a
+#: geometric stretching of ratio r gives |phi| = 2|r - 1|/(r + 1), so 1.9 passes ratios up to 39.
+CONTROL_CLIP = 1.9
 
 #: The crossing search stops after this many crossing segment pairs: a badly folded topology
 #: (everything collapsed onto a point is quadratic in the segment count) is reported quickly,
@@ -95,3 +142,12 @@ PROCESS_D_SCALE = 0.25
 
 #: Seconds between calls of the progress callback (and of the Ctrl-C check) during a run.
 PROCESS_PROGRESS_SECONDS = 0.25
+#: Interval assignment gives a chord class holding a wall-normal line at least the cells that
+#: reach the line's length from the wall spacing at this geometric growth ratio per cell. 1.2 is
+#: the usual upper limit for smoothness of near-wall grids (ALGORITHMS.md 6.4: < 1.2-1.3).
+GRID_MAX_GROWTH = 1.2
+
+#: Largest grid (cells) mbtopo.grid.generate builds. TFI and smoothing hold about 200 bytes per
+#: node in temporaries, so 2e7 cells need ~4 GB; a larger request (a tiny spacing= by mistake)
+#: is refused before any allocation instead of exhausting memory.
+GRID_MAX_CELLS = 20_000_000

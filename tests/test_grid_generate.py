@@ -1,0 +1,217 @@
+"""Grids of the hand-made topologies: positive Jacobians, matched interfaces, wall spacing, I/O."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mbtopo.errors import ExportError, GridError
+from mbtopo.grid import MultiBlockGrid, generate, quality
+from mbtopo.grid.multiblock import side_slice
+from mbtopo.grid.quality import corner_jacobians, first_layer_heights
+from mbtopo.topology.examples import c3_naca0012, o8_naca0012, two_block_shape
+
+WALL = 1e-5
+EXAMPLES = {"two_block": lambda: two_block_shape(p=10), "o8": lambda: o8_naca0012(p=20),
+            "c3": lambda: c3_naca0012(p=20), "c3_lean": lambda: c3_naca0012(p=20, lean_deg=17.0)}
+
+
+@pytest.fixture(scope="module", params=list(EXAMPLES))
+def grids(request: pytest.FixtureRequest) -> tuple[str, MultiBlockGrid, MultiBlockGrid]:
+    t = EXAMPLES[request.param]()
+    g0 = generate(t, wall_spacing=WALL, max_cells=8000, smooth=False)
+    g1 = generate(t, wall_spacing=WALL, max_cells=8000, smooth=True)
+    return request.param, g0, g1
+
+
+def test_no_inverted_or_degenerate_cell(grids: tuple[str, MultiBlockGrid, MultiBlockGrid]) -> None:
+    _, g0, g1 = grids
+    for g in (g0, g1):
+        for b in g.blocks:
+            jac, _ = corner_jacobians(b)
+            assert jac.min() > 0.0
+
+
+def test_interfaces_coincide(grids: tuple[str, MultiBlockGrid, MultiBlockGrid]) -> None:
+    _, g0, g1 = grids
+    for g in (g0, g1):
+        diag = float(np.ptp(g.nodes(), axis=0).max())
+        assert g.interface_mismatch() <= 1e-12 * diag
+        # every global node id has one coordinate in every block that holds it
+        xy = g.nodes()
+        for b, n in zip(g.blocks, g.node_ids):
+            assert np.abs(b - xy[n]).max() <= 1e-12 * diag
+
+
+def test_wall_spacing_is_first_cell_height(grids: tuple[str, MultiBlockGrid, MultiBlockGrid]) -> None:
+    name, g0, g1 = grids
+    if name == "two_block":
+        assert first_layer_heights(g0).size == 0  # all walls of that case are one outer loop
+        return
+    for g in (g0, g1):
+        h = first_layer_heights(g)
+        assert h.size > 0
+        assert np.all(np.abs(h / WALL - 1) < 0.05)
+
+
+def test_patches_name_the_loops(grids: tuple[str, MultiBlockGrid, MultiBlockGrid]) -> None:
+    name, g0, _ = grids
+    kinds = {(p.name, p.kind) for p in g0.patches}
+    if name == "two_block":
+        assert kinds == {("walls", "farfield")}
+    else:
+        assert kinds == {("naca0012", "wall"), ("farfield", "farfield")}
+
+
+def test_save_load_is_lossless(tmp_path: Path, grids: tuple[str, MultiBlockGrid, MultiBlockGrid]) -> None:
+    _, _, g = grids
+    h = MultiBlockGrid.load(g.save(tmp_path / "g.npz"))
+    assert h.n_blocks == g.n_blocks and h.interfaces == g.interfaces and h.patches == g.patches
+    for a, b, na, nb in zip(g.blocks, h.blocks, g.node_ids, h.node_ids):
+        assert np.array_equal(a, b) and np.array_equal(na, nb)
+    assert not list(tmp_path.glob(".*.tmp"))  # written atomically, no temporary left
+
+
+def test_side_order_is_counter_clockwise() -> None:
+    g = generate(two_block_shape(p=5, amp=0.0), wall_spacing=None, spacing=0.25, smooth=False)
+    f = g.interfaces[0]
+    a = side_slice(g.blocks[f.block_a], f.side_a)
+    b = side_slice(g.blocks[f.block_b], f.side_b)
+    assert f.reversed and np.array_equal(a, b[::-1])
+    assert quality(g)["min_jacobian"] == pytest.approx(0.0625)
+
+
+def test_load_errors(tmp_path: Path) -> None:
+    with pytest.raises(ExportError, match="no such grid file"):
+        MultiBlockGrid.load(tmp_path / "missing.npz")
+    np.savez(tmp_path / "other.npz", a=np.zeros(3))
+    with pytest.raises(ExportError, match="not an mbtopo grid file"):
+        MultiBlockGrid.load(tmp_path / "other.npz")
+    good = generate(two_block_shape(p=5), None, max_cells=50).save(tmp_path / "g.npz").read_bytes()
+    (tmp_path / "cut.npz").write_bytes(good[: len(good) // 2])
+    with pytest.raises(ExportError, match="cut.npz: cannot read grid file"):
+        MultiBlockGrid.load(tmp_path / "cut.npz")
+
+
+def test_bad_wall_spacing_named() -> None:
+    with pytest.raises(GridError, match="wall_spacing must be a positive length"):
+        generate(o8_naca0012(p=5), wall_spacing=-1.0, max_cells=500)
+
+
+@pytest.mark.parametrize("topo", [lambda: o8_naca0012(p=10), lambda: c3_naca0012(p=10)], ids=["o8", "c3"])
+@pytest.mark.parametrize("wall,budget", [(1e-12, 200), (1e-9, 3000), (0.5, 200)])
+def test_extreme_wall_spacings(topo, wall: float, budget: int) -> None:  # type: ignore[no-untyped-def]
+    g = generate(topo(), wall_spacing=wall, max_cells=budget)
+    assert quality(g)["min_jacobian"] > 0
+    h = first_layer_heights(g)
+    if wall < 1e-3:
+        assert np.all(np.abs(h / wall - 1) < 0.05)
+    else:  # coarser than a curve's uniform cell: reduced to it, never above the request
+        assert np.all(h <= wall * (1 + 1e-9))
+
+
+def test_counts_that_break_chord_classes_are_named() -> None:
+    from mbtopo.grid import algebraic_grid, assign_intervals
+
+    t = two_block_shape(p=5)
+    n = assign_intervals(t, spacing=0.25)
+    c0 = t.block_sides(0)[0][0]
+    n[c0] += 1
+    with pytest.raises(GridError, match="block 0: opposite sides have different cell counts"):
+        algebraic_grid(t, n, None)
+    with pytest.raises(GridError, match="need one cell count per curve"):
+        algebraic_grid(t, n[:-1], None)
+
+
+def _rigid(topo, angle_deg: float, offset: tuple[float, float], scale: float):  # type: ignore[no-untyped-def]
+    """The same topology rotated, scaled and moved (curve points kept as interior points)."""
+    from mbtopo.geometry.domain import Domain
+    from mbtopo.topology import from_blocks
+
+    a = np.radians(angle_deg)
+    rot = np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
+
+    def f(p: np.ndarray) -> np.ndarray:
+        return scale * np.asarray(p) @ rot.T + offset
+
+    d = topo.domain
+    dom = Domain(d.outer.transformed(scale=scale, angle_deg=angle_deg, offset=offset),
+                 [e.transformed(scale=scale, angle_deg=angle_deg, offset=offset) for e in d.elements])
+    inner = {topo.curve_ends(c): f(topo.points_of(c)) for c in range(topo.n_curves)
+             if topo.curve_kind(c) == "interior"}
+    return from_blocks(dom, f(topo.vertices), topo.blocks, topo.p, interior_points=inner), f
+
+
+@pytest.mark.parametrize("topo", [lambda: c3_naca0012(p=10), lambda: two_block_shape(p=8)],
+                         ids=["c3", "two_block"])
+@pytest.mark.parametrize("smooth", [False, True])
+def test_grid_moves_with_a_rigid_motion_and_scale(topo, smooth: bool) -> None:  # type: ignore[no-untyped-def]
+    t = topo()
+    t2, f = _rigid(t, 30.0, (3.0, -2.0), 2.0)
+    kw = dict(wall_spacing=1e-5, max_cells=1500, smooth=smooth)
+    g1 = generate(t, **kw)
+    g2 = generate(t2, **{**kw, "wall_spacing": 2e-5})
+    assert [b.shape for b in g1.blocks] == [b.shape for b in g2.blocks]
+    # the conditioning bound of test_far_from_the_origin_tfi_grid_and_quality, at |x| <= 16;
+    # without a wall (two_block) a few hundred ulp
+    ulp = float(np.spacing(16.0))
+    bound = 2 * ulp * 10.0 / 2e-5 if t.domain.elements else 200 * ulp
+    for a, b in zip(g1.blocks, g2.blocks):
+        np.testing.assert_allclose(f(a), b, rtol=0, atol=bound)
+
+
+def test_far_from_the_origin_tfi_grid_and_quality() -> None:
+    # Conditioning: the wall-layer map (walllayer.py) rescales each wall line by its measured
+    # first interval, which at |x| ~ 3e3 is known only to ulp(3e3)/h0 relative; nodes along a
+    # line of length L therefore agree to about ulp(3e3) * L / h0 (L = 10, h0 = 2e-5 here).
+    # (Smoothed grids are not compared here: the guard's accept/reject decisions are
+    # discontinuous, and rounding at 3e3 can flip one.)
+    t = c3_naca0012(p=10)
+    t2, f = _rigid(t, 30.0, (3e3, -2e3), 2.0)
+    g1 = generate(t, wall_spacing=1e-5, max_cells=1500, smooth=False)
+    g2 = generate(t2, wall_spacing=2e-5, max_cells=1500, smooth=False)
+    bound = 2 * float(np.spacing(3e3)) * 10.0 / 2e-5
+    for a, b in zip(g1.blocks, g2.blocks):
+        np.testing.assert_allclose(f(a), b, rtol=0, atol=bound)
+    q1, q2 = quality(g1), quality(g2)
+    for k in ("max_orthogonality_deg", "max_non_orthogonality_deg", "mean_non_orthogonality_deg",
+              "min_scaled_jacobian", "max_skewness", "max_expansion_ratio"):
+        assert q2[k] == pytest.approx(q1[k], rel=1e-4), k
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", list(EXAMPLES))
+def test_fine_grids_are_valid(name: str) -> None:
+    g = generate(EXAMPLES[name](), wall_spacing=WALL, max_cells=200_000)
+    q = quality(g)
+    assert q["min_jacobian"] > 0 and g.n_cells <= 200_000
+    assert g.interface_mismatch() <= 1e-12 * float(np.ptp(g.nodes(), axis=0).max())
+
+
+@pytest.mark.parametrize("kw", [dict(spacing=1e-6), dict(max_cells=10**12)])
+def test_huge_requests_are_refused_before_allocating(kw: dict) -> None:
+    with pytest.raises(GridError, match="above the limit of 20000000"):
+        generate(two_block_shape(p=5), wall_spacing=None, **kw)
+
+
+def _folded_two_block():  # type: ignore[no-untyped-def]
+    """Two blocks whose shared curve bulges through the right wall: TFI folds block 1."""
+    from mbtopo.geometry.domain import Domain
+    from mbtopo.geometry.loop import Loop
+    from mbtopo.topology import from_blocks
+
+    outer = Loop("walls", [[0, 0], [2, 0], [2, 1], [0, 1]], kind="outer")
+    y = np.linspace(0, 1, 9)
+    bulge = np.column_stack([1 + 1.6 * np.sin(np.pi * y), y])
+    return from_blocks(Domain(outer), [[0, 0], [1, 0], [2, 0], [2, 1], [1, 1], [0, 1]],
+                       [[0, 1, 4, 5], [1, 2, 3, 4]], 9, interior_points={(1, 4): bulge})
+
+
+def test_folded_block_is_named_and_smoothing_untangles_it() -> None:
+    t = _folded_two_block()
+    with pytest.raises(GridError, match=r"block 1: \d+ of \d+ cells are inverted or degenerate"):
+        generate(t, None, max_cells=200, smooth=False)
+    # the shared curve's nodes are free, so smoothing pulls it back inside the walls
+    assert quality(generate(t, None, max_cells=200))["min_jacobian"] > 0
