@@ -115,6 +115,8 @@ def test_ctrl_c_stops_the_run_cleanly() -> None:
     import threading
 
     topo = patch(6, 6, p=20, seed=4)
+    # Python's own handler (other libraries, gmsh for one, may have replaced it)
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
     timer.start()
     try:
@@ -122,6 +124,7 @@ def test_ctrl_c_stops_the_run_cleanly() -> None:
         res = optimise(topo, method="random", trials_per_curve=10_000_000, early_stop=False)
     finally:
         timer.cancel()
+        signal.signal(signal.SIGINT, previous)
     assert res.status == "interrupted"
     assert res.final.total < res.initial.total and res.diagnostics["crossings"] == 0
 
