@@ -122,8 +122,8 @@ def markdown(f: dict[str, float], command: str) -> str:
         f"| numpy reference, same kind of random trials with full re-evaluation | {f['numpy_rate']:.0f} trials/s |",
         f"| kernel / numpy reference trial rate | {f['random_rate'] / f['numpy_rate']:.0f}x |",
         "",
-        "The trial rate includes the refreshes (every 100 accepted moves: re-spacing, whole-topology "
-        "validity check, a-bar/b-bar, full re-evaluation). Vertex moves (a quarter of the trials) carry "
+        "The trial rate includes the refreshes (every 100 accepted moves: re-spacing of the curves moved "
+        "since the last refresh, checked like a move, a-bar/b-bar, full re-evaluation). Vertex moves (a quarter of the trials) carry "
         "whole curves and cost several times a section move; they dominate the time.",
         "",
         f"Command: `{command}`  ", f"Machine: {machine()}  ", f"Load average when run: {load()}", ""])
