@@ -13,9 +13,8 @@ option(MBTOPO_BUILD_TESTS "Build the C++ unit tests (ctest)" OFF)
 
 # CGAL 5.5's CMake files declare an old minimum version; CMake 4 refuses those
 # unless told which policy baseline to assume.
-if(POLICY CMP0167)
-  cmake_policy(SET CMP0167 NEW)  # Boost (pulled in by CGAL) from its own BoostConfig.cmake
-endif()
+# CGAL finds Boost; take Boost's own BoostConfig.cmake (CMP0167 NEW) in CGAL's scope too.
+set(CMAKE_POLICY_DEFAULT_CMP0167 NEW)
 set(CMAKE_POLICY_VERSION_MINIMUM 3.5)
 find_package(CGAL REQUIRED)
 unset(CMAKE_POLICY_VERSION_MINIMUM)
@@ -23,6 +22,12 @@ unset(CMAKE_POLICY_VERSION_MINIMUM)
 # --- the C++ core without CGAL: cost kernel, optimisers, elliptic smoother -----------------
 add_library(mbtopo_core STATIC
   cpp/src/version.cpp
+  cpp/src/cost_model.cpp
+  cpp/src/cost_eval.cpp
+  cpp/src/cost_validity.cpp
+  cpp/src/optimise_engine.cpp
+  cpp/src/optimise_random.cpp
+  cpp/src/optimise_lbfgs.cpp
   cpp/src/elliptic.cpp
 )
 target_include_directories(mbtopo_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
@@ -45,6 +50,7 @@ if(MBTOPO_BUILD_PYTHON)
     cpp/bindings/module.cpp
     cpp/bindings/bind_info.cpp
     cpp/bindings/bind_medial.cpp
+    cpp/bindings/bind_process.cpp
     cpp/bindings/bind_grid.cpp
   )
   target_link_libraries(_core PRIVATE mbtopo_core mbtopo_medial)
@@ -59,4 +65,7 @@ if(MBTOPO_BUILD_TESTS)
   add_executable(mbtopo_cpp_tests cpp/tests/test_main.cpp)
   target_link_libraries(mbtopo_cpp_tests PRIVATE mbtopo_core mbtopo_medial)
   add_test(NAME mbtopo_cpp_tests COMMAND mbtopo_cpp_tests)
+  add_executable(mbtopo_process_tests cpp/tests/test_process.cpp)
+  target_link_libraries(mbtopo_process_tests PRIVATE mbtopo_core)
+  add_test(NAME mbtopo_process_tests COMMAND mbtopo_process_tests)
 endif()

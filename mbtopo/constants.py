@@ -142,6 +142,24 @@ CONTROL_CLIP = 1.9
 #: and diagnostics()["crossings"] saturates at this value.
 MAX_CROSSINGS_LISTED = 10_000
 
+# --- topology processing (mbtopo.process) -------------------------------------------------
+
+#: Smoothing of the corner-angle cost for gradient methods, radians: |x|^1.1 is replaced by
+#: (x^2 + eps^2)^0.55 - eps^1.1 (ALGORITHMS.md §5.5). 1e-3 rad = 0.06 degrees: far below any
+#: angle difference that matters for a grid, and large enough that the second derivative at
+#: x = 0 stays finite, so L-BFGS's line search does not stall at a right angle.
+PROCESS_SMOOTH_EPS = 1e-3
+
+#: Random search stops once C_t changed by less than this fraction over two consecutive
+#: windows of 2000 trials per interior curve: "converged to three significant figures" (paper §2.5, ALGORITHMS §9.11).
+PROCESS_CONV_REL = 5e-4
+
+#: Initial d_max of random moves as a fraction of the curve's point spacing l/(p-1) (§9.10);
+#: adapted afterwards to keep the acceptance ratio within 0.2-0.5.
+PROCESS_D_SCALE = 0.25
+
+#: Seconds between calls of the progress callback (and of the Ctrl-C check) during a run.
+PROCESS_PROGRESS_SECONDS = 0.25
 #: Interval assignment gives a chord class holding a wall-normal line at least the cells that
 #: reach the line's length from the wall spacing at this geometric growth ratio per cell. 1.2 is
 #: the usual upper limit for smoothness of near-wall grids (ALGORITHMS.md 6.4: < 1.2-1.3).
