@@ -14,7 +14,33 @@ from typing import IO
 
 from .errors import ExportError
 
-__all__ = ["atomic_open", "atomic_write_text", "atomic_write_bytes"]
+__all__ = ["check_target", "atomic_open", "atomic_write_text", "atomic_write_bytes"]
+
+
+def check_target(path: str | os.PathLike[str], overwrite: bool) -> Path:
+    """Check that ``path`` may be written: its folder exists, and it is new or ``overwrite``.
+
+    Raises
+    ------
+    ExportError
+        The file exists and ``overwrite`` is false, or its folder is missing or not writable.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     check_target(Path(d) / "new.su2", overwrite=False).name
+    'new.su2'
+    """
+    target = Path(path)
+    if target.exists() and not overwrite:
+        raise ExportError(f"{target}: file exists; pass overwrite=True (or --force) to replace it")
+    folder = target.parent if str(target.parent) else Path(".")
+    if not folder.is_dir():
+        raise ExportError(f"{target}: folder {folder} does not exist")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise ExportError(f"{target}: cannot write in {folder}: permission denied")
+    return target
 
 
 @contextlib.contextmanager
@@ -27,12 +53,8 @@ def atomic_open(path: str | os.PathLike[str], mode: str = "w", *, overwrite: boo
     ExportError
         If ``path`` exists and ``overwrite`` is false, or its folder cannot be written.
     """
-    target = Path(path)
-    if target.exists() and not overwrite:
-        raise ExportError(f"{target}: file exists; pass overwrite=True (or --force) to replace it")
+    target = check_target(path, overwrite)
     folder = target.parent if str(target.parent) else Path(".")
-    if not folder.is_dir():
-        raise ExportError(f"{target}: folder {folder} does not exist")
     binary = "b" in mode
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)

@@ -13,37 +13,12 @@ from pathlib import Path
 
 import numpy as np
 
+from .._atomic import check_target
 from ..errors import ExportError
 from ..grid.multiblock import MultiBlockGrid, side_slice
 
 __all__ = ["check_target", "atomic_folder", "solver_name", "patch_names", "unique_names", "BoundaryEdges",
            "boundary_edges", "cell_edges", "scaled_jacobian"]
-
-
-def check_target(path: str | os.PathLike[str], overwrite: bool) -> Path:
-    """Check that ``path`` may be written: its folder exists, and it is new or ``overwrite``.
-
-    Raises
-    ------
-    ExportError
-        The file exists and ``overwrite`` is false, or its folder is missing.
-
-    Examples
-    --------
-    >>> import tempfile
-    >>> with tempfile.TemporaryDirectory() as d:
-    ...     check_target(Path(d) / "new.su2", overwrite=False).name
-    'new.su2'
-    """
-    target = Path(path)
-    if target.exists() and not overwrite:
-        raise ExportError(f"{target}: file exists; pass overwrite=True (or --force) to replace it")
-    folder = target.parent if str(target.parent) else Path(".")
-    if not folder.is_dir():
-        raise ExportError(f"{target}: folder {folder} does not exist")
-    if not os.access(folder, os.W_OK | os.X_OK):
-        raise ExportError(f"{target}: cannot write in {folder}: permission denied")
-    return target
 
 
 @contextlib.contextmanager
