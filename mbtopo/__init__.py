@@ -3,9 +3,15 @@
 The pipeline, one topic module per stage::
 
     mbtopo.geometry   aerofoil files, NACA sections, far fields -> Domain
-    mbtopo.topology   block topology model, validation, JSON format
+    mbtopo.medial     exact medial axis (CGAL segment Delaunay graph) -> MedialGraph
+    mbtopo.topology   block topology model, validation, JSON format -> Topology
+    mbtopo.process    topology processing: the paper's cost and its optimisers -> Result
     mbtopo.grid       multiblock grids: intervals, distributions, TFI, elliptic smoothing
+    mbtopo.io         solver formats: OpenFOAM, CGNS, Plot3D, VTK, SU2, Gmsh
     mbtopo.plot       figures of domains and topologies
+
+``medial``, ``process``, ``io`` and ``plot`` are imported on first use, so ``import mbtopo``
+stays fast.
 
 Example
 -------
@@ -27,6 +33,10 @@ __all__ = [
     "errors",
     "geometry",
     "grid",
+    "io",
+    "medial",
+    "plot",
+    "process",
     "topology",
     "MbtopoError",
     "InvalidGeometryError",
@@ -59,3 +69,16 @@ def build_info() -> dict[str, str]:
         "compiler": _core.compiler(),
         "build_type": _core.build_type(),
     }
+
+
+_LAZY = ("io", "medial", "plot", "process")
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        import importlib
+
+        module = importlib.import_module(f".{name}", __name__)
+        globals()[name] = module
+        return module
+    raise AttributeError(f"module 'mbtopo' has no attribute {name!r}")
