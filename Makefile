@@ -39,15 +39,18 @@ $(VPY):
 	$(PYTHON) -m venv $(VENV)
 	$(VPY) -m pip install -q --upgrade pip
 
-# The package is installed editable, rebuilt on import when a C++ file changed; build deps
-# live in the venv so the build is not isolated (and therefore incremental).
-$(STAMP): pyproject.toml CMakeLists.txt | system-deps $(VPY)
+# The package is installed editable (Python files used in place) and its C++ module rebuilt
+# by make whenever a C++ source changes: the CMake build dir persists, so only what changed is
+# recompiled. No rebuild happens at import time, so parallel worker processes import safely.
+CPP_SOURCES := $(wildcard cpp/include/mbtopo/*.hpp cpp/src/*.cpp cpp/src/*.hpp cpp/bindings/*.cpp cpp/bindings/*.hpp)
+
+$(STAMP): pyproject.toml CMakeLists.txt $(CPP_SOURCES) | system-deps $(VPY)
 	$(VPY) -m pip install -q "scikit-build-core>=0.10" "pybind11>=2.10" cmake ninja
-	$(VPY) -m pip install -q --no-build-isolation -Ceditable.rebuild=true -e ".[test]"
+	$(VPY) -m pip install -q --no-build-isolation -e ".[test]"
 	@touch $(STAMP)
 
 dev: $(STAMP)
-	@echo "mbtopo: editable build ready; run $(VPY) -m pytest"
+	@echo "mbtopo: editable build ready; run $(VPY) -m pytest (after a C++ change: make dev again)"
 
 demo: $(STAMP)
 	$(VPY) -m mbtopo demo --out out

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 
 from .cli import command
 
@@ -295,3 +296,28 @@ def _process(args: argparse.Namespace) -> int:
     print(res.table())
     print(out)
     return 0
+
+
+@command("batch", "run a sweep of cases (sweep TOML) locally or on a Dask cluster; resumable")
+def _batch_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("sweep", metavar="SWEEP.toml", help="sweep file (see docs/batch.md)")
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder (cases/ and results.csv)")
+    p.add_argument("--workers", type=int, default=os.cpu_count() or 1, metavar="N",
+                   help="local worker processes (default: the number of cores; 1 = in this process)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler, e.g. tcp://host:8786")
+
+
+@_batch_args.run
+def _batch(args: argparse.Namespace) -> int:
+    from .batch import load_sweep, run_sweep
+
+    sweep = load_sweep(args.sweep)
+
+    def show(done: int, total: int, row: dict) -> None:
+        print(f"[{done}/{total}] {row.get('case_id', '?')} {row.get('status', '?')} {row.get('error', '')}".rstrip(),
+              flush=True)
+
+    s = run_sweep(sweep, args.out, workers=args.workers, scheduler=args.scheduler, progress=show)
+    print(f"{s.n_cases} cases: {s.n_ok} ok, {s.n_failed} failed, {s.n_skipped} skipped ({s.seconds:.1f} s) -> "
+          f"{s.results_csv}")
+    return 0 if s.n_failed == 0 else 1

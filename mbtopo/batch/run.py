@@ -1,0 +1,275 @@
+"""Run a sweep: serially, on a local process pool, or on a Dask distributed cluster."""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import csv
+import importlib
+import io
+import json
+import math
+import multiprocessing
+import os
+import time
+import traceback
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .._atomic import atomic_write_bytes, atomic_write_text
+from ..errors import MbtopoError
+from .sweep import Case, Sweep, SweepError
+
+__all__ = ["run_sweep", "SweepSummary", "results_rows", "TIMING_COLUMNS"]
+
+#: Columns that hold timings (they differ between runs of the same case).
+TIMING_COLUMNS = ("seconds",)
+
+#: How often a case may take its worker down before it is recorded as failed.
+MAX_WORKER_DEATHS = 2
+
+Progress = Callable[[int, int, dict], Any]
+
+
+@dataclass
+class SweepSummary:
+    """What :func:`run_sweep` did: counts and where the results are."""
+
+    n_cases: int
+    n_ok: int
+    n_failed: int
+    n_skipped: int
+    seconds: float
+    results_csv: Path
+    results_parquet: Path | None = None
+    rows: list[dict[str, Any]] = field(default_factory=list, repr=False)
+
+
+def _resolve(spec: str) -> Callable[[dict, Path], Mapping[str, Any]]:
+    mod, _, name = spec.partition(":")
+    if not mod or not name:
+        raise SweepError(f"runner {spec!r}: expected 'module:function'")
+    try:
+        fn = getattr(importlib.import_module(mod), name)
+    except (ImportError, AttributeError) as exc:
+        raise SweepError(f"runner {spec!r} cannot be imported: {exc}") from exc
+    return fn
+
+
+def _flatten(prefix: str, obj: Any, out: dict[str, Any]) -> None:
+    if isinstance(obj, Mapping):
+        for k, v in obj.items():
+            _flatten(f"{prefix}.{k}" if prefix else str(k), v, out)
+    elif isinstance(obj, (list, tuple)):
+        out[prefix] = json.dumps(obj)
+    else:
+        out[prefix] = obj
+
+
+def run_one(runner: str, case: Case, folder: str) -> dict[str, Any]:
+    """Run one case in ``folder`` and write its row to ``folder/row.json`` (atomically).
+
+    Never raises for a failing case: the error goes into the row (status ``"error"``).
+    """
+    out = Path(folder)
+    out.mkdir(parents=True, exist_ok=True)
+    row: dict[str, Any] = {"case_id": case.id, "status": "ok", "error": ""}
+    _flatten("param", case.params, row)
+    t0 = time.perf_counter()
+    try:
+        metrics = _resolve(runner)(dict(case.case), out)
+        _flatten("", dict(metrics or {}), row)
+    except MbtopoError as exc:
+        row.update(status="error", error=f"{type(exc).__name__}: {exc}")
+    except Exception as exc:  # a bug in a case must not stop the sweep; keep where it was
+        tb = traceback.extract_tb(exc.__traceback__)[-1]
+        row.update(status="error", error=f"{type(exc).__name__}: {exc} (at {Path(tb.filename).name}:{tb.lineno})")
+    row["seconds"] = round(time.perf_counter() - t0, 6)
+    atomic_write_text(out / "row.json", json.dumps(row, sort_keys=True, allow_nan=True) + "\n")
+    return row
+
+
+def _read_row(folder: Path) -> dict[str, Any] | None:
+    try:
+        return json.loads((folder / "row.json").read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def results_rows(cases: list[Case], out: Path) -> list[dict[str, Any]]:
+    """Rows of the finished cases, in sweep order."""
+    rows = []
+    for c in cases:
+        r = _read_row(out / "cases" / c.id)
+        if r is not None:
+            rows.append(r)
+    return rows
+
+
+def _columns(rows: list[dict[str, Any]]) -> list[str]:
+    first = ["case_id", "status", "error"]
+    params, rest = [], []
+    for r in rows:
+        for k in r:
+            if k in first or k in TIMING_COLUMNS:
+                continue
+            (params if k.startswith("param.") else rest).append(k)
+    uniq = lambda ks: list(dict.fromkeys(ks))  # noqa: E731 - keep first-seen order
+    return first + uniq(params) + sorted(set(rest)) + list(TIMING_COLUMNS)
+
+
+def _write_results(cases: list[Case], out: Path) -> tuple[Path, Path | None, list[dict[str, Any]]]:
+    rows = results_rows(cases, out)
+    cols = _columns(rows)
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=cols, extrasaction="ignore", lineterminator="\n")
+    w.writeheader()
+    for r in rows:
+        w.writerow({k: ("" if v is None or (isinstance(v, float) and math.isnan(v)) else v) for k, v in r.items()})
+    csv_path = out / "results.csv"
+    atomic_write_text(csv_path, buf.getvalue())
+    pq = None
+    try:
+        import pyarrow as pa
+        import pyarrow.parquet as papq
+    except ImportError:
+        pass
+    else:
+        table = pa.Table.from_pylist([{k: r.get(k) for k in cols} for r in rows]) if rows else pa.table({})
+        sink = pa.BufferOutputStream()
+        papq.write_table(table, sink)
+        pq = out / "results.parquet"
+        atomic_write_bytes(pq, sink.getvalue().to_pybytes())
+    return csv_path, pq, rows
+
+
+def _finished(case: Case, out: Path) -> bool:
+    r = _read_row(out / "cases" / case.id)
+    return r is not None and r.get("status") == "ok"
+
+
+def _record_death(runner: str, case: Case, folder: Path, why: str) -> None:
+    row = {"case_id": case.id, "status": "error", "error": why, "seconds": float("nan")}
+    _flatten("param", case.params, row)
+    atomic_write_text(folder / "row.json", json.dumps(row, sort_keys=True, allow_nan=True) + "\n")
+
+
+def _run_local(todo: list[Case], runner: str, out: Path, workers: int, done: Callable[[Case], None]) -> None:
+    deaths: dict[str, int] = {}
+    pending = list(todo)
+    ctx = multiprocessing.get_context("spawn")
+    while pending:
+        with cf.ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+            futs = {pool.submit(run_one, runner, c, str(out / "cases" / c.id)): c for c in pending}
+            pending = []
+            try:
+                for f in cf.as_completed(futs):
+                    c = futs[f]
+                    try:
+                        f.result()
+                    except cf.process.BrokenProcessPool:
+                        # A worker died; every unfinished case is resubmitted on a new pool. The
+                        # case that was running when it died is counted, so a case that always
+                        # kills its worker is recorded as failed instead of looping.
+                        pending = [d for d in futs.values() if not _read_row(out / "cases" / d.id)]
+                        for d in pending:
+                            deaths[d.id] = deaths.get(d.id, 0) + 1
+                        for d in [d for d in pending if deaths[d.id] > MAX_WORKER_DEATHS]:
+                            _record_death(runner, d, out / "cases" / d.id,
+                                          f"worker process died {deaths[d.id]} times while running this case")
+                            done(d)
+                        pending = [d for d in pending if deaths[d.id] <= MAX_WORKER_DEATHS]
+                        break
+                    done(c)
+            except BaseException:
+                pool.shutdown(wait=False, cancel_futures=True)
+                raise
+
+
+def _run_dask(todo: list[Case], runner: str, out: Path, scheduler: Any, done: Callable[[Case], None]) -> None:
+    try:
+        from distributed import Client, as_completed
+    except ImportError as exc:
+        raise SweepError("--scheduler needs dask.distributed: pip install 'mbtopo[dask]'") from exc
+    own = not hasattr(scheduler, "submit")
+    client = Client(scheduler) if own else scheduler
+    try:
+        futs = {client.submit(run_one, runner, c, str(out / "cases" / c.id), pure=False, key=f"mbtopo-case-{c.id}"): c
+                for c in todo}
+        try:
+            for f in as_completed(list(futs)):
+                c = futs[f]
+                try:
+                    f.result()
+                except Exception as exc:  # KilledWorker and the like: the case could not run
+                    _record_death(runner, c, out / "cases" / c.id, f"{type(exc).__name__}: {exc}")
+                done(c)
+        except BaseException:
+            client.cancel(list(futs))
+            raise
+    finally:
+        if own:
+            client.close()
+
+
+def run_sweep(sweep: Sweep, out: str | os.PathLike[str], *, workers: int = 1, scheduler: Any = None,
+              progress: Progress | None = None) -> SweepSummary:
+    """Run every unfinished case of ``sweep`` into folder ``out``.
+
+    Parameters
+    ----------
+    sweep : Sweep
+    out : path
+        Output folder: ``cases/<case id>/`` per case and ``results.csv`` (+ ``.parquet``).
+    workers : int
+        1 runs the cases in this process; more uses a local process pool.
+    scheduler : str or distributed.Client, optional
+        A Dask scheduler address (``tcp://host:8786``) or a Client: the cases run on that
+        cluster instead.
+    progress : callable, optional
+        ``progress(done, total, row)`` after each case.
+
+    Returns
+    -------
+    SweepSummary
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> s = Sweep(base={"p": 6, "amp": 0.3}, grid={"kv": [0.0, 0.01]}, runner="mbtopo.batch.runners:shape_case")
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     first = run_sweep(s, d)
+    ...     again = run_sweep(s, d)
+    >>> (first.n_ok, first.n_skipped), (again.n_ok, again.n_skipped)
+    ((2, 0), (2, 2))
+    """
+    t0 = time.perf_counter()
+    folder = Path(out)
+    folder.mkdir(parents=True, exist_ok=True)
+    cases = sweep.cases()
+    _resolve(sweep.runner)  # fail now, not in every worker, if the runner is not importable
+    todo = [c for c in cases if not _finished(c, folder)]
+    skipped = len(cases) - len(todo)
+    count = [skipped]
+
+    def done(c: Case) -> None:
+        count[0] += 1
+        _write_results(cases, folder)
+        if progress is not None:
+            progress(count[0], len(cases), _read_row(folder / "cases" / c.id) or {})
+
+    try:
+        if scheduler is not None:
+            _run_dask(todo, sweep.runner, folder, scheduler, done)
+        elif workers <= 1:
+            for c in todo:
+                run_one(sweep.runner, c, str(folder / "cases" / c.id))
+                done(c)
+        else:
+            _run_local(todo, sweep.runner, folder, workers, done)
+    finally:
+        csv_path, pq, rows = _write_results(cases, folder)
+    ok = sum(r.get("status") == "ok" for r in rows)
+    return SweepSummary(n_cases=len(cases), n_ok=ok, n_failed=len(rows) - ok, n_skipped=skipped,
+                        seconds=time.perf_counter() - t0, results_csv=csv_path, results_parquet=pq, rows=rows)

@@ -1,0 +1,36 @@
+"""Small case runners for sweeps that do not need the whole pipeline.
+
+``shape_case`` processes the two-block shape-following case of the paper (Fig. 9) with the
+case's wall amplitude and weights: a real, seconds-long job used to exercise sweeps.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+__all__ = ["shape_case"]
+
+
+def shape_case(case: dict[str, Any], folder: Path) -> dict[str, Any]:
+    """Process ``two_block_shape(p, amp)``; save the result; return cost terms and the bulge.
+
+    Case keys: ``p`` (10), ``amp`` (0.4), ``kv`` (0.001), ``ks`` (1), ``ke`` (0), ``method``
+    ("lbfgs").
+    """
+    from ..errors import MbtopoError
+    from ..process import Weights, optimise
+    from ..topology.examples import two_block_shape
+
+    known = {"p", "amp", "kv", "ks", "ke", "method"}
+    unknown = sorted(set(case) - known)
+    if unknown:
+        raise MbtopoError(f"shape_case: unknown key(s) {', '.join(unknown)}")
+    topo = two_block_shape(p=int(case.get("p", 10)), amp=float(case.get("amp", 0.4)))
+    w = Weights(kv=float(case.get("kv", 1e-3)), ks=float(case.get("ks", 1.0)), ke=float(case.get("ke", 0.0)))
+    res = optimise(topo, w, method=str(case.get("method", "lbfgs")))
+    res.topology.save(folder / "processed.json")
+    shared = [c for c in range(res.topology.n_curves) if res.topology.curve_kind(c) == "interior"][0]
+    bulge = float(res.topology.points_of(shared)[:, 0].max() - 1.0)
+    return {"cost": {"total": res.final.total, "cv": res.final.cv, "cs": res.final.cs, "ce": res.final.ce},
+            "bulge": bulge, "crossings": res.diagnostics["crossings"], "status_optimiser": res.status}

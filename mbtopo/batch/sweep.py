@@ -1,0 +1,188 @@
+"""Sweep definitions: a base case plus a parameter grid, a list of overrides, or case files."""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import itertools
+import json
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..errors import MbtopoError
+
+__all__ = ["Case", "Sweep", "case_id", "load_sweep", "set_dotted"]
+
+
+class SweepError(MbtopoError, ValueError):
+    """A sweep file or definition that cannot be used."""
+
+
+def _canonical(obj: Any) -> str:
+    return json.dumps(obj, sort_keys=True, separators=(",", ":"), allow_nan=False)
+
+
+def case_id(case: Mapping[str, Any], runner: str = "") -> str:
+    """Content hash of a case (and the name of the job that runs it): 16 hex digits.
+
+    Two cases with the same content have the same id whatever the key order, so a rerun
+    recognises finished work.
+
+    Examples
+    --------
+    >>> case_id({"a": 1, "b": [2, 3]}) == case_id({"b": [2, 3], "a": 1})
+    True
+    >>> case_id({"a": 1}) == case_id({"a": 1.5})
+    False
+    """
+    h = hashlib.sha256((runner + "\n" + _canonical(dict(case))).encode())
+    return h.hexdigest()[:16]
+
+
+def set_dotted(case: dict[str, Any], key: str, value: Any) -> None:
+    """Set ``case["a"]["b"] = value`` for ``key = "a.b"``, creating tables on the way.
+
+    Examples
+    --------
+    >>> c = {"flap": {"gap": 0.01}}
+    >>> set_dotted(c, "flap.deflection", 25); c
+    {'flap': {'gap': 0.01, 'deflection': 25}}
+    """
+    parts = key.split(".")
+    node = case
+    for k in parts[:-1]:
+        nxt = node.setdefault(k, {})
+        if not isinstance(nxt, dict):
+            raise SweepError(f"sweep key {key!r}: {k!r} is a value, not a table")
+        node = nxt
+    node[parts[-1]] = value
+
+
+@dataclass(frozen=True)
+class Case:
+    """One case of a sweep: its parameters (the overrides) and the full case dict."""
+
+    params: dict[str, Any]
+    case: dict[str, Any]
+    id: str
+    source: str = ""
+
+
+@dataclass
+class Sweep:
+    """A base case with a Cartesian grid of overrides, a list of overrides, or both.
+
+    Parameters
+    ----------
+    base : dict
+        The case every variant starts from.
+    grid : dict of str to list, optional
+        Dotted keys and their values; the cases are the Cartesian product, in key order.
+    overrides : list of dict, optional
+        Explicit variants (dotted keys to values), run after the grid's.
+    files : list of path, optional
+        Whole case files (TOML), one case each, run after the others.
+    runner : str
+        ``"module:function"`` that runs one case; default the pipeline, ``mbtopo.pipeline:run_case``.
+    """
+
+    base: dict[str, Any] = field(default_factory=dict)
+    grid: dict[str, list[Any]] = field(default_factory=dict)
+    overrides: list[dict[str, Any]] = field(default_factory=list)
+    files: list[str] = field(default_factory=list)
+    runner: str = "mbtopo.pipeline:run_case"
+
+    def cases(self) -> list[Case]:
+        """The expanded cases, in a fixed order, without duplicates."""
+        out: list[Case] = []
+        variants: list[dict[str, Any]] = []
+        for key, values in self.grid.items():
+            if not isinstance(values, list) or not values:
+                raise SweepError(f"sweep grid key {key!r}: expected a non-empty list of values")
+        if self.grid:
+            keys = list(self.grid)
+            for combo in itertools.product(*(self.grid[k] for k in keys)):
+                variants.append(dict(zip(keys, combo)))
+        variants.extend(dict(v) for v in self.overrides)
+        if not variants and not self.files:
+            variants.append({})
+        for params in variants:
+            case = copy.deepcopy(self.base)
+            for k, v in params.items():
+                set_dotted(case, k, v)
+            out.append(Case(params=params, case=case, id=case_id(case, self.runner)))
+        for f in self.files:
+            case = _read_toml(Path(f))
+            out.append(Case(params={"file": str(f)}, case=case, id=case_id(case, self.runner), source=str(f)))
+        seen: set[str] = set()
+        unique = []
+        for c in out:
+            if c.id not in seen:
+                seen.add(c.id)
+                unique.append(c)
+        return unique
+
+
+def _read_toml(path: Path) -> dict[str, Any]:
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python 3.10
+        import tomli as tomllib  # type: ignore[no-redef]
+    try:
+        with open(path, "rb") as fh:
+            return tomllib.load(fh)
+    except FileNotFoundError as exc:
+        raise SweepError(f"{path}: no such file") from exc
+    except tomllib.TOMLDecodeError as exc:
+        raise SweepError(f"{path}: not valid TOML: {exc}") from exc
+    except UnicodeDecodeError as exc:
+        raise SweepError(f"{path}: not a text file") from exc
+
+
+_SWEEP_KEYS = {"base", "base_file", "grid", "cases", "files", "runner"}
+
+
+def load_sweep(path: str | os.PathLike[str]) -> Sweep:
+    """Read a sweep file (TOML).
+
+    Layout::
+
+        [sweep]
+        base_file = "case.toml"          # or an inline [sweep.base] table
+        runner = "mbtopo.pipeline:run_case"   # optional
+        files = ["a.toml", "b.toml"]     # optional: whole case files
+        [sweep.grid]                     # optional: Cartesian product of dotted keys
+        "flap.deflection" = [20, 25, 30]
+        [[sweep.cases]]                  # optional: explicit overrides
+        "flap.gap" = 0.02
+
+    Relative paths are relative to the sweep file. Unknown keys are errors.
+    """
+    p = Path(path)
+    doc = _read_toml(p)
+    if set(doc) != {"sweep"}:
+        extra = sorted(set(doc) - {"sweep"})
+        raise SweepError(f"{p}: expected one [sweep] table" + (f"; unknown tables {extra}" if extra else ""))
+    sw = doc["sweep"]
+    unknown = sorted(set(sw) - _SWEEP_KEYS)
+    if unknown:
+        raise SweepError(f"{p}: unknown key(s) in [sweep]: {', '.join(unknown)} (known: {', '.join(sorted(_SWEEP_KEYS))})")
+    if "base" in sw and "base_file" in sw:
+        raise SweepError(f"{p}: give [sweep.base] or base_file, not both")
+    base = dict(sw.get("base", {}))
+    if "base_file" in sw:
+        base = _read_toml(p.parent / sw["base_file"])
+    grid = sw.get("grid", {})
+    if not isinstance(grid, dict):
+        raise SweepError(f"{p}: [sweep.grid] must be a table of lists")
+    cases = sw.get("cases", [])
+    if not isinstance(cases, list) or not all(isinstance(c, dict) for c in cases):
+        raise SweepError(f"{p}: [[sweep.cases]] must be an array of tables")
+    files = sw.get("files", [])
+    if not isinstance(files, Sequence) or isinstance(files, str):
+        raise SweepError(f"{p}: files must be a list of case file names")
+    return Sweep(base=base, grid=dict(grid), overrides=list(cases), files=[str(p.parent / f) for f in files],
+                 runner=str(sw.get("runner", Sweep.runner)))
