@@ -50,6 +50,10 @@ TopologyArrays to_arrays(const py::dict& d) {
   t.vertex_free = take<uint8_t>(d, "vertex_free", {t.nv});
   t.block_corners = take<int64_t>(d, "block_corners", {t.nb, 4});
   t.block_sides = take<int64_t>(d, "block_sides", {t.nb, 4, 2});
+  if (d.contains("end_tangent") && !d["end_tangent"].is_none())
+    t.end_tangent = take<double>(d, "end_tangent", {t.nc, 2, 2});
+  if (d.contains("corner_target") && !d["corner_target"].is_none())
+    t.corner_target = take<double>(d, "corner_target", {t.nb, 4});
   return t;
 }
 

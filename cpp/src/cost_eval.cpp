@@ -85,15 +85,25 @@ CurveTerm CostModel::curve_term(const double* x, int64_t i, double abar, double 
 double CostModel::corner_theta(const double* x, const Corner& k) const {
   const int64_t p = t_.p;
   double ux, uy, wx, wy;
-  end_tangent(x + k.c_out * p * 2, p, k.out_start, ux, uy);
-  end_tangent(x + k.c_in * p * 2, p, k.in_start, wx, wy);
+  if (k.out_exact) {
+    ux = k.out_t[0];
+    uy = k.out_t[1];
+  } else {
+    end_tangent(x + k.c_out * p * 2, p, k.out_start, ux, uy);
+  }
+  if (k.in_exact) {
+    wx = k.in_t[0];
+    wy = k.in_t[1];
+  } else {
+    end_tangent(x + k.c_in * p * 2, p, k.in_start, wx, wy);
+  }
   double th = std::atan2(ux * wy - uy * wx, ux * wx + uy * wy);
   if (th < 0.0) th += 2.0 * kPi;
   return th;
 }
 
-double CostModel::corner_cost(double theta, bool degrees, double eps) const {
-  double d = theta - 0.5 * kPi;
+double CostModel::corner_cost(double theta, double target, bool degrees, double eps) const {
+  double d = theta - target;
   if (degrees) d *= kDeg;
   if (eps <= 0.0) return std::pow(std::fabs(d), 1.1);
   return std::pow(d * d + eps * eps, 0.55) - std::pow(eps, 1.1);
@@ -120,7 +130,7 @@ CostModel::Totals CostModel::evaluate(const double* x, const CostWeights& w, con
   if (ktheta) ktheta->assign(corners_.size(), 0.0);
   for (size_t k = 0; k < corners_.size(); ++k) {
     double th = corner_theta(x, corners_[k]);
-    double cv = corner_cost(th, w.degrees, eps);
+    double cv = corner_cost(th, corners_[k].target, w.degrees, eps);
     t.cv += cv;
     if (kcost) (*kcost)[k] = cv;
     if (ktheta) (*ktheta)[k] = th;
@@ -195,9 +205,9 @@ double CostModel::gradient(const double* x, const CostWeights& w, const std::vec
   }
   for (const Corner& k : corners_) {
     double th = corner_theta(x, k);
-    value += w.kv * corner_cost(th, w.degrees, eps);
+    value += w.kv * corner_cost(th, k.target, w.degrees, eps);
     if (w.kv == 0.0) continue;
-    double dd = th - 0.5 * kPi, f = 1.0;
+    double dd = th - k.target, f = 1.0;
     if (w.degrees) {
       dd *= kDeg;
       f = kDeg;
@@ -210,8 +220,18 @@ double CostModel::gradient(const double* x, const CostWeights& w, const std::vec
     }
     dcdth *= w.kv;
     double u[2], v[2];
-    end_tangent(x + k.c_out * p * 2, p, k.out_start, u[0], u[1]);
-    end_tangent(x + k.c_in * p * 2, p, k.in_start, v[0], v[1]);
+    if (k.out_exact) {
+      u[0] = k.out_t[0];
+      u[1] = k.out_t[1];
+    } else {
+      end_tangent(x + k.c_out * p * 2, p, k.out_start, u[0], u[1]);
+    }
+    if (k.in_exact) {
+      v[0] = k.in_t[0];
+      v[1] = k.in_t[1];
+    } else {
+      end_tangent(x + k.c_in * p * 2, p, k.in_start, v[0], v[1]);
+    }
     double uu = u[0] * u[0] + u[1] * u[1], vv = v[0] * v[0] + v[1] * v[1];
     if (uu == 0.0 || vv == 0.0) continue;
     // theta = arg(w) - arg(u)
@@ -226,8 +246,8 @@ double CostModel::gradient(const double* x, const CostWeights& w, const std::vec
         gc[2 * j2 + a] += -1.0 * gt[a];
       }
     };
-    scatter(k.c_out, k.out_start, gu);
-    scatter(k.c_in, k.in_start, gw);
+    if (!k.out_exact) scatter(k.c_out, k.out_start, gu);  // a given tangent does not depend on x
+    if (!k.in_exact) scatter(k.c_in, k.in_start, gw);
   }
   return value;
 }

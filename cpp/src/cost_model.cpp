@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // CostModel: derived tables from the flat arrays, checked once per job.
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "mbtopo/cost.hpp"
@@ -21,6 +22,22 @@ CostModel::CostModel(TopologyArrays t) : t_(std::move(t)) {
       (int64_t)t_.vertex_free.size() != nv || (int64_t)t_.block_corners.size() != nb * 4 ||
       (int64_t)t_.block_sides.size() != nb * 8)
     throw ContractError("kernel arrays have inconsistent sizes");
+  if (!t_.end_tangent.empty() && (int64_t)t_.end_tangent.size() != nc * 4)
+    throw ContractError("kernel arrays: end_tangent must be (nc, 2, 2)");
+  if (!t_.corner_target.empty() && (int64_t)t_.corner_target.size() != nb * 4)
+    throw ContractError("kernel arrays: corner_target must be (nb, 4)");
+  for (double a : t_.corner_target)
+    if (!(a > 0.0 && a < 6.283185307179586))
+      throw ContractError("kernel arrays: corner_target entries must lie in (0, 2 pi)");
+  for (int64_t c = 0; c < (int64_t)t_.end_tangent.size() / 4 && c < nc; ++c)
+    for (int e = 0; e < 2; ++e) {
+      double tx = t_.end_tangent[4 * c + 2 * e], ty = t_.end_tangent[4 * c + 2 * e + 1];
+      if (std::isnan(tx) && std::isnan(ty)) continue;
+      if (t_.curve_interior[c]) throw ContractError("kernel arrays: end_tangent given for interior curve " + S(c));
+      double n = std::hypot(tx, ty);
+      if (!(std::fabs(n - 1.0) < 1e-9))
+        throw ContractError("kernel arrays: end_tangent of curve " + S(c) + " is not a unit vector");
+    }
   for (int64_t c = 0; c < nc; ++c)
     for (int e = 0; e < 2; ++e) {
       int64_t v = t_.curve_ends[2 * c + e];
@@ -81,6 +98,21 @@ CostModel::CostModel(TopologyArrays t) : t_(std::move(t)) {
       k.c_in = side_curve(b, (c + 3) % 4);
       k.in_start = side_reversed(b, (c + 3) % 4);
       if (!interior(k.c_out) && !interior(k.c_in)) continue;
+      if (!t_.corner_target.empty()) k.target = t_.corner_target[b * 4 + c];
+      if (!t_.end_tangent.empty()) {
+        const double* to = &t_.end_tangent[4 * k.c_out + 2 * (k.out_start ? 0 : 1)];
+        const double* ti = &t_.end_tangent[4 * k.c_in + 2 * (k.in_start ? 0 : 1)];
+        if (!interior(k.c_out) && !std::isnan(to[0])) {
+          k.out_exact = true;
+          k.out_t[0] = to[0];
+          k.out_t[1] = to[1];
+        }
+        if (!interior(k.c_in) && !std::isnan(ti[0])) {
+          k.in_exact = true;
+          k.in_t[0] = ti[0];
+          k.in_t[1] = ti[1];
+        }
+      }
       int64_t id = int64_t(corners_.size());
       corners_.push_back(k);
       add_unique(endc_[2 * k.c_out + (k.out_start ? 0 : 1)], id);

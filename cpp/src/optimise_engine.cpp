@@ -127,7 +127,7 @@ void TrialEngine::full_eval() {
     ce += t.ce;
   }
   for (size_t k = 0; k < m.corners().size(); ++k) {
-    ccv_[k] = m.corner_cost(m.corner_theta(x.data(), m.corners()[k]), w.degrees, 0.0);
+    ccv_[k] = m.corner_cost(m.corner_theta(x.data(), m.corners()[k]), m.corners()[k].target, w.degrees, 0.0);
     cv += ccv_[k];
   }
   for (int64_t b = 0; b < m.arrays().nb; ++b) area_[b] = block_area(m, x.data(), b);
@@ -301,7 +301,7 @@ double TrialEngine::delta() {
   new_cv_.resize(aff_k_.size());
   for (size_t a = 0; a < aff_k_.size(); ++a) {
     int64_t k = aff_k_[a];
-    new_cv_[a] = m.corner_cost(m.corner_theta(x.data(), m.corners()[k]), w.degrees, 0.0);
+    new_cv_[a] = m.corner_cost(m.corner_theta(x.data(), m.corners()[k]), m.corners()[k].target, w.degrees, 0.0);
     d_cv_ += new_cv_[a] - ccv_[k];
   }
   return w.kv * d_cv_ + w.ks * d_cs_ + w.ke * d_ce_;

@@ -8,10 +8,10 @@ from typing import Any
 import numpy as np
 
 from .. import _core
-from ._arrays import kernel_arrays
+from ._arrays import corner_targets, kernel_arrays, wall_tangents
 from .weights import Weights
 
-__all__ = ["CostBreakdown", "cost"]
+__all__ = ["CostBreakdown", "cost", "prepared_arrays"]
 
 
 @dataclass(frozen=True)
@@ -34,6 +34,12 @@ class CostBreakdown:
         Its term ``|theta - pi/2|^1.1`` (in the weights' unit).
     abar, bbar : ndarray, shape (nc,)
         Mean distances to the two opposite sides used as scales (eqs. 3-4).
+    cv_floor : float
+        The part of C_v no move can remove: ``sum_v k_v |alpha_v / k_v - target|^1.1`` over the
+        vertices ``v`` with ``k_v`` active corners whose angles sum to ``alpha_v`` (``2 pi`` at a
+        free vertex, fixed by the walls on the geometry). By convexity of ``|x|^1.1`` it is the
+        smallest C_v the corners of ``v`` can reach (equal angles). Zero for ``target="equal"``
+        (up to rounding). See :attr:`cv_excess`.
     """
 
     total: float
@@ -49,6 +55,20 @@ class CostBreakdown:
     corner_cost: np.ndarray = field(repr=False)
     abar: np.ndarray = field(repr=False)
     bbar: np.ndarray = field(repr=False)
+    cv_floor: float = 0.0
+
+    @property
+    def cv_excess(self) -> float:
+        """``cv - cv_floor``: C_v without its constant offset (>= 0).
+
+        Examples
+        --------
+        >>> from mbtopo.process.cases import star
+        >>> c = cost(star(3, p=10))  # a 3-valent free vertex: 120 degree corners at best
+        >>> c.cv > 0.5, abs(c.cv_excess) < 1e-9
+        (True, True)
+        """
+        return self.cv - self.cv_floor
 
     @property
     def corner_degrees(self) -> np.ndarray:
@@ -101,7 +121,7 @@ def cost(topology: Any, weights: Weights | None = None, *, abar: Any = None, bba
     (0.0, 4)
     """
     w = weights if weights is not None else Weights()
-    arrays = kernel_arrays(topology)
+    arrays = prepared_arrays(topology, w)
     nc = arrays["points"].shape[0]
 
     def lag(v: Any) -> list[float] | None:
@@ -109,10 +129,56 @@ def cost(topology: Any, weights: Weights | None = None, *, abar: Any = None, bba
 
     ks = w.ks_for(arrays["points"].shape[1])
     r = _core.process_cost(arrays, w.kv, ks, w.ke, w.flags, 0.0, lag(abar), lag(bbar))
+    cb, ci = np.asarray(r["corner_block"]).astype(np.int64), np.asarray(r["corner_index"]).astype(np.int64)
+    floor = _cv_floor(arrays, np.asarray(r["corner_theta"]), cb, ci, w)
     return CostBreakdown(
         total=float(r["total"]), cv=float(r["cv"]), cs=float(r["cs"]), ce=float(r["ce"]), weights=w,
         curve_cs=np.asarray(r["curve_cs"]), curve_ce=np.asarray(r["curve_ce"]),
         corner_block=np.asarray(r["corner_block"]).astype(np.int64),
         corner_index=np.asarray(r["corner_index"]).astype(np.int64),
         corner_theta=np.asarray(r["corner_theta"]), corner_cost=np.asarray(r["corner_cost"]),
-        abar=np.asarray(r["abar"]), bbar=np.asarray(r["bbar"]))
+        abar=np.asarray(r["abar"]), bbar=np.asarray(r["bbar"]), cv_floor=floor)
+
+
+def prepared_arrays(topology: Any, weights: Weights) -> dict[str, np.ndarray]:
+    """Kernel arrays with the exact wall tangents and corner targets the weights ask for.
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import o8_naca0012
+    >>> a = prepared_arrays(o8_naca0012(p=10), Weights())
+    >>> a["end_tangent"].shape[1:], "corner_target" in a
+    ((2, 2), False)
+    """
+    arrays = kernel_arrays(topology)
+    if weights.wall_tangent == "exact":
+        t = wall_tangents(topology)
+        if t is not None:
+            arrays["end_tangent"] = t
+    if weights.target == "equal":
+        r = _core.process_cost(arrays, 0.0, 0.0, 0.0, 0, 0.0, None, None)
+        arrays["corner_target"] = np.ascontiguousarray(corner_targets(
+            arrays, np.asarray(r["corner_theta"]), np.asarray(r["corner_block"]).astype(np.int64),
+            np.asarray(r["corner_index"]).astype(np.int64)))
+    return arrays
+
+
+def _cv_floor(arrays: dict[str, np.ndarray], theta: np.ndarray, cb: np.ndarray, ci: np.ndarray,
+              w: Weights) -> float:
+    """The constant part of C_v (see :attr:`CostBreakdown.cv_floor`)."""
+    if theta.size == 0:
+        return 0.0
+    target = arrays.get("corner_target")
+    tk = np.full(theta.shape, np.pi / 2) if target is None else target[cb, ci]
+    verts = arrays["block_corners"][cb, ci]
+    free = arrays["vertex_free"].astype(bool)
+    total = 0.0
+    for v in np.unique(verts):
+        sel = verts == v
+        k = int(sel.sum())
+        alpha = 2 * np.pi if free[v] else float(theta[sel].sum())
+        d = alpha / k - tk[sel]
+        if w.degrees:
+            d = np.degrees(d)
+        total += float(np.sum(np.abs(d) ** 1.1))
+    return total

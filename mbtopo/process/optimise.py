@@ -12,7 +12,7 @@ from .. import _core
 from ..constants import PROCESS_CONV_REL, PROCESS_D_SCALE, PROCESS_PROGRESS_SECONDS, PROCESS_SMOOTH_EPS
 from ..errors import ProcessingError, TopologyError
 from ._arrays import kernel_arrays
-from .cost import cost
+from .cost import cost, prepared_arrays
 from .result import Result
 from .weights import Weights
 
@@ -139,7 +139,7 @@ def optimise(topology: Any, weights: Weights | None = None, method: str = "lbfgs
         raise ProcessingError(f"smooth_eps must be a positive number, got {smooth_eps!r}")
     if progress is not None and not callable(progress):
         raise ProcessingError("progress must be callable or None")
-    arrays = kernel_arrays(topology)
+    arrays = prepared_arrays(topology, w)
     initial = cost(topology, w)
     _check_start(topology)
     n_interior = int(arrays["curve_interior"].sum())

@@ -32,8 +32,8 @@ def _end_tangent(q: np.ndarray) -> np.ndarray:
     return -3.0 * q[0] + 4.0 * q[1] - q[2]
 
 
-def _angle_cost(theta: float, degrees: bool, eps: float) -> float:
-    d = theta - np.pi / 2
+def _angle_cost(theta: float, degrees: bool, eps: float, target: float = np.pi / 2) -> float:
+    d = theta - target
     if degrees:
         d = np.degrees(d)
     if eps > 0:
@@ -48,7 +48,8 @@ def reference_cost(arrays: dict[str, np.ndarray], weights: Weights, abar: Any = 
     Parameters
     ----------
     arrays : dict
-        As returned by ``Topology.kernel_arrays()``.
+        As returned by ``Topology.kernel_arrays()``, optionally with ``end_tangent`` and
+        ``corner_target`` (see :func:`mbtopo.process.cost.prepared_arrays`).
     weights : Weights
     abar, bbar : array_like, optional
         Lagged scales per curve; computed from the shape if not given.
@@ -109,6 +110,8 @@ def reference_cost(arrays: dict[str, np.ndarray], weights: Weights, abar: Any = 
         else:
             ce += (li - la) ** 2 / (li * ab[i]) + (li - lb) ** 2 / (li * bb[i])
 
+    exact = arrays.get("end_tangent")
+    targets = arrays.get("corner_target")
     cv = 0.0
     for b in range(sides.shape[0]):
         for k in range(4):
@@ -117,10 +120,18 @@ def reference_cost(arrays: dict[str, np.ndarray], weights: Weights, abar: Any = 
                 continue
             u = _end_tangent(_side_points(arrays, b, out_side))
             w = _end_tangent(_side_points(arrays, b, in_side)[::-1])
+            if exact is not None:  # the geometry's own tangent on a fixed side
+                c, rev = sides[b, out_side]
+                if not interior[c]:
+                    u = exact[c, 1 if rev else 0]
+                c, rev = sides[b, in_side]
+                if not interior[c]:
+                    w = exact[c, 0 if rev else 1]
             theta = np.arctan2(u[0] * w[1] - u[1] * w[0], u @ w)
             if theta < 0:
                 theta += 2 * np.pi
-            cv += _angle_cost(float(theta), weights.degrees, eps)
+            tk = np.pi / 2 if targets is None else float(targets[b, k])
+            cv += _angle_cost(float(theta), weights.degrees, eps, tk)
 
     ks = weights.ks_for(pts.shape[1])
     total = weights.kv * cv + ks * cs + weights.ke * ce

@@ -32,6 +32,14 @@ class Weights:
     normalise_cs : bool
         Scale C_s by ``((p - 1) / 9)^4``, i.e. measure the second differences as if the curves
         had the paper's p = 10 (ALGORITHMS.md §9.13). Off by default (the paper's form).
+    target : {"right", "equal"}
+        Target angle of each corner in C_v: the paper's pi/2 (default), or the equal share
+        ``alpha / k`` of the ``k`` corners at a vertex (``2 pi / n`` at a free vertex, the
+        geometric angle over ``k`` on a wall; ALGORITHMS.md §9.14).
+    wall_tangent : {"exact", "polyline"}
+        Tangent of a fixed (exterior) side at a corner: the geometry loop's own tangent at the
+        vertex (default; it cannot be changed by the optimiser or by the curve's sampling), or
+        the three-point tangent of the curve's points.
 
     Raises
     ------
@@ -41,7 +49,7 @@ class Weights:
     Examples
     --------
     >>> Weights()
-    Weights(kv=0.001, ks=1.0, ke=0.001, angle_unit='rad', expansion='paper', normalise_cs=False)
+    Weights(kv=0.001, ks=1.0, ke=0.001, angle_unit='rad', expansion='paper', normalise_cs=False, target='right', wall_tangent='exact')
     >>> Weights(normalise_cs=True).ks_for(p=19)
     16.0
     >>> Weights(kv=-1)
@@ -56,6 +64,8 @@ class Weights:
     angle_unit: str = "rad"
     expansion: str = "paper"
     normalise_cs: bool = False
+    target: str = "right"
+    wall_tangent: str = "exact"
 
     def __post_init__(self) -> None:
         for name in ("kv", "ks", "ke"):
@@ -66,6 +76,10 @@ class Weights:
             raise ProcessingError(f"angle_unit must be 'rad' or 'deg', got {self.angle_unit!r}")
         if self.expansion not in ("paper", "log"):
             raise ProcessingError(f"expansion must be 'paper' or 'log', got {self.expansion!r}")
+        if self.target not in ("right", "equal"):
+            raise ProcessingError(f"target must be 'right' or 'equal', got {self.target!r}")
+        if self.wall_tangent not in ("exact", "polyline"):
+            raise ProcessingError(f"wall_tangent must be 'exact' or 'polyline', got {self.wall_tangent!r}")
         if not isinstance(self.normalise_cs, bool):
             raise ProcessingError(f"normalise_cs must be True or False, got {self.normalise_cs!r}")
 

@@ -19,6 +19,12 @@ struct TopologyArrays {
   std::vector<uint8_t> vertex_free;    // nv
   std::vector<int64_t> block_corners;  // nb*4
   std::vector<int64_t> block_sides;    // nb*4*2: [curve, reversed]
+  // Optional (empty: not given). end_tangent nc*2*2: the exact geometry unit tangent of an
+  // exterior curve at its start (e=0) and end (e=1), pointing into the curve; NaN for interior
+  // curves. C_v uses it for the fixed side of a corner instead of the polyline tangent.
+  std::vector<double> end_tangent;
+  // corner_target nb*4: the target angle (radians) of each block corner; pi/2 if empty.
+  std::vector<double> corner_target;
 };
 
 // Form of the block-expansion term of one side: the paper's (l - l_o)^2 / (l * sep), or
@@ -52,6 +58,10 @@ struct Corner {
   bool out_start = true;  // the corner is at the storage start of c_out
   int64_t c_in = 0;   // curve of side `corner - 1` (arrives at the corner)
   bool in_start = true;
+  // Exact geometry tangents of exterior sides (TopologyArrays::end_tangent), if given.
+  bool out_exact = false, in_exact = false;
+  double out_t[2] = {0.0, 0.0}, in_t[2] = {0.0, 0.0};
+  double target = 1.57079632679489661923;  // radians
 };
 
 // The opposite side of an interior curve in one of its two blocks.
@@ -104,8 +114,8 @@ class CostModel {
   CurveTerm curve_term(const double* x, int64_t i, double abar, double bbar, double len_i,
                        double len_a, double len_b, Expansion e) const;
   double corner_theta(const double* x, const Corner& k) const;
-  // |theta - pi/2|^1.1 in the chosen unit; eps > 0 smooths the cusp: (d^2+eps^2)^0.55 - eps^1.1.
-  double corner_cost(double theta, bool degrees, double eps) const;
+  // |theta - target|^1.1 in the chosen unit; eps > 0 smooths the cusp: (d^2+eps^2)^0.55 - eps^1.1.
+  double corner_cost(double theta, double target, bool degrees, double eps) const;
 
   struct Totals {
     double cv = 0, cs = 0, ce = 0, total = 0;
