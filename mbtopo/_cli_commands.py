@@ -274,8 +274,8 @@ def _process_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--ks", type=float, default=1.0, help="shape-following weight (default 1)")
     p.add_argument("--ke", type=float, default=0.001, help="block-expansion weight (default 0.001)")
     p.add_argument("--degrees", action="store_true", help="measure C_v in degrees instead of radians")
-    p.add_argument("--expansion", choices=["paper", "log"], default="paper",
-                   help="form of C_e: the paper's, or log^2(l/l_o) (default paper)")
+    p.add_argument("--expansion", choices=["paper", "log"], default="log",
+                   help="form of C_e: log^2(l/l_o) (default) or the paper's")
     p.add_argument("--normalise-cs", action="store_true", help="scale C_s to the paper's p = 10")
     p.add_argument("--trials-per-curve", type=int, default=None, metavar="N",
                    help="random/anneal: N trials per interior curve (default 15000)")

@@ -45,7 +45,7 @@ def test_never_worse_than_the_start_with_the_paper_expansion_term(method: str) -
     # With k_e > 0 the lagged scales let O8's ring run to the far field; measured with a-bar,
     # b-bar of each shape the run is then uphill. The best state at a refresh is returned.
     topo = o8_naca0012(p=12, n=40)
-    res = optimise(topo, Weights(ke=1e-2), method=method, trials_per_curve=2000, inner_iterations=100)
+    res = optimise(topo, Weights(ke=1e-2, expansion="paper"), method=method, trials_per_curve=2000, inner_iterations=100)
     assert res.final.total <= res.history["total"][0] * (1 + 1e-12)
     assert res.diagnostics["crossings"] == 0 and res.diagnostics["min_subquad_area"] > 0
 

@@ -25,10 +25,11 @@ class Weights:
     angle_unit : {"rad", "deg"}
         Unit of the corner-angle deviation in C_v. The paper's calibration is reproduced in
         radians (docs/cost-function.md); ``k_v,deg = k_v,rad / (180/pi)^1.1``.
-    expansion : {"paper", "log"}
-        Form of C_e per side: the paper's ``(l - l_o)^2 / (l a-bar)`` (default), or
-        ``log^2(l / l_o)``, whose optimum is a geometric progression of lengths and which does
-        not push O-type rings to the far field (ALGORITHMS.md §13.4).
+    expansion : {"log", "paper"}
+        Form of C_e per side: ``log^2(l / l_o)`` (default), whose optimum is a geometric
+        progression of lengths and which keeps O-type rings where they are, or the paper's
+        ``(l - l_o)^2 / (l a-bar)``, which drives an O8 ring at k_e = 0.001 from radius 1.6 to
+        3.2-5.2 of a 5-chord far field (figures in docs/cost-function.md).
     normalise_cs : bool
         Scale C_s by ``((p - 1) / 9)^4``, i.e. measure the second differences as if the curves
         had the paper's p = 10 (ALGORITHMS.md §9.13). Off by default (the paper's form).
@@ -49,7 +50,7 @@ class Weights:
     Examples
     --------
     >>> Weights()
-    Weights(kv=0.001, ks=1.0, ke=0.001, angle_unit='rad', expansion='paper', normalise_cs=False, target='right', wall_tangent='exact')
+    Weights(kv=0.001, ks=1.0, ke=0.001, angle_unit='rad', expansion='log', normalise_cs=False, target='right', wall_tangent='exact')
     >>> Weights(normalise_cs=True).ks_for(p=19)
     16.0
     >>> Weights(kv=-1)
@@ -62,7 +63,7 @@ class Weights:
     ks: float = 1.0
     ke: float = 0.001
     angle_unit: str = "rad"
-    expansion: str = "paper"
+    expansion: str = "log"
     normalise_cs: bool = False
     target: str = "right"
     wall_tangent: str = "exact"
