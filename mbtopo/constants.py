@@ -169,3 +169,18 @@ GRID_MAX_GROWTH = 1.2
 #: node in temporaries, so 2e7 cells need ~4 GB; a larger request (a tiny spacing= by mistake)
 #: is refused before any allocation instead of exhausting memory.
 GRID_MAX_CELLS = 20_000_000
+
+# --- gallery (mbtopo.gallery) ---
+
+#: Slack (degrees) allowed when the gallery calls a sweep of corner angles monotone: the random
+#: optimiser stops once C_t has converged to three significant figures (PROCESS_CONV_REL), which
+#: leaves angle noise of a few hundredths of a degree between otherwise ordered runs.
+GALLERY_MONOTONE_TOL_DEG = 0.05
+
+#: Two processed topologies "reach the same cost" in the gallery when their final C_t differ by
+#: less than this fraction of the smaller one (the paper compares its Williams A and B by eye).
+GALLERY_SAME_COST_REL = 0.05
+
+#: A k_e (or k_v) "has an effect" in a gallery sweep when the measured quantity moves by more
+#: than this fraction of its value at weight 0.
+GALLERY_EFFECT_REL = 0.05
