@@ -295,3 +295,33 @@ def _process(args: argparse.Namespace) -> int:
     print(res.table())
     print(out)
     return 0
+
+
+@command("run", "run a TOML case file: geometry, topology, processing, grid, exports; files in --out")
+def _run_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("case", metavar="CASE.toml", help="case file (docs/case-files.md)")
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    p.add_argument("--no-progress", action="store_true", help="no progress bars")
+
+
+@_run_args.run
+def _run(args: argparse.Namespace) -> int:
+    from .pipeline import run_case
+
+    run_case(args.case, args.out, progress=not args.no_progress)
+    return 0
+
+
+@command("gallery", "run the paper's gallery cases; writes DIR/index.html and DIR/results.json")
+def _gallery_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    p.add_argument("--quick", action="store_true", help="reduced N (a tenth of the paper's)")
+    p.add_argument("--case", action="append", default=None, metavar="NAME", help="run only this case (repeatable)")
+
+
+@_gallery_args.run
+def _gallery(args: argparse.Namespace) -> int:
+    from .gallery import run_gallery
+
+    run_gallery(args.out, quick=args.quick, cases=args.case)
+    return 0

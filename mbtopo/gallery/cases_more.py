@@ -26,7 +26,7 @@ def _improvement_case(ctx: Context, topo: Any, n: int, what: str, paper: str,
     improves = a["mean_abs_dev"] < b["mean_abs_dev"] and r["after"]["total"] < r["before"]["total"]
     para = (f"{paper} Here ({topo.n_blocks} blocks, p = {topo.p}, random, N = {n}) C_t falls from "
             f"{r['before']['total']:.4g} to {r['after']['total']:.4g} (L-BFGS: {runs[1]['after']['total']:.4g}); the "
-            f"mean |angle - 90| goes from {b["mean_abs_dev"]:.2f} to {a["mean_abs_dev"]:.2f} degrees and the worst "
+            f"mean |angle - 90| goes from {b['mean_abs_dev']:.2f} to {a['mean_abs_dev']:.2f} degrees and the worst "
             f"from {b['max_abs_dev']:.1f} to {a['max_abs_dev']:.1f}; {r['crossings']} crossings. The corner angles "
             f"{'improve on average' if improves else 'do not improve on average'}.")
     return {"runs": runs, "measures": {"mean_abs_dev_before": b["mean_abs_dev"], "mean_abs_dev_after": a["mean_abs_dev"]},

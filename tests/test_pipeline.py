@@ -1,0 +1,75 @@
+"""`mbtopo run`: case files, the pipeline from a topology file, and clear errors."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from mbtopo.cli import main
+from mbtopo.pipeline import CaseFileError, load_case, run_case
+from mbtopo.topology import examples
+
+CASES = Path(__file__).resolve().parents[1] / "examples" / "cases"
+
+
+def _write(tmp_path, text):
+    f = tmp_path / "case.toml"
+    f.write_text(text)
+    return f
+
+
+def test_run_from_a_topology_file(tmp_path):
+    examples.o8_naca0012(p=10, n=30).save(tmp_path / "t.json")
+    f = _write(tmp_path, '[topology]\nsource = "t.json"\n[process]\nmethod = "lbfgs"\n'
+                         '[grid]\nmax_cells = 1500\nwall_spacing = 1e-3\n[export]\nformats = ["blockmesh", "su2"]\n')
+    s = run_case(f, tmp_path / "out", progress=False, echo=lambda *a: None)
+    out = tmp_path / "out"
+    for name in ("domain.png", "topology.json", "topology.png", "processed.json", "processed.png", "grid.npz",
+                 "summary.json"):
+        assert (out / name).is_file(), name
+    assert (out / s["exports"]["su2"]).is_file() and (out / s["exports"]["blockmesh"]).is_file()
+    assert s["after"]["total"] < s["before"]["total"] and 0 < s["n_cells"] <= 1500
+    assert json.loads((out / "summary.json").read_text())["n_blocks"] == 8
+
+
+@pytest.mark.parametrize("text, msg", [
+    ('[topology]\nsource = "example:o8_naca0012"\ncolour = 1\n', "unknown key topology.colour"),
+    ('[topology]\nsource = "example:o8_naca0012"\n[process]\nkv = "big"\n', "process.kv = 'big' has the wrong type"),
+    ('[topology]\nsource = "example:o8_naca0012"\n[process]\nmethod = "magic"\n', "process.method = 'magic'"),
+    ('[topology]\nsource = "example:o8_naca0012"\n[export]\nformats = ["fluent"]\n', "export.formats has 'fluent'"),
+    ('[topo]\n', "unknown table [topo]"),
+    ('[topology]\np = 10\n', "missing key topology.source"),
+    ('[topology\n', "not valid TOML"),
+])
+def test_bad_case_files_name_the_key_and_the_file(tmp_path, text, msg):
+    f = _write(tmp_path, text)
+    with pytest.raises(CaseFileError) as e:
+        load_case(f)
+    assert msg in str(e.value) and str(f) in str(e.value)
+
+
+def test_run_cli_error_is_one_line_with_nonzero_exit(tmp_path, capsys):
+    f = _write(tmp_path, '[topology]\nsource = "example:o8_naca0012"\n[grid]\ncells = 3\n')
+    assert main(["run", str(f), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "unknown key grid.cells" in err
+    assert main(["run", str(tmp_path / "missing.toml"), "--out", str(tmp_path / "o")]) == 2
+
+
+def test_every_example_case_file_loads():
+    files = sorted(CASES.glob("*.toml"))
+    assert len(files) == 10
+    for f in files:
+        assert load_case(f)["topology"]["source"] is not None
+
+
+def test_auto_without_generate_is_a_clear_error(tmp_path):
+    try:
+        from mbtopo.topology import generate  # noqa: F401
+        pytest.skip("generate exists")
+    except ImportError:
+        pass
+    with pytest.raises(CaseFileError, match="needs the automatic topology"):
+        run_case(CASES / "high_lift.toml", tmp_path, progress=False, echo=lambda *a: None)
