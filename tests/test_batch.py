@@ -161,3 +161,18 @@ def test_ctrl_c_leaves_a_consistent_results_file(tmp_path):
     assert not list(out.rglob(".*.tmp"))
     again = run_sweep(load_sweep(tmp_path / "sweep.toml"), out)
     assert (again.n_cases, again.n_ok, again.n_skipped) == (8, 8, len(rows))
+
+
+def test_pipeline_sweep_over_a_case_file(tmp_path):
+    # The default runner is the whole pipeline (mbtopo run); paths resolve from the sweep file.
+    (tmp_path / "base.toml").write_text(
+        '[topology]\nsource = "example:two_block_shape"\np = 8\n[grid]\nmax_cells = 300\n'
+        '[export]\nformats = ["vtk"]\n')
+    (tmp_path / "sweep.toml").write_text('[sweep]\nbase_file = "base.toml"\n[sweep.grid]\n"process.kv" = [0.0, 0.01]\n')
+    s = run_sweep(load_sweep(tmp_path / "sweep.toml"), tmp_path / "runs")
+    rows = _rows(s.results_csv)
+    assert [r["status"] for r in rows] == ["ok", "ok"], [r["error"] for r in rows]
+    assert [r["param.process.kv"] for r in rows] == ["0.0", "0.01"]
+    for r in rows:
+        assert float(r["after.total"]) < float(r["before.total"])
+        assert (tmp_path / "runs" / "cases" / r["case_id"] / "grid.vtm").is_file()

@@ -5,6 +5,7 @@ from __future__ import annotations
 import concurrent.futures as cf
 import csv
 import importlib
+import inspect
 import io
 import json
 import math
@@ -25,6 +26,9 @@ __all__ = ["run_sweep", "SweepSummary", "results_rows", "TIMING_COLUMNS"]
 
 #: Columns that hold timings (they differ between runs of the same case).
 TIMING_COLUMNS = ("seconds",)
+
+#: Row columns the batch itself owns; a runner's figures of the same name get a "result." prefix.
+_RESERVED = {"case_id", "status", "error", "seconds"}
 
 #: How often a case may take its worker down before it is recorded as failed.
 MAX_WORKER_DEATHS = 2
@@ -63,8 +67,10 @@ def _flatten(prefix: str, obj: Any, out: dict[str, Any]) -> None:
             _flatten(f"{prefix}.{k}" if prefix else str(k), v, out)
     elif isinstance(obj, (list, tuple)):
         out[prefix] = json.dumps(obj)
-    else:
+    elif obj is None or isinstance(obj, (bool, int, float, str)):
         out[prefix] = obj
+    else:  # paths and the like: their text
+        out[prefix] = str(obj)
 
 
 def run_one(runner: str, case: Case, folder: str) -> dict[str, Any]:
@@ -78,8 +84,13 @@ def run_one(runner: str, case: Case, folder: str) -> dict[str, Any]:
     _flatten("param", case.params, row)
     t0 = time.perf_counter()
     try:
-        metrics = _resolve(runner)(dict(case.case), out)
-        _flatten("", dict(metrics or {}), row)
+        fn = _resolve(runner)
+        kwargs = {"source": case.source} if "source" in inspect.signature(fn).parameters else {}
+        metrics = fn(dict(case.case), out, **kwargs)
+        flat: dict[str, Any] = {}
+        _flatten("", dict(metrics or {}), flat)
+        # a runner's own "status" (say, the optimiser's) must not hide the case's
+        row.update({(f"result.{k}" if k in _RESERVED else k): v for k, v in flat.items()})
     except MbtopoError as exc:
         row.update(status="error", error=f"{type(exc).__name__}: {exc}")
     except Exception as exc:  # a bug in a case must not stop the sweep; keep where it was

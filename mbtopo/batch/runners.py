@@ -1,6 +1,7 @@
 """Small case runners for sweeps that do not need the whole pipeline.
 
-``shape_case`` processes the two-block shape-following case of the paper (Fig. 9) with the
+``pipeline_case`` runs the whole pipeline (``mbtopo run``) on a case dict: the default runner
+of a sweep. ``shape_case`` processes the two-block shape-following case of the paper (Fig. 9) with the
 case's wall amplitude and weights: a real, seconds-long job used to exercise sweeps.
 """
 
@@ -9,7 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-__all__ = ["shape_case"]
+__all__ = ["shape_case", "pipeline_case"]
 
 
 def shape_case(case: dict[str, Any], folder: Path) -> dict[str, Any]:
@@ -34,3 +35,16 @@ def shape_case(case: dict[str, Any], folder: Path) -> dict[str, Any]:
     bulge = float(res.topology.points_of(shared)[:, 0].max() - 1.0)
     return {"cost": {"total": res.final.total, "cv": res.final.cv, "cs": res.final.cs, "ce": res.final.ce},
             "bulge": bulge, "crossings": res.diagnostics["crossings"], "status_optimiser": res.status}
+
+
+def pipeline_case(case: dict[str, Any], folder: Path, source: str = "") -> dict[str, Any]:
+    """Run the pipeline on one case dict (the tables of a case file) into ``folder``.
+
+    Relative paths in the case are resolved against the folder of ``source`` (the sweep
+    file). Returns the pipeline's summary, less what is not a figure.
+    """
+    from ..pipeline import case_from_dict, run_case
+
+    spec = case_from_dict(case, source or (Path.cwd() / "sweep"))
+    summary = run_case(spec, folder, progress=False, echo=lambda *a, **k: None)
+    return {k: v for k, v in summary.items() if k not in ("case", "exports", "files")}

@@ -86,14 +86,18 @@ class Sweep:
     files : list of path, optional
         Whole case files (TOML), one case each, run after the others.
     runner : str
-        ``"module:function"`` that runs one case; default the pipeline, ``mbtopo.pipeline:run_case``.
+        ``"module:function"`` that runs one case; default the pipeline
+        (:func:`mbtopo.batch.runners.pipeline_case`).
+    source : str
+        The sweep file: relative paths in the cases are resolved against its folder.
     """
 
     base: dict[str, Any] = field(default_factory=dict)
     grid: dict[str, list[Any]] = field(default_factory=dict)
     overrides: list[dict[str, Any]] = field(default_factory=list)
     files: list[str] = field(default_factory=list)
-    runner: str = "mbtopo.pipeline:run_case"
+    runner: str = "mbtopo.batch.runners:pipeline_case"
+    source: str = ""
 
     def cases(self) -> list[Case]:
         """The expanded cases, in a fixed order, without duplicates."""
@@ -113,7 +117,7 @@ class Sweep:
             case = copy.deepcopy(self.base)
             for k, v in params.items():
                 set_dotted(case, k, v)
-            out.append(Case(params=params, case=case, id=case_id(case, self.runner)))
+            out.append(Case(params=params, case=case, id=case_id(case, self.runner), source=self.source))
         for f in self.files:
             case = _read_toml(Path(f))
             out.append(Case(params={"file": str(f)}, case=case, id=case_id(case, self.runner), source=str(f)))
@@ -152,7 +156,7 @@ def load_sweep(path: str | os.PathLike[str]) -> Sweep:
 
         [sweep]
         base_file = "case.toml"          # or an inline [sweep.base] table
-        runner = "mbtopo.pipeline:run_case"   # optional
+        runner = "mbtopo.batch.runners:pipeline_case"   # optional (the default)
         files = ["a.toml", "b.toml"]     # optional: whole case files
         [sweep.grid]                     # optional: Cartesian product of dotted keys
         "flap.deflection" = [20, 25, 30]
@@ -184,5 +188,6 @@ def load_sweep(path: str | os.PathLike[str]) -> Sweep:
     files = sw.get("files", [])
     if not isinstance(files, Sequence) or isinstance(files, str):
         raise SweepError(f"{p}: files must be a list of case file names")
+    src = str(p.parent / sw["base_file"]) if "base_file" in sw else str(p)
     return Sweep(base=base, grid=dict(grid), overrides=list(cases), files=[str(p.parent / f) for f in files],
-                 runner=str(sw.get("runner", Sweep.runner)))
+                 runner=str(sw.get("runner", Sweep.runner)), source=src)
