@@ -169,3 +169,25 @@ GRID_MAX_GROWTH = 1.2
 #: node in temporaries, so 2e7 cells need ~4 GB; a larger request (a tiny spacing= by mistake)
 #: is refused before any allocation instead of exhausting memory.
 GRID_MAX_CELLS = 20_000_000
+
+# --- automatic topology (mbtopo.topology.generate; docs/automatic-topology.md) -----------------
+#: Block size as a fraction of the local feature size (distance to the medial axis): about two
+#: blocks between a wall and the medial axis, so a gap of width 2r gets about 4 across.
+AUTOTOPO_LFS_FACTOR = 0.5
+#: Largest turning (radians) of the wall over one boundary block side: 20 degrees keeps the
+#: sagitta of a block side below 4 % of its length (30 deg), so straight interior lines cannot cross it.
+AUTOTOPO_MAX_TURN = 0.5235987755982988
+#: Growth of the block size per unit distance (boundary and interior): a neighbour is at most
+#: about 1.5 times its neighbour's size, the usual limit for smooth multiblock layouts.
+AUTOTOPO_GRADING = 0.8
+#: Smallest block size relative to the domain diagonal: a floor against a zero feature size.
+AUTOTOPO_MIN_SIZE_REL = 1e-5
+#: Largest block size relative to the domain diagonal.
+AUTOTOPO_MAX_SIZE_REL = 0.15
+#: A vertex is a sharp trailing edge (a wake starts there) when the domain angle at it is at
+#: least this (degrees): k >= 4 blocks meet there by the k(alpha) rule of ALGORITHMS.md.
+AUTOTOPO_SHARP_TE_DEG = 315.0
+#: Two triangles are merged into one quad only if every corner of it is within this of 90 deg.
+AUTOTOPO_PAIR_MAX_DEV_DEG = 60.0
+#: Rounds of boundary recovery (splitting a missing wall or wake edge) before giving up.
+AUTOTOPO_RECOVERY_ROUNDS = 30

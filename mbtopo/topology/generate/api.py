@@ -1,0 +1,185 @@
+"""``generate``: the automatic initial block topology of a domain."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ... import constants
+from ...errors import MedialAxisError, TopologyError
+from ...geometry.domain import Domain
+from ...medial import medial_axis
+from ..build import from_blocks
+from ..model import Topology
+from .boundary import place_on_loop, size_at
+from .olayer import o_layer_rings
+from .quads import pair_triangles, split_faces
+from .sizing import interior_size, loop_density, medial_tree
+from .steiner import encroaching, quadtree_points
+from .triangulate import Vertices, triangulate
+from .wake import cast_wakes
+
+__all__ = ["generate"]
+
+
+def _wake_points(w_start: np.ndarray, w_end: np.ndarray, bpts: np.ndarray, bh: np.ndarray, hmax: float) -> np.ndarray:
+    """Points along a wake line spaced by the interior size field."""
+    L = float(np.hypot(*(w_end - w_start)))
+    t = np.linspace(0.0, 1.0, 401)
+    q = w_start + t[:, None] * (w_end - w_start)
+    h = interior_size(q, bpts, bh, hmax)
+    f = np.concatenate([[0.0], np.cumsum(0.5 * (1 / h[1:] + 1 / h[:-1]) * np.diff(t) * L)])
+    n = max(1, int(round(f[-1])))
+    tt = np.interp(np.linspace(0.0, f[-1], n + 1), f, t)
+    return w_start + tt[:, None] * (w_end - w_start)
+
+
+def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = False,
+             min_gap_blocks: int = 1, density: float = 1.0) -> Topology:
+    """Automatic, valid, conforming all-quad block topology of ``domain``.
+
+    The medial axis gives the local feature size and the gap widths; wall vertices are placed
+    by it, a graded quadtree fills the interior, a Delaunay triangulation keeping every wall
+    and wake edge is paired into quads where that gives good corners, and every face is then
+    split by midpoint subdivision (docs/automatic-topology.md).
+
+    Parameters
+    ----------
+    domain : Domain
+        Outer loop and elements.
+    p : int
+        Points per curve of the topology.
+    wake : bool
+        Cut a wake line from every sharp element vertex (domain angle >= 315 deg) to the far
+        field, or half-way to the first obstacle.
+    o_layer : bool
+        Put one body-fitted layer of blocks round every element first.
+    min_gap_blocks : int
+        At least about this many triangle layers, so about twice as many blocks, across every gap.
+    density : float
+        Multiplies the number of blocks along walls (1 = default sizing).
+
+    Returns
+    -------
+    Topology
+        Validated (``Topology.validate()`` passed).
+
+    Raises
+    ------
+    TopologyError
+        Bad parameters, or no valid topology could be built (says why and where).
+
+    Examples
+    --------
+    >>> from mbtopo.geometry import Domain, naca
+    >>> t = generate(Domain.with_farfield([naca("0012", n=60)], "box:5"), p=5)
+    >>> t.validate() is t
+    True
+    """
+    if not isinstance(domain, Domain):
+        raise TopologyError(f"generate: domain must be a mbtopo.geometry.Domain, not {type(domain).__name__}")
+    if isinstance(p, bool) or not isinstance(p, (int, np.integer)) or p < 2:
+        raise TopologyError(f"generate: p must be an integer of at least 2, got {p!r}")
+    if isinstance(min_gap_blocks, bool) or not isinstance(min_gap_blocks, (int, np.integer)) or not 1 <= min_gap_blocks <= 16:
+        raise TopologyError(f"generate: min_gap_blocks must be an integer in 1..16, got {min_gap_blocks!r}")
+    if not isinstance(density, (int, float)) or not (0.05 <= float(density) <= 20.0):
+        raise TopologyError(f"generate: density must be a number in [0.05, 20], got {density!r}")
+    try:
+        graph = medial_axis(domain)
+    except MedialAxisError as exc:
+        raise TopologyError(f"generate: medial axis failed: {exc}") from exc
+    tree, rad = medial_tree(graph)
+    hmax = constants.AUTOTOPO_MAX_SIZE_REL * domain.diagonal
+    wakes = cast_wakes(domain) if wake else []
+
+    loop_h = []
+    for lp in domain.loops:
+        h, s_nodes = loop_density(domain, lp, tree, rad, density=float(density),
+                                  min_gap_blocks=int(min_gap_blocks), hmax=hmax)
+        loop_h.append((h, s_nodes))
+    fixed: list[list[float]] = [list(lp.arclength[lp.features]) for lp in domain.loops]
+    ends = []
+    for w in wakes:
+        s0 = float(domain.loops[w.loop].arclength[w.vertex])
+        e1 = None
+        if w.end_loop == 0:
+            s1, _ = domain.outer.project(w.end)
+            fixed[0].append(float(s1))
+            e1 = (0, float(s1))
+        ends.append(((w.loop, s0), e1))
+    loop_s = []
+    for li, lp in enumerate(domain.loops):
+        h, s_nodes = loop_h[li]
+        loop_s.append(place_on_loop(lp, h, np.array(fixed[li]), min_count=4))
+    # wake end arclengths must be exactly the placed values
+    bpts = np.vstack([lp.point_at(ss) for lp, ss in zip(domain.loops, loop_s)])
+    bh = np.concatenate([size_at(lp, loop_h[i][1], loop_h[i][0], ss) for i, (lp, ss) in enumerate(zip(domain.loops, loop_s))])
+    chains = []
+    for w, (e0, e1) in zip(wakes, ends):
+        end = domain.outer.point_at(e1[1]) if e1 is not None else w.end
+        chains.append(_wake_points(w.start, end, bpts, bh, hmax))
+
+    holes = None
+    rings: list[tuple[np.ndarray, np.ndarray]] = []
+    if o_layer:
+        rings, holes = o_layer_rings(domain, loop_s, bh, bpts)
+    steiner = quadtree_points(domain, bpts, bh, hmax, holes)
+    if len(steiner):
+        a, b = [], []
+        for lp, ss in zip(domain.loops, loop_s):
+            q = lp.point_at(ss)
+            a.append(q)
+            b.append(np.roll(q, -1, axis=0))
+        for c in chains:
+            a.append(c[:-1])
+            b.append(c[1:])
+        for ring, _ in rings:
+            a.append(ring)
+            b.append(np.roll(ring, -1, axis=0))
+        steiner = steiner[~encroaching(steiner, np.vstack(a), np.vstack(b), 1.1)]
+        if chains:
+            near = np.zeros(len(steiner), dtype=bool)
+            cp = np.vstack(chains)
+            hq = interior_size(steiner, bpts, bh, hmax)
+            for k in range(len(steiner)):
+                near[k] = np.hypot(*(cp - steiner[k]).T).min() < 0.5 * hq[k]
+            steiner = steiner[~near]
+    verts = Vertices([np.asarray(s, dtype=np.float64) for s in loop_s], chains, ends, steiner,
+                     [(r, i) for r, i in rings])
+    xy, vl, vs, tri, cset = triangulate(domain, verts, holes)
+    if len(tri) == 0:
+        raise TopologyError("generate: the triangulation has no triangle inside the domain")
+    walls = {}
+    for li, ss in enumerate(verts.loop_s):
+        ids = [int(np.flatnonzero((vl == li) & (vs == s))[0]) for s in ss]
+        for k in range(len(ids)):
+            walls[(ids[k], ids[(k + 1) % len(ids)])] = li
+    faces = pair_triangles(xy, tri, cset)
+    if rings:
+        faces.extend(_layer_faces(xy, vl, vs, verts, domain))
+    vx, blocks = split_faces(domain, xy, vl, vs, faces, walls)
+    topo = from_blocks(domain, vx, blocks, p)
+    errs = topo.errors()
+    if errs:
+        raise TopologyError(f"generate: the automatic topology is invalid ({len(errs)} problems; first: {errs[0]})")
+    return topo
+
+
+def _layer_faces(xy: np.ndarray, vl: np.ndarray, vs: np.ndarray, verts: Vertices, domain: Domain) -> list[list[int]]:
+    """Quads between each element's wall vertices and its O-layer ring (one per wall edge)."""
+    faces = []
+    for ring, li in verts.extra:
+        ss = verts.loop_s[li]
+        wall = [int(np.flatnonzero((vl == li) & (vs == s))[0]) for s in ss]
+        rid = []
+        for q in ring:
+            rid.append(int(np.flatnonzero((xy[:, 0] == q[0]) & (xy[:, 1] == q[1]))[0]))
+        if len(rid) != len(wall):
+            raise TopologyError(f"generate: the O-layer of {domain.loops[li].name!r} was split by the "
+                                f"triangulation ({len(rid)} ring vertices for {len(wall)} wall vertices); "
+                                f"try a larger density")
+        n = len(wall)
+        for k in range(n):
+            a, b = wall[k], wall[(k + 1) % n]
+            c, d = rid[(k + 1) % n], rid[k]
+            faces.append([a, b, c, d])
+    return faces
