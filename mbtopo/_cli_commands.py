@@ -295,3 +295,42 @@ def _process(args: argparse.Namespace) -> int:
     print(res.table())
     print(out)
     return 0
+
+
+@command("topology", "build the automatic initial block topology of aerofoil files in a far field")
+def _topology_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("files", nargs="+", metavar="GEOMETRY", help="aerofoil coordinate files (Selig, Lednicer, x y)")
+    p.add_argument("--farfield", default="box:20", metavar="KIND:N",
+                   help="far field: box:N, circle:N or c:N, N in overall chords (default box:20)")
+    p.add_argument("--out", required=True, metavar="FILE", help="topology JSON to write")
+    p.add_argument("--report", default=None, metavar="FILE", help="also write a JSON report (blocks, valences, angles)")
+    p.add_argument("-p", type=int, default=20, help="points per curve (default 20)")
+    p.add_argument("--no-wake", action="store_true", help="no wake cuts from sharp trailing edges")
+    p.add_argument("--o-layer", action="store_true", help="one body-fitted layer of blocks round each element")
+    p.add_argument("--min-gap-blocks", type=int, default=1, help="minimum triangle layers across gaps (default 1)")
+    p.add_argument("--force", action="store_true", help="overwrite existing output files")
+
+
+@_topology_args.run
+def _topology(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from ._atomic import atomic_write_text
+    from .geometry import Domain, parse_farfield
+    from .topology import save
+    from .topology.generate import generate, topology_report
+
+    from .errors import ExportError
+
+    for f in (args.out, args.report):
+        if f and Path(f).exists() and not args.force:
+            raise ExportError(f"{f}: already exists; use --force to overwrite")
+    dom = Domain.from_files(args.files, farfield=parse_farfield(args.farfield))
+    topo = generate(dom, p=args.p, wake=not args.no_wake, o_layer=args.o_layer, min_gap_blocks=args.min_gap_blocks)
+    save(topo, Path(args.out))
+    rep = topology_report(topo)
+    if args.report:
+        atomic_write_text(Path(args.report), json.dumps(rep, indent=1), overwrite=args.force)
+    print(f"topology: {rep['n_blocks']} blocks, {len(rep['singularities'])} singular vertices, "
+          f"valences {rep['valence_histogram']} -> {args.out}")
+    return 0

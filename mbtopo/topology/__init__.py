@@ -11,7 +11,8 @@ from __future__ import annotations
 
 from . import examples
 from .build import from_blocks, resample
+from .generate import generate
 from .jsonio import load, save
 from .model import CurveKind, Topology
 
-__all__ = ["Topology", "CurveKind", "from_blocks", "resample", "load", "save", "examples"]
+__all__ = ["Topology", "CurveKind", "from_blocks", "resample", "load", "save", "examples", "generate"]

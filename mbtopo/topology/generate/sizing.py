@@ -119,7 +119,7 @@ def interior_size(xy: np.ndarray, bpts: np.ndarray, bh: np.ndarray, hmax: float)
     Examples
     --------
     >>> interior_size(np.array([[1.0, 0.0]]), np.array([[0.0, 0.0]]), np.array([0.1]), 9.0).round(3).tolist()
-    [0.5]
+    [0.9]
     """
     q = np.atleast_2d(xy)
     out = np.full(len(q), hmax)

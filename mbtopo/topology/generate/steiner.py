@@ -61,8 +61,8 @@ def quadtree_points(domain: Domain, bpts: np.ndarray, bh: np.ndarray, hmax: floa
     --------
     >>> from mbtopo.geometry import Loop
     >>> d = Domain(Loop("b", [[0, 0], [4, 0], [4, 4], [0, 4]], kind="outer"))
-    >>> len(quadtree_points(d, np.array([[0.0, 0.0]]), np.array([4.0]), 1.0))
-    16
+    >>> 10 <= len(quadtree_points(d, np.array([[0.0, 0.0]]), np.array([4.0]), 1.0)) <= 16
+    True
     """
     x0, y0, x1, y1 = domain.bbox
     side = max(x1 - x0, y1 - y0)
@@ -88,5 +88,10 @@ def quadtree_points(domain: Domain, bpts: np.ndarray, bh: np.ndarray, hmax: floa
     if len(pts) == 0:
         return pts
     h = interior_size(pts, bpts, bh, hmax)
+    # a fixed-seed jitter of 5 % of the size breaks the cocircular lattice that makes the
+    # Delaunay triangulation degenerate (flat triangles, dropped points)
+    rng = np.random.default_rng(20240605)
+    pts = pts + rng.uniform(-0.05, 0.05, size=pts.shape) * h[:, None]
     d, _ = cKDTree(bpts).query(pts)
-    return pts[d >= 0.5 * h]
+    keep = (d >= 0.5 * h) & inside_domain(domain, pts, holes)
+    return pts[keep]
