@@ -10,10 +10,16 @@ from mbtopo.cli import main
 from mbtopo.gallery import CASES, run_gallery
 
 
+#: The two 30P-30N cases run the automatic topology (about 2,000 blocks at p = 30) and take
+#: minutes to process, so they run behind the slow marker; every other case runs by default.
+AUTO_CASES = ("high_lift", "auto_pipeline")
+FAST_CASES = [name for name in CASES if name not in AUTO_CASES]
+
+
 @pytest.fixture(scope="module")
 def quick(tmp_path_factory):
     out = tmp_path_factory.mktemp("gallery")
-    return out, run_gallery(out, quick=True, echo=lambda *a: None)
+    return out, run_gallery(out, quick=True, cases=FAST_CASES, echo=lambda *a: None)
 
 
 def _case(res, name):
@@ -22,7 +28,7 @@ def _case(res, name):
 
 def test_every_case_ran_and_wrote_the_index(quick):
     out, res = quick
-    assert [c["name"] for c in res["cases"]] == list(CASES)
+    assert [c["name"] for c in res["cases"]] == FAST_CASES
     assert json.loads((out / "results.json").read_text())["quick"] is True
     page = (out / "index.html").read_text()
     for c in res["cases"]:
@@ -66,12 +72,12 @@ def test_paragraphs_quote_the_measured_numbers(quick):
         assert f"{r:.3f}" in c["paragraph"]
 
 
-def test_auto_cases_say_what_they_need(quick):
-    try:
-        from mbtopo.topology import generate  # noqa: F401
-    except ImportError:
-        for name in ("high_lift", "auto_pipeline"):
-            assert _case(quick[1], name)["status"] == "needs the automatic topology"
+@pytest.mark.slow
+def test_auto_cases_run_from_geometry_alone(tmp_path):
+    res = run_gallery(tmp_path, quick=True, cases=list(AUTO_CASES), echo=lambda *a: None)
+    for c in res["cases"]:
+        assert not c["status"].startswith("failed"), c["status"]
+        assert c["status"] != "needs the automatic topology"
 
 
 def test_gallery_cli_unknown_case_is_one_line(tmp_path, capsys):

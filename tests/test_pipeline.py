@@ -9,7 +9,7 @@ import pytest
 
 from mbtopo.cli import main
 from mbtopo.pipeline import CaseFileError, load_case, run_case
-from mbtopo.topology import examples
+from mbtopo.topology import examples, load
 
 CASES = Path(__file__).resolve().parents[1] / "examples" / "cases"
 
@@ -65,11 +65,13 @@ def test_every_example_case_file_loads():
         assert load_case(f)["topology"]["source"] is not None
 
 
-def test_auto_without_generate_is_a_clear_error(tmp_path):
-    try:
-        from mbtopo.topology import generate  # noqa: F401
-        pytest.skip("generate exists")
-    except ImportError:
-        pass
-    with pytest.raises(CaseFileError, match="needs the automatic topology"):
-        run_case(CASES / "high_lift.toml", tmp_path, progress=False, echo=lambda *a: None)
+def test_auto_topology_from_geometry_alone(tmp_path):
+    data = Path(__file__).parent / "data" / "uiuc_single" / "naca0012.dat"
+    case = tmp_path / "auto.toml"
+    case.write_text(f'[geometry]\nelements = ["{data}"]\nfarfield = "box:5"\n'
+                    '[topology]\nsource = "auto"\np = 6\n[process]\nenabled = false\n'
+                    '[grid]\nenabled = false\n[export]\nformats = []\n')
+    s = run_case(case, tmp_path / "out", progress=False, echo=lambda *a: None)
+    topo = load(tmp_path / "out" / "topology.json")
+    assert topo.n_blocks == s["n_blocks"] > 0
+    topo.validate()
