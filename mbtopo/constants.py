@@ -206,3 +206,11 @@ AUTOTOPO_SHARP_TE_DEG = 315.0
 AUTOTOPO_PAIR_MAX_DEV_DEG = 60.0
 #: Rounds of boundary recovery (splitting a missing wall or wake edge) before giving up.
 AUTOTOPO_RECOVERY_ROUNDS = 30
+
+# --- sliding boundary vertices (mbtopo.process, slide_boundary=True) ---
+
+#: A sliding boundary vertex keeps each of its two wall arcs at least this fraction of its
+#: initial arclength, and comes no closer to the nearest loop feature (trailing edge, sharp
+#: corner) than this fraction of its initial distance to it: vertices never pass each other or
+#: a feature, and no wall curve collapses (a zero-length curve has no tangent and no cells).
+PROCESS_SLIDE_MARGIN = 0.25

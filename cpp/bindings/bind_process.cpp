@@ -54,6 +54,17 @@ TopologyArrays to_arrays(const py::dict& d) {
     t.end_tangent = take<double>(d, "end_tangent", {t.nc, 2, 2});
   if (d.contains("corner_target") && !d["corner_target"].is_none())
     t.corner_target = take<double>(d, "corner_target", {t.nb, 4});
+  if (d.contains("vertex_slide") && !d["vertex_slide"].is_none()) {  // slide_boundary=True
+    t.vertex_slide = take<uint8_t>(d, "vertex_slide", {t.nv});
+    t.vertex_loop = take<int64_t>(d, "vertex_loop", {t.nv});
+    t.vertex_s = take<double>(d, "vertex_s", {t.nv});
+    t.slide_back = take<double>(d, "slide_back", {t.nv});
+    t.slide_fwd = take<double>(d, "slide_fwd", {t.nv});
+    t.curve_min_arc = take<double>(d, "curve_min_arc", {t.nc});
+    t.loop_off = take<int64_t>(d, "loop_off", {-1});
+    t.loop_xy = take<double>(d, "loop_xy", {-1, 2});
+    t.loop_s = take<double>(d, "loop_s", {-1});
+  }
   return t;
 }
 
@@ -221,6 +232,7 @@ void bind_process(py::module_& m) {
         }
         py::dict d;
         d["points"] = pts;
+        d["vertex_s"] = vec(r.vertex_s);
         d["history"] = hist;
         d["trials"] = r.trials;
         d["accepted"] = r.accepted;

@@ -82,18 +82,18 @@ CurveTerm CostModel::curve_term(const double* x, int64_t i, double abar, double 
   return r;
 }
 
-double CostModel::corner_theta(const double* x, const Corner& k) const {
+double CostModel::corner_theta(const double* x, const Corner& k, const double* etan) const {
   const int64_t p = t_.p;
   double ux, uy, wx, wy;
   if (k.out_exact) {
-    ux = k.out_t[0];
-    uy = k.out_t[1];
+    ux = etan ? etan[4 * k.c_out + 2 * (k.out_start ? 0 : 1)] : k.out_t[0];
+    uy = etan ? etan[4 * k.c_out + 2 * (k.out_start ? 0 : 1) + 1] : k.out_t[1];
   } else {
     end_tangent(x + k.c_out * p * 2, p, k.out_start, ux, uy);
   }
   if (k.in_exact) {
-    wx = k.in_t[0];
-    wy = k.in_t[1];
+    wx = etan ? etan[4 * k.c_in + 2 * (k.in_start ? 0 : 1)] : k.in_t[0];
+    wy = etan ? etan[4 * k.c_in + 2 * (k.in_start ? 0 : 1) + 1] : k.in_t[1];
   } else {
     end_tangent(x + k.c_in * p * 2, p, k.in_start, wx, wy);
   }
@@ -112,7 +112,7 @@ double CostModel::corner_cost(double theta, double target, bool degrees, double 
 CostModel::Totals CostModel::evaluate(const double* x, const CostWeights& w, const std::vector<double>& abar,
                                       const std::vector<double>& bbar, double eps, std::vector<double>* ccs,
                                       std::vector<double>* cce, std::vector<double>* kcost,
-                                      std::vector<double>* ktheta) const {
+                                      std::vector<double>* ktheta, const double* etan) const {
   std::vector<double> len(t_.nc);
   for (int64_t c = 0; c < t_.nc; ++c) len[c] = length(x, c);
   Totals t;
@@ -129,7 +129,7 @@ CostModel::Totals CostModel::evaluate(const double* x, const CostWeights& w, con
   if (kcost) kcost->assign(corners_.size(), 0.0);
   if (ktheta) ktheta->assign(corners_.size(), 0.0);
   for (size_t k = 0; k < corners_.size(); ++k) {
-    double th = corner_theta(x, corners_[k]);
+    double th = corner_theta(x, corners_[k], etan);
     double cv = corner_cost(th, corners_[k].target, w.degrees, eps);
     t.cv += cv;
     if (kcost) (*kcost)[k] = cv;
@@ -140,7 +140,7 @@ CostModel::Totals CostModel::evaluate(const double* x, const CostWeights& w, con
 }
 
 double CostModel::gradient(const double* x, const CostWeights& w, const std::vector<double>& abar,
-                           const std::vector<double>& bbar, double eps, double* g) const {
+                           const std::vector<double>& bbar, double eps, double* g, const double* etan) const {
   const int64_t p = t_.p, nc = t_.nc;
   std::fill(g, g + nc * p * 2, 0.0);
   std::vector<double> len(nc);
@@ -204,7 +204,7 @@ double CostModel::gradient(const double* x, const CostWeights& w, const std::vec
     }
   }
   for (const Corner& k : corners_) {
-    double th = corner_theta(x, k);
+    double th = corner_theta(x, k, etan);
     value += w.kv * corner_cost(th, k.target, w.degrees, eps);
     if (w.kv == 0.0) continue;
     double dd = th - k.target, f = 1.0;
@@ -221,14 +221,14 @@ double CostModel::gradient(const double* x, const CostWeights& w, const std::vec
     dcdth *= w.kv;
     double u[2], v[2];
     if (k.out_exact) {
-      u[0] = k.out_t[0];
-      u[1] = k.out_t[1];
+      u[0] = etan ? etan[4 * k.c_out + 2 * (k.out_start ? 0 : 1)] : k.out_t[0];
+      u[1] = etan ? etan[4 * k.c_out + 2 * (k.out_start ? 0 : 1) + 1] : k.out_t[1];
     } else {
       end_tangent(x + k.c_out * p * 2, p, k.out_start, u[0], u[1]);
     }
     if (k.in_exact) {
-      v[0] = k.in_t[0];
-      v[1] = k.in_t[1];
+      v[0] = etan ? etan[4 * k.c_in + 2 * (k.in_start ? 0 : 1)] : k.in_t[0];
+      v[1] = etan ? etan[4 * k.c_in + 2 * (k.in_start ? 0 : 1) + 1] : k.in_t[1];
     } else {
       end_tangent(x + k.c_in * p * 2, p, k.in_start, v[0], v[1]);
     }

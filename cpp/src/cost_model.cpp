@@ -132,6 +132,92 @@ CostModel::CostModel(TopologyArrays t) : t_(std::move(t)) {
         throw TopologyError("vertex " + S(v) + " is free but lies on exterior curve " + S(ce / 2));
     if (!vce_[v].empty()) freev_.push_back(v);
   }
+  build_slide();
+}
+
+void CostModel::build_slide() {
+  const int64_t nv = t_.nv, nc = t_.nc;
+  if (t_.vertex_slide.empty()) return;
+  const int64_t nl = int64_t(t_.loop_off.size()) - 1;
+  if (nl < 1 || (int64_t)t_.vertex_slide.size() != nv || (int64_t)t_.vertex_loop.size() != nv ||
+      (int64_t)t_.vertex_s.size() != nv || (int64_t)t_.slide_back.size() != nv ||
+      (int64_t)t_.slide_fwd.size() != nv || (int64_t)t_.curve_min_arc.size() != nc ||
+      (int64_t)t_.loop_xy.size() != 2 * t_.loop_off[nl] || (int64_t)t_.loop_s.size() != t_.loop_off[nl] + nl)
+    throw ContractError("kernel arrays: sliding-boundary arrays have inconsistent sizes");
+  for (int64_t k = 0; k < nl; ++k) {
+    if (t_.loop_off[k + 1] - t_.loop_off[k] < 3) throw ContractError("kernel arrays: loop " + S(k) + " has fewer than 3 points");
+    for (int64_t j = t_.loop_off[k] + k; j < t_.loop_off[k + 1] + k; ++j)
+      if (!(t_.loop_s[j + 1] > t_.loop_s[j])) throw ContractError("kernel arrays: loop_s of loop " + S(k) + " is not increasing");
+  }
+  slide_idx_.assign(nv, -1);
+  for (int64_t v = 0; v < nv; ++v) {
+    if (!t_.vertex_slide[v]) continue;
+    SlideVertex sv;
+    sv.v = v;
+    sv.loop = t_.vertex_loop[v];
+    if (sv.loop < 0 || sv.loop >= nl || t_.vertex_free[v])
+      throw ContractError("kernel arrays: sliding vertex " + S(v) + " is not a fixed vertex on a loop");
+    if (!(t_.slide_back[v] >= 0.0 && t_.slide_fwd[v] >= 0.0))
+      throw ContractError("kernel arrays: slide limits of vertex " + S(v) + " must be >= 0");
+    int nb = 0, na = 0;
+    for (int64_t ce : vce_[v]) {
+      int64_t c = ce / 2;
+      if (interior(c)) continue;
+      if (ce % 2 == 1) {
+        sv.before = c;
+        sv.u = t_.curve_ends[2 * c];
+        ++nb;
+      } else {
+        sv.after = c;
+        sv.w = t_.curve_ends[2 * c + 1];
+        ++na;
+      }
+    }
+    if (nb != 1 || na != 1 || sv.u == v || sv.w == v)
+      throw ContractError("kernel arrays: sliding vertex " + S(v) +
+                          " needs exactly one exterior curve arriving and one leaving, to other vertices");
+    for (int64_t c : {sv.before, sv.after})
+      if (!(t_.curve_min_arc[c] > 0.0)) throw ContractError("kernel arrays: curve_min_arc of curve " + S(c) + " must be > 0");
+    slide_idx_[v] = int64_t(slidev_.size());
+    slidev_.push_back(sv);
+  }
+  if (slidev_.empty()) slide_idx_.clear();
+}
+
+double CostModel::loop_wrap(int64_t lp, double s) const {
+  const double L = loop_length(lp);
+  double r = std::fmod(s, L);
+  if (r < 0.0) r += L;
+  if (r >= L) r = 0.0;
+  return r;
+}
+
+void CostModel::loop_point(int64_t lp, double s, double* out) const {
+  const int64_t n = t_.loop_off[lp + 1] - t_.loop_off[lp];
+  const double* ss = t_.loop_s.data() + t_.loop_off[lp] + lp;
+  const double* q = t_.loop_xy.data() + 2 * t_.loop_off[lp];
+  s = loop_wrap(lp, s);
+  int64_t k = int64_t(std::upper_bound(ss, ss + n + 1, s) - ss) - 1;
+  k = std::clamp<int64_t>(k, 0, n - 1);
+  const double t = (s - ss[k]) / (ss[k + 1] - ss[k]);
+  const double* a = q + 2 * k;
+  const double* b = q + 2 * ((k + 1) % n);
+  out[0] = a[0] + (b[0] - a[0]) * t;
+  out[1] = a[1] + (b[1] - a[1]) * t;
+}
+
+void CostModel::loop_tangent(int64_t lp, double s, int side, double* out) const {
+  const int64_t n = t_.loop_off[lp + 1] - t_.loop_off[lp];
+  const double* ss = t_.loop_s.data() + t_.loop_off[lp] + lp;
+  const double* q = t_.loop_xy.data() + 2 * t_.loop_off[lp];
+  s = loop_wrap(lp, s);
+  int64_t k = int64_t((side > 0 ? std::upper_bound(ss, ss + n + 1, s) : std::lower_bound(ss, ss + n + 1, s)) - ss) - 1;
+  k = ((k % n) + n) % n;
+  const double* a = q + 2 * k;
+  const double* b = q + 2 * ((k + 1) % n);
+  const double dx = b[0] - a[0], dy = b[1] - a[1], h = std::hypot(dx, dy);
+  out[0] = dx / h;
+  out[1] = dy / h;
 }
 
 }  // namespace mbtopo

@@ -65,6 +65,11 @@ TrialEngine::TrialEngine(const CostModel& model, const CostWeights& weights, std
       cos2_[(hw - 1) * (p_ + 1) + d] = c * c;
     }
   m.scales(x.data(), abar, bbar);
+  const TopologyArrays& t = m.arrays();
+  sl.xy = t.vertex_xy;
+  sl.etan = t.end_tangent;
+  sl.s = t.vertex_s.empty() ? std::vector<double>(t.nv, 0.0) : t.vertex_s;
+  sl.d.assign(t.nv, 0.0);
 }
 
 void TrialEngine::pair_distances(int64_t i, int k, int64_t jlo, int64_t jhi, double* out) const {
@@ -127,7 +132,7 @@ void TrialEngine::full_eval() {
     ce += t.ce;
   }
   for (size_t k = 0; k < m.corners().size(); ++k) {
-    ccv_[k] = m.corner_cost(m.corner_theta(x.data(), m.corners()[k]), m.corners()[k].target, w.degrees, 0.0);
+    ccv_[k] = m.corner_cost(m.corner_theta(x.data(), m.corners()[k], etan()), m.corners()[k].target, w.degrees, 0.0);
     cv += ccv_[k];
   }
   for (int64_t b = 0; b < m.arrays().nb; ++b) area_[b] = block_area(m, x.data(), b);
@@ -191,6 +196,10 @@ void TrialEngine::begin() {
   moved_.clear();
   saved_idx_.clear();
   saved_xy_.clear();
+  saved_v_.clear();
+  saved_vval_.clear();
+  saved_t_.clear();
+  saved_tval_.clear();
   aff_c_.clear();
   aff_k_.clear();
   aff_b_.clear();
@@ -215,6 +224,82 @@ void TrialEngine::displace(int64_t c, int64_t j, double dx, double dy) {
     r.lo = std::min(r.lo, j);
     r.hi = std::max(r.hi, j);
   }
+}
+
+void TrialEngine::place(int64_t c, int64_t j, double px, double py) {
+  const double* q = &x[2 * (c * p_ + j)];
+  double dx = px - q[0], dy = py - q[1];
+  if (dx == 0.0 && dy == 0.0) return;
+  displace(c, j, dx, dy);
+  x[2 * (c * p_ + j)] = px;  // exactly, not old + (new - old)
+  x[2 * (c * p_ + j) + 1] = py;
+}
+
+void TrialEngine::resample_exterior(int64_t c) {
+  const TopologyArrays& t = m.arrays();
+  const int64_t a = t.curve_ends[2 * c], b = t.curve_ends[2 * c + 1];
+  const int64_t lp = t.vertex_loop[a];
+  const double s0 = sl.s[a];
+  const double arc = m.loop_wrap(lp, sl.s[b] - s0);
+  double q[2];
+  place(c, 0, sl.xy[2 * a], sl.xy[2 * a + 1]);
+  for (int64_t k = 1; k + 1 < p_; ++k) {
+    m.loop_point(lp, s0 + arc * double(k) / double(p_ - 1), q);
+    place(c, k, q[0], q[1]);
+  }
+  place(c, p_ - 1, sl.xy[2 * b], sl.xy[2 * b + 1]);
+}
+
+void TrialEngine::slide_limits(int64_t iv, double& lo, double& hi) const {
+  const SlideVertex& sv = m.slide_vertices()[iv];
+  const TopologyArrays& t = m.arrays();
+  const double arc_b = m.loop_wrap(sv.loop, sl.s[sv.v] - sl.s[sv.u]);
+  const double arc_a = m.loop_wrap(sv.loop, sl.s[sv.w] - sl.s[sv.v]);
+  lo = std::max(t.curve_min_arc[sv.before] - arc_b, -t.slide_back[sv.v] - sl.d[sv.v]);
+  hi = std::min(arc_a - t.curve_min_arc[sv.after], t.slide_fwd[sv.v] - sl.d[sv.v]);
+}
+
+bool TrialEngine::slide(int64_t iv, double ds) {
+  const SlideVertex& sv = m.slide_vertices()[iv];
+  double lo, hi;
+  slide_limits(iv, lo, hi);
+  ds = std::clamp(ds, std::min(lo, 0.0), std::max(hi, 0.0));
+  if (ds == 0.0) return false;
+  const int64_t v = sv.v;
+  saved_v_.push_back(v);
+  saved_vval_.insert(saved_vval_.end(), {sl.s[v], sl.d[v], sl.xy[2 * v], sl.xy[2 * v + 1]});
+  const double ox = sl.xy[2 * v], oy = sl.xy[2 * v + 1];
+  sl.s[v] = m.loop_wrap(sv.loop, sl.s[v] + ds);
+  sl.d[v] += ds;
+  double P[2];
+  m.loop_point(sv.loop, sl.s[v], P);
+  sl.xy[2 * v] = P[0];
+  sl.xy[2 * v + 1] = P[1];
+  const double dx = P[0] - ox, dy = P[1] - oy;
+  for (int64_t ce : m.vertex_curve_ends(v)) {
+    int64_t c = ce / 2;
+    if (!m.interior(c)) continue;
+    bool at_end = (ce % 2) == 1;
+    place(c, at_end ? p_ - 1 : 0, P[0], P[1]);
+    for (int64_t k = 1; k + 1 < p_; ++k) {
+      double wt = 1.0 - double(k) / double(p_ - 1);
+      displace(c, at_end ? p_ - 1 - k : k, wt * dx, wt * dy);
+    }
+  }
+  resample_exterior(sv.before);
+  resample_exterior(sv.after);
+  if (!sl.etan.empty()) {
+    for (auto [idx, side] : {std::pair<int64_t, int>{4 * sv.after, +1}, {4 * sv.before + 2, -1}}) {
+      if (std::isnan(sl.etan[idx])) continue;
+      saved_t_.push_back(idx);
+      saved_tval_.insert(saved_tval_.end(), {sl.etan[idx], sl.etan[idx + 1]});
+      double T[2];
+      m.loop_tangent(sv.loop, sl.s[v], side, T);
+      sl.etan[idx] = side > 0 ? T[0] : -T[0];
+      sl.etan[idx + 1] = side > 0 ? T[1] : -T[1];
+    }
+  }
+  return true;
 }
 
 void TrialEngine::displace_vertex(int64_t v, double dx, double dy) {
@@ -301,7 +386,7 @@ double TrialEngine::delta() {
   new_cv_.resize(aff_k_.size());
   for (size_t a = 0; a < aff_k_.size(); ++a) {
     int64_t k = aff_k_[a];
-    new_cv_[a] = m.corner_cost(m.corner_theta(x.data(), m.corners()[k]), m.corners()[k].target, w.degrees, 0.0);
+    new_cv_[a] = m.corner_cost(m.corner_theta(x.data(), m.corners()[k], etan()), m.corners()[k].target, w.degrees, 0.0);
     d_cv_ += new_cv_[a] - ccv_[k];
   }
   return w.kv * d_cv_ + w.ks * d_cs_ + w.ke * d_ce_;
@@ -424,14 +509,30 @@ void TrialEngine::reject() {
     x[2 * saved_idx_[s]] = saved_xy_[2 * s];
     x[2 * saved_idx_[s] + 1] = saved_xy_[2 * s + 1];
   }
+  for (size_t k = saved_v_.size(); k-- > 0;) {  // newest first: the oldest saved value wins
+    int64_t v = saved_v_[k];
+    sl.s[v] = saved_vval_[4 * k];
+    sl.d[v] = saved_vval_[4 * k + 1];
+    sl.xy[2 * v] = saved_vval_[4 * k + 2];
+    sl.xy[2 * v + 1] = saved_vval_[4 * k + 3];
+  }
+  for (size_t k = saved_t_.size(); k-- > 0;) {
+    sl.etan[saved_t_[k]] = saved_tval_[2 * k];
+    sl.etan[saved_t_[k] + 1] = saved_tval_[2 * k + 1];
+  }
 }
 
 int64_t TrialEngine::n_targets() const {
-  return int64_t(m.interior_curves().size()) * (p_ - 2) + int64_t(m.free_vertices().size());
+  return int64_t(m.interior_curves().size()) * (p_ - 2) + int64_t(m.free_vertices().size()) +
+         int64_t(m.slide_vertices().size());
 }
 
 TrialEngine::MoveType TrialEngine::pick_type(Rng& rng) const {
   double u = rng.uniform();
+  if (!m.slide_vertices().empty()) {  // a fifth of the trials slide a boundary vertex
+    if (u < 0.2 || (m.interior_curves().empty() && m.free_vertices().empty())) return kSlide;
+    u = (u - 0.2) / 0.8;
+  }
   if (m.free_vertices().empty()) return u < 1.0 / 3.0 ? kPoint : kSection;
   if (m.interior_curves().empty()) return kVertex;
   return u < 0.25 ? kPoint : (u < 0.75 ? kSection : kVertex);
@@ -439,6 +540,14 @@ TrialEngine::MoveType TrialEngine::pick_type(Rng& rng) const {
 
 void TrialEngine::random_move(Rng& rng, MoveType type, double scale) {
   const auto& ic = m.interior_curves();
+  if (type == kSlide) {
+    const auto& sv = m.slide_vertices();
+    int64_t iv = rng.below(int64_t(sv.size()));
+    double h = std::numeric_limits<double>::infinity();
+    for (int64_t ce : m.vertex_curve_ends(sv[iv].v)) h = std::min(h, spacing[ce / 2]);
+    slide(iv, scale * h * rng.symmetric());
+    return;
+  }
   if (type == kVertex) {
     const auto& fv = m.free_vertices();
     int64_t v = fv[rng.below(int64_t(fv.size()))];

@@ -4,6 +4,7 @@
 // every line-search step that would fold or cross is cut back.
 #include <chrono>
 #include <cmath>
+#include <algorithm>
 #include <deque>
 #include <limits>
 
@@ -22,13 +23,60 @@ constexpr double kDeg = 180.0 / 3.14159265358979323846;
 struct Dofs {
   const CostModel& m;
   const TrialEngine& e;
-  int64_t p, n_point, n;
+  int64_t p, n_point, n_slide0, n;
   std::vector<double> x0;
+  std::vector<double> lo, hi;  // limits of the slide dofs in this outer iteration
   Dofs(const CostModel& model, const TrialEngine& eng)
       : m(model), e(eng), p(model.p()),
         n_point(int64_t(model.interior_curves().size()) * (model.p() - 2)),
-        n(n_point + 2 * int64_t(model.free_vertices().size())), x0(eng.x) {}
-  void apply(const std::vector<double>& z, std::vector<double>& x) const {
+        n_slide0(n_point + 2 * int64_t(model.free_vertices().size())),
+        n(n_slide0 + int64_t(model.slide_vertices().size())), x0(eng.x) {
+    // A slide dof moves one vertex along its loop by z (arclength). Limits: the features
+    // (slide_back/fwd) and the least arc of its two exterior curves; an arc between two
+    // sliding vertices gives each of them half its slack, so any z within the limits is valid.
+    const TopologyArrays& t = m.arrays();
+    for (const SlideVertex& sv : m.slide_vertices()) {
+      double arc_b = m.loop_wrap(sv.loop, e.sl.s[sv.v] - e.sl.s[sv.u]);
+      double arc_a = m.loop_wrap(sv.loop, e.sl.s[sv.w] - e.sl.s[sv.v]);
+      double sb = arc_b - t.curve_min_arc[sv.before], sa = arc_a - t.curve_min_arc[sv.after];
+      if (m.slide_index(sv.u) >= 0) sb *= 0.5;
+      if (m.slide_index(sv.w) >= 0) sa *= 0.5;
+      lo.push_back(std::min(0.0, std::max(-sb, -t.slide_back[sv.v] - e.sl.d[sv.v])));
+      hi.push_back(std::max(0.0, std::min(sa, t.slide_fwd[sv.v] - e.sl.d[sv.v])));
+    }
+  }
+  // A slide dof at a limit with the gradient pushing it out is held there (its gradient
+  // component zeroed): the projected gradient, so L-BFGS does not stall against the limit.
+  void hold(const std::vector<double>& z, std::vector<double>& gz) const {
+    for (size_t k = 0; k < lo.size(); ++k) {
+      size_t i = n_slide0 + k;
+      if ((z[i] <= lo[k] && gz[i] > 0.0) || (z[i] >= hi[k] && gz[i] < 0.0)) gz[i] = 0.0;
+    }
+  }
+  void project(std::vector<double>& z) const {
+    for (size_t k = 0; k < lo.size(); ++k) z[n_slide0 + k] = std::clamp(z[n_slide0 + k], lo[k], hi[k]);
+  }
+  // Vertex arclengths under z (only sliding vertices differ from the engine's).
+  void slide_s(const std::vector<double>& z, std::vector<double>& s) const {
+    s = e.sl.s;
+    const auto& sv = m.slide_vertices();
+    for (size_t k = 0; k < sv.size(); ++k)
+      if (z[n_slide0 + k] != 0.0) s[sv[k].v] = m.loop_wrap(sv[k].loop, e.sl.s[sv[k].v] + z[n_slide0 + k]);
+  }
+  // Exterior curve c re-sampled from its loop between the arclengths of its ends.
+  void resample_exterior(int64_t c, const TrialEngine::SlideState& st, std::vector<double>& x) const {
+    const TopologyArrays& t = m.arrays();
+    const int64_t a = t.curve_ends[2 * c], b = t.curve_ends[2 * c + 1], lp = t.vertex_loop[a];
+    const double arc = m.loop_wrap(lp, st.s[b] - st.s[a]);
+    double* q = &x[c * p * 2];
+    q[0] = st.xy[2 * a];
+    q[1] = st.xy[2 * a + 1];
+    for (int64_t k = 1; k + 1 < p; ++k) m.loop_point(lp, st.s[a] + arc * double(k) / double(p - 1), q + 2 * k);
+    q[2 * p - 2] = st.xy[2 * b];
+    q[2 * p - 1] = st.xy[2 * b + 1];
+  }
+  // x = x0 + J z; with sliding vertices also their new state (s, offsets, coordinates, tangents).
+  void apply(const std::vector<double>& z, std::vector<double>& x, TrialEngine::SlideState* st = nullptr) const {
     x = x0;
     int64_t d = 0;
     for (int64_t c : m.interior_curves())
@@ -50,8 +98,61 @@ struct Dofs {
         }
       }
     }
+    const auto& svs = m.slide_vertices();
+    if (svs.empty()) return;
+    TrialEngine::SlideState local;
+    TrialEngine::SlideState& S = st ? *st : local;
+    S = e.sl;
+    bool any = false;
+    for (size_t k = 0; k < svs.size(); ++k, ++d) {
+      if (z[d] == 0.0) continue;
+      any = true;
+      const SlideVertex& sv = svs[k];
+      const int64_t v = sv.v;
+      S.s[v] = m.loop_wrap(sv.loop, e.sl.s[v] + z[d]);
+      S.d[v] = e.sl.d[v] + z[d];
+      double P[2];
+      m.loop_point(sv.loop, S.s[v], P);
+      const double dx = P[0] - e.sl.xy[2 * v], dy = P[1] - e.sl.xy[2 * v + 1];
+      S.xy[2 * v] = P[0];
+      S.xy[2 * v + 1] = P[1];
+      for (int64_t ce : m.vertex_curve_ends(v)) {
+        int64_t c = ce / 2;
+        if (!m.interior(c)) continue;
+        bool at_end = ce % 2 == 1;
+        for (int64_t kk = 1; kk + 1 < p; ++kk) {
+          double wt = 1.0 - double(kk) / double(p - 1);
+          int64_t j = at_end ? p - 1 - kk : kk;
+          x[(c * p + j) * 2] += wt * dx;
+          x[(c * p + j) * 2 + 1] += wt * dy;
+        }
+        int64_t j = at_end ? p - 1 : 0;
+        x[(c * p + j) * 2] = P[0];
+        x[(c * p + j) * 2 + 1] = P[1];
+      }
+      if (!S.etan.empty()) {
+        double T[2];
+        if (!std::isnan(S.etan[4 * sv.after])) {
+          m.loop_tangent(sv.loop, S.s[v], +1, T);
+          S.etan[4 * sv.after] = T[0];
+          S.etan[4 * sv.after + 1] = T[1];
+        }
+        if (!std::isnan(S.etan[4 * sv.before + 2])) {
+          m.loop_tangent(sv.loop, S.s[v], -1, T);
+          S.etan[4 * sv.before + 2] = -T[0];
+          S.etan[4 * sv.before + 3] = -T[1];
+        }
+      }
+    }
+    if (!any) return;
+    d = n_slide0;
+    for (size_t k = 0; k < svs.size(); ++k, ++d)
+      if (z[d] != 0.0) {
+        resample_exterior(svs[k].before, S, x);
+        resample_exterior(svs[k].after, S, x);
+      }
   }
-  void pull_back(const std::vector<double>& gx, std::vector<double>& gz) const {
+  void pull_back(const std::vector<double>& gx, std::vector<double>& gz, const std::vector<double>& z) const {
     gz.assign(n, 0.0);
     int64_t d = 0;
     for (int64_t c : m.interior_curves())
@@ -73,6 +174,45 @@ struct Dofs {
       }
       gz[d++] = sx;
       gz[d++] = sy;
+    }
+    // slide dofs: d x / d z along the loop (one-sided: the tangent of the segment after each
+    // point's arclength; exact wall tangents are piecewise constant in z, so no term)
+    const auto& svs = m.slide_vertices();
+    if (svs.empty()) return;
+    std::vector<double> s;
+    slide_s(z, s);
+    auto along = [&](int64_t lp, double sk, const double* g) {
+      double T[2];
+      m.loop_tangent(lp, sk, +1, T);
+      return g[0] * T[0] + g[1] * T[1];
+    };
+    const TopologyArrays& t = m.arrays();
+    for (size_t k = 0; k < svs.size(); ++k, ++d) {
+      const SlideVertex& sv = svs[k];
+      const int64_t v = sv.v, lp = sv.loop;
+      double g = 0.0;
+      for (int64_t ce : m.vertex_curve_ends(v)) {
+        int64_t c = ce / 2;
+        if (!m.interior(c)) continue;
+        bool at_end = ce % 2 == 1;
+        for (int64_t kk = 0; kk + 1 < p; ++kk) {
+          double wt = 1.0 - double(kk) / double(p - 1);
+          int64_t j = at_end ? p - 1 - kk : kk;
+          g += wt * along(lp, s[v], &gx[(c * p + j) * 2]);
+        }
+      }
+      const double arc_a = m.loop_wrap(lp, s[sv.w] - s[v]);
+      for (int64_t j = 0; j + 1 < p; ++j) {
+        double f = double(j) / double(p - 1);
+        g += (1.0 - f) * along(lp, s[v] + arc_a * f, &gx[(sv.after * p + j) * 2]);
+      }
+      const double su = s[t.curve_ends[2 * sv.before]];
+      const double arc_b = m.loop_wrap(lp, s[v] - su);
+      for (int64_t j = 1; j < p; ++j) {
+        double f = double(j) / double(p - 1);
+        g += f * along(lp, j + 1 == p ? s[v] : su + arc_b * f, &gx[(sv.before * p + j) * 2]);
+      }
+      gz[d] = g;
     }
   }
 };
@@ -100,6 +240,9 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
   double prev_outer = e.total();
   double best_cost = e.total();  // C_t right after a refresh: abar, bbar of that shape
   std::vector<double> best_x = e.x;
+  TrialEngine::SlideState best_sl = e.sl, st;
+  const bool sliding = !model.slide_vertices().empty();
+  auto etan_of = [&](const TrialEngine::SlideState& s) { return s.etan.empty() ? nullptr : s.etan.data(); };
   bool stop = false;
   for (int64_t outer = 0; outer < opt.outer_iterations && !stop; ++outer) {
     Dofs dofs(model, e);
@@ -107,13 +250,15 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
     double hmin = std::numeric_limits<double>::infinity();
     for (int64_t c : model.interior_curves()) hmin = std::min(hmin, e.spacing[c]);
     z.assign(dofs.n, 0.0);
-    dofs.apply(z, x);
-    double f = model.gradient(x.data(), w, e.abar, e.bbar, eps, gx.data());
+    dofs.apply(z, x, &st);
+    double f = model.gradient(x.data(), w, e.abar, e.bbar, eps, gx.data(), sliding ? etan_of(st) : nullptr);
     const double fscale = 1.0 / std::max(std::fabs(f), 1e-300);
-    dofs.pull_back(gx, gz);
+    dofs.pull_back(gx, gz, z);
+    dofs.hold(z, gz);
     std::deque<std::vector<double>> S, Y;
     std::deque<double> R;
     int calm = 0;
+    bool slide_off = false;
     for (int64_t it = 0; it < opt.inner_iterations; ++it) {
       // two-loop recursion
       dir = gz;
@@ -146,19 +291,34 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
       }
       bool found = false;
       double ft = f;
+      int cut_used = 0;
       for (int cut = 0; cut < 40 && step > 0; ++cut, step *= 0.5) {
+        cut_used = cut;
         zt = z;
         for (size_t i = 0; i < zt.size(); ++i) zt[i] += step * dir[i];
-        dofs.apply(zt, xt);
+        dofs.project(zt);
+        dofs.apply(zt, xt, &st);
         if (!is_valid(model, xt.data())) continue;
-        ft = model.gradient(xt.data(), w, e.abar, e.bbar, eps, gx.data());
+        ft = model.gradient(xt.data(), w, e.abar, e.bbar, eps, gx.data(), sliding ? etan_of(st) : nullptr);
         if (ft <= f + 1e-4 * step * slope) {
           found = true;
           break;
         }
       }
+      if (sliding && !slide_off && (!found || cut_used >= 8)) {
+        // a slide dof stalls the line search (the exact wall tangent, hence C_v, jumps where a
+        // vertex crosses a polyline point): hold the slide dofs for the rest of this outer
+        // iteration and restart the memory; they are free again after the next refresh
+        slide_off = true;
+        S.clear(); Y.clear(); R.clear();
+        for (int64_t i = dofs.n_slide0; i < dofs.n; ++i) gz[i] = 0.0;
+        if (!found) continue;
+      }
       if (!found) break;
-      dofs.pull_back(gx, gzt);
+      dofs.pull_back(gx, gzt, zt);
+      dofs.hold(zt, gzt);
+      if (slide_off)
+        for (int64_t i = dofs.n_slide0; i < dofs.n; ++i) gzt[i] = 0.0;
       std::vector<double> s(dofs.n), y(dofs.n);
       for (int64_t i = 0; i < dofs.n; ++i) {
         s[i] = zt[i] - z[i];
@@ -190,8 +350,9 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
         }
       }
     }
-    dofs.apply(z, x);
+    dofs.apply(z, x, &st);
     e.x = x;
+    if (sliding) e.sl = st;
     e.mark_all_dirty();
     e.refresh(opt.respace && !stop);
     ++res.refreshes;
@@ -200,6 +361,7 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
     if (now_cost < best_cost) {
       best_cost = now_cost;
       best_x = e.x;
+      if (sliding) best_sl = e.sl;
     }
     if (std::fabs(prev_outer - now_cost) <= 1e-9 * std::fabs(now_cost)) break;
     prev_outer = now_cost;
@@ -208,11 +370,13 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
   res.accepted = iters;
   if (best_cost < e.total()) {
     e.x = best_x;
+    e.sl = best_sl;
     e.mark_all_dirty();
     e.refresh(false);
     res.history.push_back({iters, e.cv, e.cs, e.ce, e.total()});  // the state returned
   }
   res.points = e.x;
+  res.vertex_s = e.sl.s;
   return res;
 }
 

@@ -21,9 +21,9 @@ HistoryRow row(const TrialEngine& e, int64_t trial) { return {trial, e.cv, e.cs,
 // Step-size control per move type: keep the acceptance ratio within [0.2, 0.5].
 struct StepControl {
   static constexpr int64_t kWindow = 100;
-  double scale[3];
-  int64_t tries[3] = {0, 0, 0}, acc[3] = {0, 0, 0};
-  explicit StepControl(double s0) : scale{s0, s0, s0} {}
+  double scale[4];
+  int64_t tries[4] = {0, 0, 0, 0}, acc[4] = {0, 0, 0, 0};
+  explicit StepControl(double s0) : scale{s0, s0, s0, s0} {}
   void record(int t, bool ok) {
     ++tries[t];
     if (ok) ++acc[t];
@@ -47,6 +47,7 @@ ProcessResult search(const CostModel& model, const CostWeights& w, const Process
   res.history.push_back(row(e, 0));
   if (model.interior_curves().empty() && model.free_vertices().empty()) {
     res.points = e.x;
+    res.vertex_s = e.sl.s;
     res.status = "converged";
     return res;
   }
@@ -79,6 +80,7 @@ ProcessResult search(const CostModel& model, const CostWeights& w, const Process
   double last_window_cost = e.total();
   double best_cost = e.total();
   std::vector<double> best_x = e.x;
+  TrialEngine::SlideState best_sl = e.sl;
   int calm = 0;
   int64_t since_refresh = 0;
   auto t_last = Clock::now();
@@ -112,6 +114,7 @@ ProcessResult search(const CostModel& model, const CostWeights& w, const Process
       if (e.total() < best_cost) {  // C_t right after a refresh: abar, bbar of this shape
         best_cost = e.total();
         best_x = e.x;
+        if (!model.slide_vertices().empty()) best_sl = e.sl;
       }
     }
     // converged to 3 significant figures: C_t steady over two consecutive windows of trials
@@ -151,11 +154,13 @@ ProcessResult search(const CostModel& model, const CostWeights& w, const Process
   // the best state met at a refresh (annealing may end above it)
   if (best_cost < e.total()) {
     e.x = best_x;
+    e.sl = best_sl;
     e.mark_all_dirty();
     e.refresh(false);
   }
   res.history.push_back(row(e, t));  // the state returned
   res.points = e.x;
+  res.vertex_s = e.sl.s;
   return res;
 }
 
@@ -175,11 +180,11 @@ std::vector<std::array<double, 2>> check_moves(const CostModel& model, const Cos
   std::vector<std::array<double, 2>> out;
   if (model.interior_curves().empty() && model.free_vertices().empty()) return out;
   for (int64_t k = 0; k < n; ++k) {
-    double before = model.evaluate(e.x.data(), w, e.abar, e.bbar, 0.0, nullptr, nullptr, nullptr, nullptr).total;
+    double before = model.evaluate(e.x.data(), w, e.abar, e.bbar, 0.0, nullptr, nullptr, nullptr, nullptr, e.etan()).total;
     e.begin();
     e.random_move(rng, e.pick_type(rng), 0.1);
     double d = e.delta();
-    double after = model.evaluate(e.x.data(), w, e.abar, e.bbar, 0.0, nullptr, nullptr, nullptr, nullptr).total;
+    double after = model.evaluate(e.x.data(), w, e.abar, e.bbar, 0.0, nullptr, nullptr, nullptr, nullptr, e.etan()).total;
     out.push_back({d, after - before});
     if (rng.uniform() < 0.5 && e.valid_local())
       e.accept();

@@ -21,6 +21,14 @@ class TrialEngine {
   std::vector<double> normal;           // frozen unit normals, nc*p*2
   std::vector<double> spacing;          // frozen l/(p-1) per curve
   double cv = 0, cs = 0, ce = 0;
+  // Sliding boundary vertices: current arclength s and offset from the start s of every vertex
+  // (used only for sliding ones), current vertex coordinates, and the current exact wall
+  // tangents (a copy of TopologyArrays::end_tangent, empty if not given).
+  struct SlideState {
+    std::vector<double> s, d, xy, etan;
+  };
+  SlideState sl;
+  const double* etan() const { return sl.etan.empty() ? nullptr : sl.etan.data(); }
   double total() const { return w.kv * cv + w.ks * cs + w.ke * ce; }
 
   // Re-space interior curves (kept only if the result is valid), refresh abar/bbar, normals
@@ -34,13 +42,20 @@ class TrialEngine {
   void begin();
   void displace(int64_t c, int64_t j, double dx, double dy);
   void displace_vertex(int64_t v, double dx, double dy);  // carries curve points by (1 - s)
+  void place(int64_t c, int64_t j, double px, double py);  // set one point exactly
+  // Slide sliding vertex v (index into CostModel::slide_vertices()) by ds along its loop,
+  // clamped to its limits; re-samples its two exterior curves, carries its interior curves and
+  // updates the exact tangents. Returns false (nothing moved) if the clamped ds is 0.
+  bool slide(int64_t iv, double ds);
+  // Limits [lo, hi] of ds for sliding vertex iv in the current state.
+  void slide_limits(int64_t iv, double& lo, double& hi) const;
   double delta();       // change of C_t (lagged scales); call once per trial
   bool valid_local();   // after delta(): no fold, no crossing near the moved points
   void accept();
   void reject();
 
   // random moves of the paper, along frozen normals (used by random search and annealing)
-  enum MoveType { kPoint = 0, kSection = 1, kVertex = 2 };
+  enum MoveType { kPoint = 0, kSection = 1, kVertex = 2, kSlide = 3 };
   void random_move(Rng& rng, MoveType type, double scale);
   MoveType pick_type(Rng& rng) const;
   int64_t n_targets() const;
@@ -60,6 +75,9 @@ class TrialEngine {
   bool all_dirty_ = true;
   std::vector<double> resample_buf_;
   std::vector<int64_t> saved_idx_;
+  std::vector<int64_t> saved_v_, saved_t_;
+  std::vector<double> saved_vval_, saved_tval_;
+  void resample_exterior(int64_t c);
   std::vector<double> saved_xy_;
   std::vector<double> new_len_, new_shoe_, new_bbox_;   // per moved slot
   std::vector<int64_t> aff_c_, aff_k_, aff_b_;

@@ -12,6 +12,7 @@ from .. import _core
 from ..constants import PROCESS_CONV_REL, PROCESS_D_SCALE, PROCESS_PROGRESS_SECONDS, PROCESS_SMOOTH_EPS
 from ..errors import ProcessingError, TopologyError
 from ._arrays import kernel_arrays
+from ._slide import rebuild, slide_arrays
 from .cost import cost, prepared_arrays
 from .result import Result
 from .weights import Weights
@@ -73,7 +74,8 @@ def optimise(topology: Any, weights: Weights | None = None, method: str = "lbfgs
     Parameters
     ----------
     topology : Topology
-        The initial topology. Exterior curves and fixed vertices never move.
+        The initial topology. Exterior curves and fixed vertices never move (unless
+        ``slide_boundary=True``).
     weights : Weights, optional
         Defaults to ``Weights()`` (the paper's k_v = k_e = 0.001, k_s = 1, radians).
     method : {"lbfgs", "random", "anneal"}
@@ -91,7 +93,10 @@ def optimise(topology: Any, weights: Weights | None = None, method: str = "lbfgs
         stops the run. Ctrl-C also stops it; either way the state reached is returned with
         ``status == "interrupted"``.
     slide_boundary : bool
-        Sliding boundary vertices along the geometry is not implemented; ``True`` raises.
+        ``True``: vertices on the walls and the far field (except features such as trailing
+        edges, see :func:`mbtopo.process._slide.sliding_vertices`) slide along their loop's
+        original polyline; the wall curves at them are re-sampled from the loop, so exterior
+        points stay exactly on the geometry. ``False`` (default): the paper's fixed boundary.
     refresh_every : int
         Accepted moves between refreshes of a-bar, b-bar (and re-spacing); the paper's 100.
     respace : bool
@@ -110,7 +115,7 @@ def optimise(topology: Any, weights: Weights | None = None, method: str = "lbfgs
     Raises
     ------
     ProcessingError
-        An unknown method, a bad parameter, or ``slide_boundary=True``.
+        An unknown method or a bad parameter.
     TopologyError
         A topology the kernel cannot process (see :func:`mbtopo.process.cost`), or a start that
         is not valid: crossing curves, a non-positive block area or a folded sub-quad.
@@ -127,9 +132,8 @@ def optimise(topology: Any, weights: Weights | None = None, method: str = "lbfgs
         raise ProcessingError(f"weights must be a mbtopo.process.Weights, got {type(w).__name__}")
     if method not in METHODS:
         raise ProcessingError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
-    if slide_boundary:
-        raise ProcessingError("slide_boundary=True is not implemented: boundary vertices stay fixed "
-                              "(the paper's rule); use slide_boundary=False")
+    if not isinstance(slide_boundary, (bool, np.bool_)):
+        raise ProcessingError(f"slide_boundary must be True or False, got {slide_boundary!r}")
     n_per = DEFAULT_TRIALS_PER_CURVE if trials_per_curve is None else _int_arg("trials_per_curve", trials_per_curve, 0)
     refresh_every = _int_arg("refresh_every", refresh_every, 1)
     outer_iterations = _int_arg("outer_iterations", outer_iterations, 1)
@@ -142,6 +146,8 @@ def optimise(topology: Any, weights: Weights | None = None, method: str = "lbfgs
     arrays = prepared_arrays(topology, w)
     initial = cost(topology, w)
     _check_start(topology)
+    if slide_boundary:
+        arrays.update(slide_arrays(topology))
     n_interior = int(arrays["curve_interior"].sum())
     t0 = time.perf_counter()
     r = _core.process_optimise(
@@ -149,7 +155,10 @@ def optimise(topology: Any, weights: Weights | None = None, method: str = "lbfgs
         refresh_every, respace, early_stop, PROCESS_CONV_REL, float(smooth_eps), outer_iterations,
         inner_iterations, PROCESS_D_SCALE, PROCESS_PROGRESS_SECONDS, progress)
     seconds = time.perf_counter() - t0
-    processed = topology.with_points(r["points"])
+    if slide_boundary:
+        processed = rebuild(topology, np.asarray(r["points"]), np.asarray(r["vertex_s"]))
+    else:
+        processed = topology.with_points(r["points"])
     h = np.asarray(r["history"])
     history = {"trial": h[:, 0].astype(np.int64), "cv": h[:, 1], "cs": h[:, 2], "ce": h[:, 3], "total": h[:, 4]}
     return Result(topology=processed, initial=initial, final=cost(processed, w), history=history,

@@ -25,6 +25,25 @@ struct TopologyArrays {
   std::vector<double> end_tangent;
   // corner_target nb*4: the target angle (radians) of each block corner; pi/2 if empty.
   std::vector<double> corner_target;
+  // Optional sliding boundary vertices (slide_boundary=True; empty: none slides). The loops of
+  // the domain as closed polylines: loop k has points loop_xy[2*loop_off[k] .. 2*loop_off[k+1])
+  // and cumulative arclengths loop_s[loop_off[k] + k .. loop_off[k+1] + k] (n_k + 1 values,
+  // the last the perimeter). vertex_loop/vertex_s: loop and arclength of each vertex (-1/NaN
+  // off the geometry). vertex_slide: 1 for a vertex that slides; slide_back/slide_fwd: how far
+  // (arclength) it may go back/forward from its start s (the nearest features, with a margin).
+  // curve_min_arc: the least arclength an exterior curve with a sliding end may shrink to.
+  std::vector<double> loop_xy, loop_s;
+  std::vector<int64_t> loop_off;
+  std::vector<int64_t> vertex_loop;
+  std::vector<double> vertex_s;
+  std::vector<uint8_t> vertex_slide;
+  std::vector<double> slide_back, slide_fwd, curve_min_arc;
+};
+
+// A sliding vertex: its loop, and the exterior curve arriving at it (`before`, from vertex `u`)
+// and leaving it (`after`, to vertex `w`) along that loop.
+struct SlideVertex {
+  int64_t v = 0, loop = 0, before = 0, after = 0, u = 0, w = 0;
 };
 
 // Form of the block-expansion term of one side: the paper's (l - l_o)^2 / (l * sep), or
@@ -113,7 +132,10 @@ class CostModel {
   double length(const double* x, int64_t c) const;
   CurveTerm curve_term(const double* x, int64_t i, double abar, double bbar, double len_i,
                        double len_a, double len_b, Expansion e) const;
-  double corner_theta(const double* x, const Corner& k) const;
+  double corner_theta(const double* x, const Corner& k) const { return corner_theta(x, k, nullptr); }
+  // With etan non-null (nc*2*2, as TopologyArrays::end_tangent) the exact tangents of exterior
+  // sides are read from it instead of the corner (their values after boundary vertices slid).
+  double corner_theta(const double* x, const Corner& k, const double* etan) const;
   // |theta - target|^1.1 in the chosen unit; eps > 0 smooths the cusp: (d^2+eps^2)^0.55 - eps^1.1.
   double corner_cost(double theta, double target, bool degrees, double eps) const;
 
@@ -123,16 +145,30 @@ class CostModel {
   Totals evaluate(const double* x, const CostWeights& w, const std::vector<double>& abar,
                   const std::vector<double>& bbar, double eps, std::vector<double>* curve_cs,
                   std::vector<double>* curve_ce, std::vector<double>* corner_cost,
-                  std::vector<double>* corner_theta) const;
+                  std::vector<double>* corner_theta, const double* etan = nullptr) const;
   // Smoothed total (eps > 0) and its gradient with respect to every entry of x.
   double gradient(const double* x, const CostWeights& w, const std::vector<double>& abar,
-                  const std::vector<double>& bbar, double eps, double* g) const;
+                  const std::vector<double>& bbar, double eps, double* g, const double* etan = nullptr) const;
+
+  // --- sliding boundary vertices --------------------------------------------------------
+  const std::vector<SlideVertex>& slide_vertices() const { return slidev_; }
+  // Index into slide_vertices() of vertex v, or -1.
+  int64_t slide_index(int64_t v) const { return slide_idx_.empty() ? -1 : slide_idx_[v]; }
+  double loop_length(int64_t lp) const { return t_.loop_s[t_.loop_off[lp + 1] + lp]; }
+  double loop_wrap(int64_t lp, double s) const;
+  // Point at arclength s of loop lp (the polyline, linear on its segment; wraps).
+  void loop_point(int64_t lp, double s, double* out) const;
+  // Unit tangent of the loop segment after (side > 0) or before (side < 0) arclength s.
+  void loop_tangent(int64_t lp, double s, int side, double* out) const;
 
  private:
+  void build_slide();
   TopologyArrays t_;
   std::vector<std::array<Opposite, 2>> opp_;
   std::vector<Corner> corners_;
   std::vector<int64_t> interior_, freev_;
+  std::vector<SlideVertex> slidev_;
+  std::vector<int64_t> slide_idx_;
   std::vector<uint8_t> strip_ok_;
   std::vector<std::vector<int64_t>> dep_, endc_, vce_;
   std::vector<std::vector<std::array<int64_t, 2>>> cblk_;

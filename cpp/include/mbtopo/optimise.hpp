@@ -35,6 +35,7 @@ struct HistoryRow {
 
 struct ProcessResult {
   std::vector<double> points;
+  std::vector<double> vertex_s;  // arclength of every vertex on its loop (sliding ones moved)
   std::vector<HistoryRow> history;
   int64_t trials = 0, accepted = 0, refreshes = 0, rejected_invalid = 0;
   std::string status;  // "converged", "budget", "interrupted", "stalled"
