@@ -87,8 +87,8 @@ def test_bad_arguments() -> None:
     t = patch(2, 2, p=6)
     with pytest.raises(ProcessingError, match="unknown method 'newton'"):
         optimise(t, method="newton")
-    with pytest.raises(ProcessingError, match="slide_boundary=True is not implemented"):
-        optimise(t, slide_boundary=True)
+    with pytest.raises(ProcessingError, match="slide_boundary must be True or False"):
+        optimise(t, slide_boundary=1)
     with pytest.raises(ProcessingError, match="trials_per_curve must be an integer >= 0"):
         optimise(t, method="random", trials_per_curve=-5)
     with pytest.raises(ProcessingError, match="weights must be a mbtopo.process.Weights"):
