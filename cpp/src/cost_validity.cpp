@@ -139,6 +139,20 @@ Diagnostics diagnose(const CostModel& m, const double* x) {
   return d;
 }
 
+int64_t interior_hairpins(const CostModel& m, const double* x) {
+  const int64_t p = m.p();
+  int64_t n = 0;
+  for (int64_t c : m.interior_curves()) {
+    const double* q = x + c * p * 2;
+    for (int64_t j = 1; j + 1 < p; ++j) {
+      double ax = q[2 * j] - q[2 * j - 2], ay = q[2 * j + 1] - q[2 * j - 1];
+      double bx = q[2 * j + 2] - q[2 * j], by = q[2 * j + 3] - q[2 * j + 1];
+      if (ax * bx + ay * by < 0.0) ++n;
+    }
+  }
+  return n;
+}
+
 bool is_valid(const CostModel& m, const double* x) {
   const int64_t p = m.p();
   for (int64_t b = 0; b < m.arrays().nb; ++b) {

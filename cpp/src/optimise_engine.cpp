@@ -48,6 +48,9 @@ TrialEngine::TrialEngine(const CostModel& model, const CostWeights& weights, std
   ccv_.assign(m.corners().size(), 0.0);
   area_.assign(nb, 0.0);
   pt_stamp_.assign(nc * p_, 0);
+  pt_slot_.assign(nc * p_, 0);
+  interior_mask_.assign(nc, 0);
+  for (int64_t c : m.interior_curves()) interior_mask_[c] = 1;
   c_stamp_.assign(nc, 0);
   dep_stamp_.assign(nc, 0);
   cand_stamp_.assign(nc, 0);
@@ -209,6 +212,7 @@ void TrialEngine::displace(int64_t c, int64_t j, double dx, double dy) {
   int64_t pt = c * p_ + j;
   if (pt_stamp_[pt] != stamp_) {
     pt_stamp_[pt] = stamp_;
+    pt_slot_[pt] = int64_t(saved_idx_.size());
     saved_idx_.push_back(pt);
     saved_xy_.push_back(x[2 * pt]);
     saved_xy_.push_back(x[2 * pt + 1]);
@@ -401,6 +405,25 @@ bool TrialEngine::monotone(const double* q) const {
 
 bool TrialEngine::valid_local() {
   const double* X = x.data();
+  // no new hairpin: along an interior curve, the joints next to the moved points may not turn
+  // back (consecutive segments with a negative dot product) more often than before the move
+  auto px = [&](int64_t pt, int d, bool before) {
+    return before && pt_stamp_[pt] == stamp_ ? saved_xy_[size_t(2 * pt_slot_[pt] + d)] : X[2 * pt + d];
+  };
+  for (const Range& r : moved_) {
+    if (!interior_mask_[r.c]) continue;
+    const int64_t base = r.c * p_;
+    const int64_t jlo = std::max<int64_t>(1, r.lo - 1), jhi = std::min<int64_t>(p_ - 2, r.hi + 1);
+    int64_t turns[2] = {0, 0};
+    for (int b = 0; b < 2; ++b)
+      for (int64_t j = jlo; j <= jhi; ++j) {
+        const int64_t i0 = base + j - 1, i1 = base + j, i2 = base + j + 1;
+        const double ax = px(i1, 0, b) - px(i0, 0, b), ay = px(i1, 1, b) - px(i0, 1, b);
+        const double bx = px(i2, 0, b) - px(i1, 0, b), by = px(i2, 1, b) - px(i1, 1, b);
+        if (ax * bx + ay * by < 0.0) ++turns[b];
+      }
+    if (turns[0] > turns[1]) return false;
+  }
   // sub-quads next to the moved points, and the signed areas of the blocks touched
   for (size_t s = 0; s < moved_.size(); ++s) {
     const Range& r = moved_[s];

@@ -251,6 +251,8 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
     for (int64_t c : model.interior_curves()) hmin = std::min(hmin, e.spacing[c]);
     z.assign(dofs.n, 0.0);
     dofs.apply(z, x, &st);
+    // a step may not add hairpins to interior curves (the local test of the trial engine)
+    const int64_t hairpins_allowed = interior_hairpins(model, x.data());
     double f = model.gradient(x.data(), w, e.abar, e.bbar, eps, gx.data(), sliding ? etan_of(st) : nullptr);
     const double fscale = 1.0 / std::max(std::fabs(f), 1e-300);
     dofs.pull_back(gx, gz, z);
@@ -298,7 +300,7 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
         for (size_t i = 0; i < zt.size(); ++i) zt[i] += step * dir[i];
         dofs.project(zt);
         dofs.apply(zt, xt, &st);
-        if (!is_valid(model, xt.data())) continue;
+        if (!is_valid(model, xt.data()) || interior_hairpins(model, xt.data()) > hairpins_allowed) continue;
         ft = model.gradient(xt.data(), w, e.abar, e.bbar, eps, gx.data(), sliding ? etan_of(st) : nullptr);
         if (ft <= f + 1e-4 * step * slope) {
           found = true;

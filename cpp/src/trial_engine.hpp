@@ -70,6 +70,8 @@ class TrialEngine {
   uint32_t stamp_ = 1;
   std::vector<uint32_t> pt_stamp_, c_stamp_, dep_stamp_, k_stamp_, b_stamp_, cand_stamp_;
   std::vector<int64_t> c_slot_;
+  std::vector<int64_t> pt_slot_;      // index into saved_idx_ of a point moved in this trial
+  std::vector<uint8_t> interior_mask_;
   std::vector<Range> moved_;
   std::vector<uint8_t> dirty_;  // curves moved since the last refresh
   bool all_dirty_ = true;

@@ -45,5 +45,8 @@ inline bool segments_cross(const double* a, const double* b, const double* c, co
 Diagnostics diagnose(const CostModel& m, const double* x);
 // True iff no crossing, every block area and every sub-quad area is positive.
 bool is_valid(const CostModel& m, const double* x);
+// Consecutive segments with a negative dot product, on interior curves only (exterior curves
+// never move). Optimisers refuse any step that makes this larger than at the start.
+int64_t interior_hairpins(const CostModel& m, const double* x);
 
 }  // namespace mbtopo

@@ -1,0 +1,40 @@
+"""Every optimiser returns a valid topology with no crossings and no hairpins on the gallery's
+hand-made topologies and on an automatic one (issue: processing on real aerofoil topologies)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import mbtopo as mt
+from mbtopo.gallery import shapes
+from mbtopo.process import Weights, optimise
+
+DATA = Path(__file__).parent / "data"
+
+BUILDERS = {
+    "nozzle": shapes.nozzle_plume,
+    "cavity": shapes.cavity,
+    "marine": shapes.marine_hull,
+    "williams_A": lambda: shapes.williams("A"),
+    "williams_B": lambda: shapes.williams("B"),
+    "auto_naca0012": lambda: mt.topology.generate(
+        mt.geometry.Domain.from_files([DATA / "uiuc_single" / "naca0012.dat"], farfield="box:5"), p=6),
+}
+
+
+@pytest.fixture(scope="module", params=sorted(BUILDERS))
+def topo(request):
+    return request.param, BUILDERS[request.param]()
+
+
+@pytest.mark.parametrize("method", ["lbfgs", "random", "anneal"])
+def test_no_crossings_no_hairpins(topo, method):
+    name, t = topo
+    assert t.diagnostics()["hairpins"] == 0, name
+    r = optimise(t, Weights(), method=method, trials_per_curve=300)
+    r.topology.validate()
+    assert (r.diagnostics["crossings"], r.diagnostics["hairpins"]) == (0, 0), (name, method)
+    # never worse; 1e-12 relative is the round-off of evaluating an unchanged shape again
+    assert r.final.total <= r.initial.total * (1 + 1e-12)
