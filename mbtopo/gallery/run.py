@@ -34,9 +34,9 @@ def run_gallery(out: str | os.PathLike[str], *, quick: bool = False, cases: Sequ
     --------
     >>> import tempfile
     >>> with tempfile.TemporaryDirectory() as d:
-    ...     r = run_gallery(d, quick=True, cases=["high_lift"], echo=lambda *a: None)
+    ...     r = run_gallery(d, quick=True, cases=["two_block_kv"], echo=lambda *a: None)
     >>> r["cases"][0]["name"]
-    'high_lift'
+    'two_block_kv'
     """
     names = list(CASES) if cases is None else list(cases)
     unknown = [n for n in names if n not in CASES]
