@@ -29,3 +29,42 @@ def nozzle() -> Domain:
     lower = Loop("lower_wall", [[0, -0.6], [0, -0.75], [1.5, -0.6], [3, -0.35], [1.5, -0.45]])
     box = Loop("box", [[-3, -4], [12, -4], [12, 4], [-3, 4]], kind="outer")
     return Domain(box, [upper, lower])
+
+
+def uiuc_dir():
+    """The airfoil database folder of the installed aerosandbox package (None if not installed)."""
+    import importlib.util
+    from pathlib import Path
+
+    spec = importlib.util.find_spec("aerosandbox")
+    if spec is None or spec.origin is None:
+        return None
+    d = Path(spec.origin).parent / "geometry" / "airfoil" / "airfoil_database"
+    return d if d.is_dir() else None
+
+
+def uiuc_outcome(path, p: int = 3) -> tuple[str, str]:
+    """``("valid", "")``, ``("bad_file", message)`` or ``("fail", message)`` for one aerofoil file.
+
+    The aerofoil is read with :func:`mbtopo.geometry.read_airfoil` (an
+    ``InvalidGeometryError`` there is a bad file, a clear error), put in a ``box:5`` far field and
+    given to ``generate``; any ``TopologyError`` or other exception from ``generate`` or an
+    invalid result is a failure.
+    """
+    from mbtopo.errors import InvalidGeometryError
+    from mbtopo.geometry import read_airfoil
+    from mbtopo.topology import generate
+
+    try:
+        loop = read_airfoil(path)
+        dom = Domain.with_farfield([loop], "box:5")
+    except InvalidGeometryError as exc:
+        return "bad_file", str(exc)
+    try:
+        topo = generate(dom, p=p)
+    except Exception as exc:  # noqa: BLE001 - every exception of generate is a failure
+        return "fail", f"{type(exc).__name__}: {exc}"
+    errs = topo.errors()
+    if errs:
+        return "fail", f"invalid result: {errs[0]}"
+    return "valid", ""

@@ -40,15 +40,7 @@ CASES = {
 }
 
 
-KNOWN_FAILURES = {
-    # measured: 19 problems, an interior curve with one block side (a triangulation gap) near the slot
-    "nlr7301": "triangulation gap in the NLR 7301 slot: interior curve in one block side",
-}
-
-
-@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.xfail(reason=KNOWN_FAILURES[n], strict=True,
-                                                                           raises=TopologyError))
-                                  if n in KNOWN_FAILURES else n for n in sorted(CASES)])
+@pytest.mark.parametrize("name", sorted(CASES))
 def test_valid_topology(name: str) -> None:
     dom = CASES[name]()
     topo = generate(dom, p=4)

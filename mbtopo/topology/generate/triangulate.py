@@ -10,7 +10,8 @@ from scipy.spatial import Delaunay
 from ... import constants
 from ...errors import TopologyError
 from ...geometry.domain import Domain
-from .steiner import encroaching, inside_domain
+from ...geometry.validate import point_in_loop
+from .steiner import encroaching
 
 __all__ = ["Vertices", "triangulate"]
 
@@ -148,14 +149,25 @@ def triangulate(domain: Domain, verts: Vertices, holes: list[np.ndarray] | None 
         raise TopologyError(f"automatic topology: could not recover the edge from {xy[a].round(6).tolist()} "
                             f"to {xy[b].round(6).tolist()} on {where} after "
                             f"{constants.AUTOTOPO_RECOVERY_ROUNDS} rounds of splitting")
+    # classify by the polygons of the placed wall vertices (the recovered constraint edges),
+    # not by the loops' own points: a wall chord cuts off a sliver of a curved loop, and a thin
+    # triangle on the chord can have its centroid inside that sliver (a gap in the topology)
     cen = xy[tri].mean(axis=1)
-    keep = inside_domain(domain, cen, holes)
+    keep = _inside_polygons(cen, [xy[vl == li] for li in range(len(verts.loop_s))], holes)
     tri = tri[keep]
     p = xy[tri]
     area = (p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1]) - (p[:, 1, 1] - p[:, 0, 1]) * (p[:, 2, 0] - p[:, 0, 0])
     tri = np.where((area < 0)[:, None], tri[:, [0, 2, 1]], tri)
     cset = {(min(a, b), max(a, b)) for a, b in cons}
     return xy, vl, vs, tri, cset
+
+
+def _inside_polygons(q: np.ndarray, polys: list[np.ndarray], holes: list[np.ndarray] | None) -> np.ndarray:
+    """Inside ``polys[0]`` (the outer loop's vertices) and outside the elements' (or ``holes``)."""
+    ok = point_in_loop(q, polys[0])
+    for h in (holes if holes is not None else polys[1:]):
+        ok &= ~point_in_loop(q, h)
+    return ok
 
 
 def _is_missing_segment(xy: np.ndarray, missing: list[tuple[int, int]], q0: np.ndarray, q1: np.ndarray) -> bool:
