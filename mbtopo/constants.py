@@ -206,3 +206,7 @@ AUTOTOPO_SHARP_TE_DEG = 315.0
 AUTOTOPO_PAIR_MAX_DEV_DEG = 60.0
 #: Rounds of boundary recovery (splitting a missing wall or wake edge) before giving up.
 AUTOTOPO_RECOVERY_ROUNDS = 30
+#: The triangles are sized this many times the target block size: the midpoint split that turns
+#: them into quads halves every side, so the blocks come out at the size the rules above ask for
+#: (the feature-size and turning rules). The gap rule (min_gap_blocks triangle layers) is not scaled.
+AUTOTOPO_SPLIT_SIZE_FACTOR = 2.0

@@ -88,7 +88,7 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
     except MedialAxisError as exc:
         raise TopologyError(f"generate: medial axis failed: {exc}") from exc
     tree, rad = medial_tree(graph)
-    hmax = constants.AUTOTOPO_MAX_SIZE_REL * domain.diagonal
+    hmax = constants.AUTOTOPO_SPLIT_SIZE_FACTOR * constants.AUTOTOPO_MAX_SIZE_REL * domain.diagonal
     wakes = cast_wakes(domain) if wake else []
 
     loop_h = []

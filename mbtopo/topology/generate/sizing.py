@@ -77,10 +77,11 @@ def loop_density(domain: Domain, loop: Loop, tree: cKDTree | None, rad: np.ndarr
                  density: float, min_gap_blocks: int, hmax: float) -> tuple[np.ndarray, np.ndarray]:
     """Target block size ``h`` at every loop point, and the loop points' arclengths.
 
-    ``h`` is the smallest of: ``AUTOTOPO_LFS_FACTOR * lfs / density`` (``lfs`` the distance to
+    ``h`` is the triangle size, ``AUTOTOPO_SPLIT_SIZE_FACTOR`` times the block size (the
+    midpoint split halves every side); it is the smallest of: ``F * AUTOTOPO_LFS_FACTOR * lfs / density`` (``lfs`` the distance to
     the medial axis), ``2 r / min_gap_blocks`` (``r`` the radius of the nearest medial
     sample, so a gap of width 2r gets that many blocks), the turning limit
-    ``AUTOTOPO_MAX_TURN / curvature`` and ``hmax``; then graded along the loop.
+    ``F * AUTOTOPO_MAX_TURN / curvature`` and ``hmax`` (``F`` the split factor); then graded along the loop.
 
     Examples
     --------
@@ -98,7 +99,7 @@ def loop_density(domain: Domain, loop: Loop, tree: cKDTree | None, rad: np.ndarr
     if tree is not None:
         dist, idx = tree.query(pts)
         lfs = np.maximum(dist, 1e-300)
-        h = np.minimum(h, constants.AUTOTOPO_LFS_FACTOR * lfs / density)
+        h = np.minimum(h, constants.AUTOTOPO_SPLIT_SIZE_FACTOR * constants.AUTOTOPO_LFS_FACTOR * lfs / density)
         h = np.minimum(h, 2.0 * rad[idx] / max(1, min_gap_blocks))
     # curvature: turning at a point over the mean of its two neighbouring segments
     seg = np.hypot(*np.diff(np.vstack([pts, pts[:1]]), axis=0).T)
@@ -106,7 +107,7 @@ def loop_density(domain: Domain, loop: Loop, tree: cKDTree | None, rad: np.ndarr
     turn = np.abs(loop.turning_angles())
     smooth = turn < constants.FEATURE_TURN_ANGLE  # sharp corners are vertices, not curvature
     with np.errstate(divide="ignore"):
-        hc = np.where(smooth & (turn > 0), constants.AUTOTOPO_MAX_TURN * half / np.maximum(turn, 1e-300), np.inf)
+        hc = np.where(smooth & (turn > 0), constants.AUTOTOPO_SPLIT_SIZE_FACTOR * constants.AUTOTOPO_MAX_TURN * half / np.maximum(turn, 1e-300), np.inf)
     h = np.minimum(h, hc)
     h = np.maximum(h, constants.AUTOTOPO_MIN_SIZE_REL * domain.diagonal)
     h = grade(s, h, loop.length, constants.AUTOTOPO_GRADING)
