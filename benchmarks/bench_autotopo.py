@@ -1,0 +1,91 @@
+"""Benchmark of the automatic topology (docs/benchmarks.md, "Automatic topology").
+
+Case: 30P-30N (raw files of tests/data/30p30n) in a ``box:20`` far field, from the files to a
+processed topology: read + medial axis + ``generate`` (p given), then ``optimise`` (L-BFGS) with
+a wall-time budget (``--budget`` seconds; the run is stopped there and reported as
+``interrupted`` if it has not converged). One core (the kernels are single-threaded).
+Run with ``python benchmarks/bench_autotopo.py`` (never by the tests); ``--write`` appends or
+rewrites its section of docs/benchmarks.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import re
+import time
+from pathlib import Path
+
+from mbtopo._atomic import atomic_write_text
+from mbtopo.geometry import Domain
+from mbtopo.process import Weights, optimise
+from mbtopo.topology import generate
+
+ROOT = Path(__file__).resolve().parents[1]
+DOC = ROOT / "docs" / "benchmarks.md"
+SECTION = "## Automatic topology"
+FILES = [ROOT / "tests" / "data" / "30p30n" / f"30P-30N-{n}-raw.dat" for n in ("Slat", "Main", "Flap")]
+
+
+def machine() -> str:
+    cpu = "unknown CPU"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{cpu}, nproc = {os.cpu_count()}, {platform.system()} {platform.release()}, Python {platform.python_version()}"
+
+
+def run(p: int, budget: float) -> dict:
+    t0 = time.perf_counter()
+    dom = Domain.from_files(FILES, "box:20")
+    t1 = time.perf_counter()
+    topo = generate(dom, p=p)
+    t2 = time.perf_counter()
+
+    def stop(trials: int, accepted: int, cost: float) -> bool:
+        return time.perf_counter() - t2 < budget
+
+    res = optimise(topo, Weights(), method="lbfgs", progress=stop)
+    t3 = time.perf_counter()
+    return {"p": p, "blocks": topo.n_blocks, "read": t1 - t0, "generate": t2 - t1, "process": t3 - t2,
+            "total": t3 - t0, "status": res.status, "c0": res.initial.total, "c1": res.final.total}
+
+
+def section(r: dict, cmd: str) -> str:
+    return (f"{SECTION}\n\n"
+            f"30P-30N (raw files, box:20), files to processed topology, p = {r['p']}, one process.\n"
+            f"Command: `{cmd}`. Machine: {machine()}.\n\n"
+            "| blocks | read | generate | processing (L-BFGS) | total | status | C_t before -> after |\n"
+            "|---|---|---|---|---|---|---|\n"
+            f"| {r['blocks']} | {r['read']:.2f} s | {r['generate']:.2f} s | {r['process']:.1f} s | {r['total']:.1f} s "
+            f"| {r['status']} | {r['c0']:.3f} -> {r['c1']:.3f} |\n\n"
+            "Target: < 2 s in total. "
+            + ("Met.\n" if r["total"] < 2.0 and r["status"] == "converged" else "**Not met** (figures above).\n"))
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("-p", type=int, default=30)
+    ap.add_argument("--budget", type=float, default=120.0, help="processing wall-time budget, seconds")
+    ap.add_argument("--write", action="store_true", help="write the section of docs/benchmarks.md")
+    a = ap.parse_args()
+    r = run(a.p, a.budget)
+    cmd = f"python benchmarks/bench_autotopo.py -p {a.p} --budget {a.budget:g}"
+    text = section(r, cmd)
+    print(text)
+    if a.write:
+        doc = DOC.read_text()
+        if SECTION in doc:
+            doc = re.sub(rf"{re.escape(SECTION)}\n.*?(?=\n## |\Z)", lambda m: text.rstrip("\n") + "\n", doc, flags=re.S)
+        else:
+            doc = doc.rstrip("\n") + "\n\n" + text
+        atomic_write_text(DOC, doc)
+
+
+if __name__ == "__main__":
+    main()
