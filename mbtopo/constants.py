@@ -214,3 +214,8 @@ AUTOTOPO_RECOVERY_ROUNDS = 30
 #: corner) than this fraction of its initial distance to it: vertices never pass each other or
 #: a feature, and no wall curve collapses (a zero-length curve has no tangent and no cells).
 PROCESS_SLIDE_MARGIN = 0.25
+
+#: The triangles are sized this many times the target block size: the midpoint split that turns
+#: them into quads halves every side, so the blocks come out at the size the rules above ask for
+#: (the feature-size and turning rules). The gap rule (min_gap_blocks triangle layers) is not scaled.
+AUTOTOPO_SPLIT_SIZE_FACTOR = 2.0
