@@ -69,7 +69,7 @@ def test_auto_topology_from_geometry_alone(tmp_path):
     data = Path(__file__).parent / "data" / "uiuc_single" / "naca0012.dat"
     case = tmp_path / "auto.toml"
     case.write_text(f'[geometry]\nelements = ["{data}"]\nfarfield = "box:5"\n'
-                    '[topology]\nsource = "auto"\np = 6\n[process]\nenabled = false\n'
+                    '[topology]\nsource = "auto"\np = 8\n[process]\nenabled = false\n'
                     '[grid]\nenabled = false\n[export]\nformats = []\n')
     s = run_case(case, tmp_path / "out", progress=False, echo=lambda *a: None)
     topo = load(tmp_path / "out" / "topology.json")
