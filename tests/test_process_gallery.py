@@ -20,7 +20,7 @@ BUILDERS = {
     "williams_A": lambda: shapes.williams("A"),
     "williams_B": lambda: shapes.williams("B"),
     "auto_naca0012": lambda: mt.topology.generate(
-        mt.geometry.Domain.from_files([DATA / "uiuc_single" / "naca0012.dat"], farfield="box:5"), p=6),
+        mt.geometry.Domain.from_files([DATA / "uiuc_single" / "naca0012.dat"], farfield="box:5"), p=8),
 }
 
 
