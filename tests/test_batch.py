@@ -57,7 +57,7 @@ def test_local_pool_and_dask_give_the_serial_rows(tmp_path):
     serial = _rows(run_sweep(_sweep(), tmp_path / "serial").results_csv)
     pool = _rows(run_sweep(_sweep(), tmp_path / "pool", workers=2).results_csv)
     distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl:
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0") as cl:
         with distributed.Client(cl) as client:
             dask_rows = _rows(run_sweep(_sweep(), tmp_path / "dask", scheduler=client).results_csv)
     assert pool == serial
@@ -99,7 +99,7 @@ def test_a_killed_worker_loses_nothing(tmp_path):
 def test_a_killed_dask_worker_loses_nothing(tmp_path):
     distributed = pytest.importorskip("distributed")
     sw = _sweep(overrides=[{"amp": 0.35, "crash_once": True}])
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl:
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0") as cl:
         with distributed.Client(cl) as client:
             rows = _rows(run_sweep(sw, tmp_path, scheduler=client).results_csv)
     assert len(rows) == 5 and all(r["status"] == "ok" for r in rows)
