@@ -258,17 +258,34 @@ def cluster(n: int, d0: float | None = None, d1: float | None = None, *,
         raise GridError(f"end spacings {d0:.6g} + {d1:.6g} leave no room for {n} intervals")
     if n == 1 or (d0 is None and d1 is None):
         return uniform(n)
+    if n == 2 and d0 is not None and d1 is not None:
+        # two intervals add up to the length: both ends are met only if d0 + d1 is 1 (to rtol)
+        t = np.array([0.0, d0 / (d0 + d1), 1.0])
+        if max(abs(t[1] / d0 - 1.0), abs((1.0 - t[1]) / d1 - 1.0)) >= rtol:
+            raise GridError(f"cannot reach end spacings d0={d0}, d1={d1} with {n} intervals "
+                            f"(two intervals must add up to 1)")
+        return t
+    if n == 2:  # one end given: the middle node is fixed by it
+        return np.array([0.0, d0 if d0 is not None else 1.0 - d1, 1.0])
     s0, s1 = d0, d1
     t = vinokur(n, s0, s1)
     # Nodes are numbers in [0, 1]: near t = 1 an interval is only known to ~eps absolute, so an
     # end also counts as met within a few eps (the first interval, near 0, has no such limit).
     floor = 8 * np.finfo(float).eps
+    best, since = np.inf, 0
     for _ in range(200):
         a0, a1 = end_spacings(t)
         e0 = 0.0 if d0 is None or abs(a0 - d0) <= floor else abs(a0 / d0 - 1.0)
         e1 = 0.0 if d1 is None or abs(a1 - d1) <= floor else abs(a1 / d1 - 1.0)
         if max(e0, e1) < rtol:
             return t
+        # no progress in 20 rounds: the spacings cannot be met (too few intervals)
+        if max(e0, e1) < 0.999 * best:
+            best, since = max(e0, e1), 0
+        else:
+            since += 1
+            if since >= 20:
+                break
         # an end already met is frozen, so rounding noise at one end cannot stall the other
         if s0 is not None and d0 is not None and e0 >= rtol:
             s0 = min(max(s0 * d0 / a0, 1e-300), 0.999)

@@ -143,8 +143,13 @@ def curve_distributions(topo: Topology, counts: np.ndarray, wall_spacing: float 
         except GridError as exc:
             # Too few cells for both ends (two intervals must add up to the length): keep the
             # wall-normal end and free the matched one, then give up naming the curve.
-            if d[0] is not None and d[1] is not None and locked[c].any() and not locked[c].all():
-                keep = [d[e] if locked[c, e] else None for e in (0, 1)]
+            # With no wall-normal end (two matched ends, e.g. a 2-cell curve asked for 0.45 at
+            # both ends), keep the finer end: it is the one that limits its neighbour's growth.
+            if d[0] is not None and d[1] is not None and not locked[c].all():
+                if locked[c].any():
+                    keep = [d[e] if locked[c, e] else None for e in (0, 1)]
+                else:
+                    keep = [d[0], None] if d[0] <= d[1] else [None, d[1]]
                 try:
                     return cluster(n, keep[0], keep[1])
                 except GridError:
