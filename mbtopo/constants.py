@@ -206,3 +206,9 @@ AUTOTOPO_SHARP_TE_DEG = 315.0
 AUTOTOPO_PAIR_MAX_DEV_DEG = 60.0
 #: Rounds of boundary recovery (splitting a missing wall or wake edge) before giving up.
 AUTOTOPO_RECOVERY_ROUNDS = 30
+#: A block corner on a wall at least this open (degrees; a straight wall is 180) is "flat": the
+#: wall curve there is nearly collinear with the wall-normal curve of the same corner (the
+#: inner-ring blocks of an O-grid at a sharp trailing edge have 172 deg corners). The wall
+#: curve then also gets the wall spacing at that end, so the corner cell's two short sides
+#: match instead of one being the tangential cell length (OpenFOAM skewness ~17 on O8).
+GRID_FLAT_CORNER_DEG = 150.0

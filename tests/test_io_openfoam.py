@@ -73,12 +73,26 @@ def test_blockmesh_o8_runs_and_cells_match(tmp_path: Path) -> None:
 
 
 @needs_foam
-@pytest.mark.xfail(strict=True, reason="O8 on a sharp trailing edge: its TE block corners are 172 deg; "
-                   "blockMesh's algebraic cells there have OpenFOAM skewness ~17 (> 4), measured")
-def test_blockmesh_o8_mesh_ok(tmp_path: Path) -> None:
-    write_blockmeshdict(o8_naca0012(), tmp_path / "c", cells=5000, wall_spacing=1e-4)
+@pytest.mark.parametrize("ws", [1e-4, 1e-5])
+def test_blockmesh_o8_mesh_ok(tmp_path: Path, ws: float) -> None:
+    """Issue 7: the O8 blockMeshDict passes checkMesh. Its inner blocks have 172 deg corners at
+    the sharp trailing edge; before the flat-corner spacing rule (mbtopo.grid.spacing, rule 1b)
+    the TE cells had skewness 17.3 (ws = 1e-4), measured."""
+    write_blockmeshdict(o8_naca0012(), tmp_path / "c", cells=5000, wall_spacing=ws)
     foam("blockMesh", tmp_path / "c")
-    assert "Mesh OK." in foam("checkMesh", tmp_path / "c")
+    out = foam("checkMesh", tmp_path / "c")
+    assert "Mesh OK." in out, out[-1500:]
+    assert metric(out, r"Max skewness = ([0-9.eE+-]+)") < 4.0
+
+
+@needs_foam
+@pytest.mark.parametrize("ws", [1e-4, 1e-5])
+def test_polymesh_o8_mesh_ok(tmp_path: Path, ws: float) -> None:
+    """Issue 7: the directly written O8 polyMesh passes checkMesh (TE skewness was 17.6)."""
+    g = mt.grid.generate(o8_naca0012(), wall_spacing=ws, max_cells=3000)
+    write_polymesh(g, tmp_path / "c")
+    out = foam("checkMesh", tmp_path / "c")
+    assert "Mesh OK." in out, out[-1500:]
 
 
 @needs_foam

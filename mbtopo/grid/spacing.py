@@ -7,6 +7,9 @@ point to point. The end spacing at each end of a curve is chosen by these rules 
    ``wall_spacing`` (an absolute length: the first-cell height) there, and keeps it, unless
    it continues a wall curve through that vertex (rule 2; the wake cut of a C-grid continues
    the aerofoil surface's grid line at the trailing edge and is not wall-normal).
+   A wall curve at a flat block corner (at least ``constants.GRID_FLAT_CORNER_DEG``, e.g. the
+   172 deg corners of an O-grid's inner blocks at a sharp trailing edge) whose other side is
+   such a wall-normal line gets ``wall_spacing`` there too, so the corner cell is not a sliver.
 2. Continuation: at a vertex, the curve that shares no block with this one continues the same
    grid line through the vertex (unique at a regular vertex). A free end starts from the
    continuation's spacing; then, for ``passes`` rounds, every end that is not a wall-normal end
@@ -26,6 +29,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .. import constants
 from ..errors import GridError
 from .distribution import cluster
 from .intervals import curve_lengths
@@ -121,6 +125,31 @@ def curve_distributions(topo: Topology, counts: np.ndarray, wall_spacing: float 
             if interior and wall_spacing is not None and _is_wall_vertex(topo, v) and not continues_wall:
                 target[c, e] = wall_spacing
                 locked[c, e] = True
+    # Rule 1b: a wall curve at a flat block corner (>= GRID_FLAT_CORNER_DEG) whose other side is
+    # a wall-normal line also takes the wall spacing (matched sides of the corner cell).
+    if wall_spacing is not None:
+        from ..topology.report import corner_angles
+
+        ang = corner_angles(topo)
+        for b in range(topo.n_blocks):
+            sides = topo.block_sides(b)
+            for s in range(4):
+                if ang[b, s] < constants.GRID_FLAT_CORNER_DEG:
+                    continue
+                v = int(topo.blocks[b][s])
+                if not _is_wall_vertex(topo, v):
+                    continue
+                pair = [sides[s][0], sides[s - 1][0]]
+                for c, c2 in (pair, pair[::-1]):
+                    if topo.curve_kind(c) != "exterior" or topo.curve_kind(c2) != "interior":
+                        continue
+                    e2 = topo.curve_ends(c2).index(v)
+                    if not locked[c2, e2]:
+                        continue
+                    for e, ve in enumerate(topo.curve_ends(c)):
+                        if ve == v:
+                            target[c, e] = wall_spacing
+                            locked[c, e] = True
     # Rule 3: exterior ends without a continuation.
     for c in range(nc):
         lp = topo.curve_loop(c)
