@@ -180,3 +180,23 @@ def test_polymesh_round_trip_and_order(tmp_path: Path) -> None:
         write_polymesh(g, tmp_path / "c")
     write_polymesh(g, tmp_path / "c", overwrite=True)
     assert not [p for p in (tmp_path / "c" / "constant").iterdir() if p.name.startswith(".")]
+
+
+@needs_foam
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="measured: blockMeshDict max skewness 6.59 (2 faces) and aspect "
+                   "ratio 4073 (5 cells); polyMesh skewness 5.95, aspect ratio 10316: Failed 2 mesh checks")
+def test_30p30n_automatic_mesh_ok(tmp_path: Path) -> None:
+    """Issue 7 on the automatic 30P-30N topology (2021 blocks at p = 10, not processed)."""
+    from mbtopo.demo import bundled_30p30n
+    from mbtopo.geometry import Domain, box
+    from mbtopo.topology import generate
+
+    dom = Domain.from_files(bundled_30p30n(), farfield=box(chords=20), names=["slat", "main", "flap"])
+    topo = generate(dom, p=10)
+    write_blockmeshdict(topo, tmp_path / "b", cells=20000, wall_spacing=1e-5)
+    foam("blockMesh", tmp_path / "b")
+    ok_b = "Mesh OK." in foam("checkMesh", tmp_path / "b")
+    write_polymesh(mt.grid.generate(topo, wall_spacing=1e-5, max_cells=20000), tmp_path / "p")
+    ok_p = "Mesh OK." in foam("checkMesh", tmp_path / "p")
+    assert ok_b and ok_p

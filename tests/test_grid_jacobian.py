@@ -1,0 +1,65 @@
+"""Issue 6: no negative or zero cell Jacobian at a 1e-5 wall spacing on every topology the
+gallery and the automatic generator produce (the Jacobian is measured here, at every corner of
+every cell, independently of the check inside mbtopo.grid.generate)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import mbtopo as mt
+from mbtopo.geometry import Domain, naca
+from mbtopo.gallery import shapes
+from mbtopo.grid.quality import corner_jacobians
+from mbtopo.topology import generate as autotopo
+from mbtopo.topology.examples import block_grid, c3_naca0012, o8_naca0012, two_block_shape
+
+import autotopo_cases as ac
+
+WALL = 1e-5
+
+HAND_MADE = {
+    "two_block_shape": lambda: two_block_shape(p=10),
+    "o8_naca0012": lambda: o8_naca0012(p=20),
+    "c3_naca0012": lambda: c3_naca0012(p=20),
+    "c3_naca0012_lean17": lambda: c3_naca0012(p=20, lean_deg=17.0),
+    "block_grid_jitter": lambda: block_grid(4, 3, p=8, jitter=0.2, seed=1),
+    "two_block_at": lambda: shapes.two_block_at(0.3),
+    "nozzle_plume": lambda: shapes.nozzle_plume(),
+    "cavity": lambda: shapes.cavity(),
+    "marine_hull": lambda: shapes.marine_hull(),
+}
+
+# The Williams H-type starting topologies: block 2 has a reflex (203 deg) corner and 5.5 and
+# 12.6 deg corners at the main trailing edge; measured, at 1e-5 the grid has 149 (A) and 123 (B)
+# inverted cells there (smallest corner Jacobian -2.6e-7, -2.2e-7), still 147 / 92 after
+# optimise(method="lbfgs", outer_iterations=3); at 1e-3 still 1 cell (A). Not fixed.
+WILLIAMS = {"williams_A": lambda: shapes.williams("A"), "williams_B": lambda: shapes.williams("B")}
+
+AUTOMATIC = {
+    "auto_naca0012": lambda: autotopo(Domain.with_farfield([naca("0012", n=60)], "box:5"), p=5),
+    "auto_cylinder": lambda: autotopo(ac.circle_in_channel(), p=5),
+    "auto_cavity": lambda: autotopo(ac.cavity(), p=5),
+    "auto_nozzle": lambda: autotopo(ac.nozzle(), p=5),
+}
+
+
+def min_jacobian(g: mt.grid.MultiBlockGrid) -> tuple[float, float]:
+    """Smallest corner Jacobian and smallest corner sine over every cell of every block."""
+    jac = [corner_jacobians(x) for x in g.blocks]
+    return min(float(j.min()) for j, _ in jac), min(float(s.min()) for _, s in jac)
+
+
+SLOW = {"auto_cylinder", "auto_cavity", "auto_nozzle"}  # 8-14 s each; auto_naca0012 is the fast sample
+CASES = [pytest.param(n, marks=pytest.mark.slow) if n in SLOW else n for n in list(HAND_MADE) + list(AUTOMATIC)]
+CASES += [pytest.param(n, marks=pytest.mark.xfail(strict=True, raises=mt.errors.GridError,
+                                                  reason="Williams block 2 folds at the main TE, measured"))
+          for n in WILLIAMS]
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_positive_jacobian_at_wall_spacing_1e5(name: str) -> None:
+    topo = {**HAND_MADE, **AUTOMATIC, **WILLIAMS}[name]()
+    g = mt.grid.generate(topo, wall_spacing=WALL, max_cells=8000)
+    jmin, smin = min_jacobian(g)
+    assert jmin > 0.0 and smin > 0.0, f"{name}: min corner Jacobian {jmin:.3g}, min sine {smin:.3g}"
