@@ -219,3 +219,10 @@ PROCESS_SLIDE_MARGIN = 0.25
 #: them into quads halves every side, so the blocks come out at the size the rules above ask for
 #: (the feature-size and turning rules). The gap rule (min_gap_blocks triangle layers) is not scaled.
 AUTOTOPO_SPLIT_SIZE_FACTOR = 2.0
+
+#: A block corner on a wall at least this open (degrees; a straight wall is 180) is "flat": the
+#: wall curve there is nearly collinear with the wall-normal curve of the same corner (the
+#: inner-ring blocks of an O-grid at a sharp trailing edge have 172 deg corners). The wall
+#: curve then also gets the wall spacing at that end, so the corner cell's two short sides
+#: match instead of one being the tangential cell length (OpenFOAM skewness ~17 on O8).
+GRID_FLAT_CORNER_DEG = 150.0
