@@ -11,33 +11,17 @@ rewrites its section of docs/benchmarks.md.
 from __future__ import annotations
 
 import argparse
-import os
-import platform
-import re
 import time
 from pathlib import Path
 
-from mbtopo._atomic import atomic_write_text
+from _common import machine, write_section
 from mbtopo.geometry import Domain
 from mbtopo.process import Weights, optimise
 from mbtopo.topology import generate
 
 ROOT = Path(__file__).resolve().parents[1]
-DOC = ROOT / "docs" / "benchmarks.md"
 SECTION = "## Automatic topology"
 FILES = [ROOT / "tests" / "data" / "30p30n" / f"30P-30N-{n}-raw.dat" for n in ("Slat", "Main", "Flap")]
-
-
-def machine() -> str:
-    cpu = "unknown CPU"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return f"{cpu}, nproc = {os.cpu_count()}, {platform.system()} {platform.release()}, Python {platform.python_version()}"
 
 
 def run(p: int, budget: float) -> dict:
@@ -79,12 +63,7 @@ def main() -> None:
     text = section(r, cmd)
     print(text)
     if a.write:
-        doc = DOC.read_text()
-        if SECTION in doc:
-            doc = re.sub(rf"{re.escape(SECTION)}\n.*?(?=\n## |\Z)", lambda m: text.rstrip("\n") + "\n", doc, flags=re.S)
-        else:
-            doc = doc.rstrip("\n") + "\n\n" + text
-        atomic_write_text(DOC, doc)
+        write_section(SECTION, text)
 
 
 if __name__ == "__main__":

@@ -18,22 +18,12 @@ import time
 
 import numpy as np
 
+from _common import cpu_model
 from mbtopo import _core
 from mbtopo.constants import CONTROL_CLIP
 from mbtopo.grid._reference import numpy_jacobi_sweep
 from mbtopo.grid.distribution import cluster
 from mbtopo.grid.tfi import tfi
-
-
-def cpu_model() -> str:
-    try:
-        with open("/proc/cpuinfo") as fh:
-            for line in fh:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 def block_edges(n: int) -> tuple[np.ndarray, ...]:

@@ -12,9 +12,6 @@ in a box (box:5) end to end. Medians of repeats. Run ``python benchmarks/bench_m
 from __future__ import annotations
 
 import argparse
-import os
-import platform
-import re
 import statistics
 import sys
 import time
@@ -23,28 +20,15 @@ from pathlib import Path
 
 import numpy as np
 
+from _common import load_average, machine, write_section
 from mbtopo import _core
-from mbtopo._atomic import atomic_write_text
 from mbtopo.geometry import Domain, Loop, naca
 from mbtopo.medial import flatten, medial_axis
 
 ROOT = Path(__file__).resolve().parents[1]
-DOC = ROOT / "docs" / "benchmarks.md"
 SECTION = "## Medial axis"
 DATA = ROOT / "tests" / "data" / "30p30n"
 SIZES = (200, 500, 1000, 2000, 5000, 10000, 20000)
-
-
-def machine() -> str:
-    cpu = "unknown CPU"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return f"{cpu}, {os.cpu_count()} logical CPUs, {platform.system()} {platform.release()}, Python {platform.python_version()}"
 
 
 def median_time(f: Callable[[], object], repeats: int) -> float:
@@ -87,15 +71,8 @@ def exponent(n: list[int], t: list[float]) -> float:
     return float(np.polyfit(np.log(n), np.log(t), 1)[0])
 
 
-def load() -> str:
-    try:
-        return "/".join(f"{x:.2f}" for x in os.getloadavg())
-    except OSError:
-        return "n/a"
-
-
 def run(sizes: tuple[int, ...], codes: tuple[str, ...]) -> str:
-    start_load = load()
+    start_load = load_average()
     lines = [SECTION, "",
              f"Command: `python benchmarks/bench_medial.py --write-docs`. Machine: {machine()}.",
              "Medians of 3-7 repeats (fewer for the large cases) after one warm-up run. Time in ms.",
@@ -138,17 +115,10 @@ def run(sizes: tuple[int, ...], codes: tuple[str, ...]) -> str:
               f"medial_axis {t_ma * 1e3:.1f} ms, files to medial axis (read, far field, validate, medial axis) "
               f"{t_files * 1e3:.1f} ms; {g.n_chains} chains, {len(g.branch_points)} branch points, "
               f"{len(g.pruned)} pruned. Target: medial_axis under 50 ms.", ""]
-    lines += [f"Load average (1/5/15 min) at start {start_load}, at end {load()}: other jobs share this machine, "
+    lines += [f"Load average (1/5/15 min) at start {start_load}, at end {load_average()}: other jobs share this machine, "
               "so the figures are upper bounds.", ""]
     print(lines[-4], flush=True)
     return "\n".join(lines)
-
-
-def write_docs(section: str) -> None:
-    text = DOC.read_text() if DOC.exists() else "# Benchmarks\n\n"
-    pat = re.compile(rf"^{re.escape(SECTION)}\n.*?(?=^## |\Z)", re.S | re.M)
-    text = pat.sub(section + "\n", text) if pat.search(text) else text.rstrip("\n") + "\n\n" + section + "\n"
-    atomic_write_text(DOC, text)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -159,7 +129,7 @@ def main(argv: list[str] | None = None) -> int:
     sizes = tuple(s for s in SIZES if s <= 2000) if args.quick else SIZES
     section = run(sizes, ("4412", "0012"))
     if args.write_docs:
-        write_docs(section)
+        write_section(SECTION, section)
     return 0
 
 

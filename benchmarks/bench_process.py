@@ -12,9 +12,6 @@ Medians of repeats. Run with ``make bench`` (never by the tests); it rewrites it
 from __future__ import annotations
 
 import argparse
-import os
-import platform
-import re
 import statistics
 import sys
 import time
@@ -22,26 +19,12 @@ from pathlib import Path
 
 import numpy as np
 
-from mbtopo._atomic import atomic_write_text
+from _common import load_average, machine, write_section
 from mbtopo.process import Weights, optimise, reference_cost
 from mbtopo.process.cases import patch
 
 ROOT = Path(__file__).resolve().parents[1]
-DOC = ROOT / "docs" / "benchmarks.md"
 SECTION = "## Topology processing"
-
-
-def machine() -> str:
-    cpu = "unknown CPU"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return f"{cpu}, nproc = {os.cpu_count()}, {platform.system()} {platform.release()}, Python {platform.python_version()}"
-
 
 def numpy_random_trials(topo, w: Weights, n: int, seed: int) -> float:
     """Trials per second of random section/point moves along normals, each judged by a full
@@ -73,7 +56,6 @@ def numpy_random_trials(topo, w: Weights, n: int, seed: int) -> float:
             q[j] = old
     return n / (time.perf_counter() - t0)
 
-
 def run(repeats: int, n_per_curve: int, numpy_trials: int) -> dict[str, float]:
     topo = patch(9, 9, p=30, seed=0)
     w = Weights()
@@ -103,7 +85,6 @@ def run(repeats: int, n_per_curve: int, numpy_trials: int) -> dict[str, float]:
             "lbfgs_cost": lb_cost, "lbfgs_seconds": lb_secs, "numpy_rate": np_rate,
             "trials": 144 * n_per_curve}
 
-
 def markdown(f: dict[str, float], command: str) -> str:
     reach = (f"{f['lbfgs_reach']:.2f} s" if np.isfinite(f["lbfgs_reach"])
              else f"not reached in 10 outer iterations (best {f['lbfgs_cost']:.5g} in {f['lbfgs_seconds']:.2f} s)")
@@ -126,22 +107,7 @@ def markdown(f: dict[str, float], command: str) -> str:
         "since the last refresh, checked like a move, a-bar/b-bar, full re-evaluation). Vertex moves (a quarter of the trials) carry "
         "whole curves and cost several times a section move; they dominate the time.",
         "",
-        f"Command: `{command}`  ", f"Machine: {machine()}  ", f"Load average when run: {load()}", ""])
-
-
-def load() -> str:
-    try:
-        return " ".join(Path("/proc/loadavg").read_text().split()[:3])
-    except OSError:
-        return "unknown"
-
-
-def write_section(text: str) -> None:
-    old = DOC.read_text() if DOC.exists() else "# Benchmarks\n\n"
-    pat = re.compile(rf"^{re.escape(SECTION)}\n.*?(?=^## |\Z)", re.S | re.M)
-    new = pat.sub(lambda _m: text + "\n", old) if pat.search(old) else old.rstrip("\n") + "\n\n" + text
-    atomic_write_text(DOC, new)
-
+        f"Command: `{command}`  ", f"Machine: {machine()}  ", f"Load average when run: {load_average()}", ""])
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -155,9 +121,8 @@ def main(argv: list[str] | None = None) -> int:
     text = markdown(figures, "make bench  (benchmarks/run_all.py runs benchmarks/bench_process.py)")
     print(text)
     if args.write_docs:
-        write_section(text)
+        write_section(SECTION, text)
     return 0
-
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -1,0 +1,48 @@
+"""Shared pieces of the benchmark scripts: the machine line and docs/benchmarks.md sections."""
+
+from __future__ import annotations
+
+import os
+import platform
+import re
+from pathlib import Path
+
+from mbtopo._atomic import atomic_write_text
+
+ROOT = Path(__file__).resolve().parents[1]
+DOC = ROOT / "docs" / "benchmarks.md"
+
+
+def cpu_model() -> str:
+    """The CPU model name from /proc/cpuinfo."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown CPU"
+
+
+def machine() -> str:
+    """CPU, core count, OS and Python, for the figures' provenance."""
+    return (f"{cpu_model()}, nproc = {os.cpu_count()}, {platform.system()} {platform.release()}, "
+            f"Python {platform.python_version()}")
+
+
+def load_average() -> str:
+    """The 1/5/15-minute load averages: these machines are shared, so figures carry them."""
+    try:
+        return "/".join(f"{x:.2f}" for x in os.getloadavg())
+    except OSError:
+        return "n/a"
+
+
+def write_section(heading: str, text: str) -> None:
+    """Replace the section ``heading`` (up to the next ``## ``) of docs/benchmarks.md with ``text``,
+    or append it; written atomically."""
+    old = DOC.read_text() if DOC.exists() else "# Benchmarks\n\n"
+    pat = re.compile(rf"^{re.escape(heading)}\n.*?(?=^## |\Z)", re.S | re.M)
+    body = text.rstrip("\n") + "\n"
+    new = pat.sub(lambda _m: body + "\n", old) if pat.search(old) else old.rstrip("\n") + "\n\n" + body
+    atomic_write_text(DOC, new)
