@@ -175,11 +175,8 @@ def _topology(spec: dict[str, Any]) -> Any:
     if isinstance(src, Path):
         return load(src)
     if src == "auto":
-        try:
-            from .topology import generate  # type: ignore[attr-defined]
-        except ImportError as exc:
-            raise CaseFileError(f"{spec['file']}: topology.source = \"auto\" needs the automatic topology "
-                                "(mbtopo.topology.generate), which is not in this build; give a topology file") from exc
+        from .topology import generate
+
         dom = Domain.from_files(g["elements"], farfield=parse_farfield(g["farfield"]), names=g["names"])
         return generate(dom, **kwargs)
     try:

@@ -11,9 +11,6 @@ from .record import process_run
 from .registry import Context, case
 from .shapes import cavity, marine_hull, nozzle_plume, williams
 
-NEEDS_AUTO = "needs the automatic topology"
-
-
 def _improvement_case(ctx: Context, topo: Any, n: int, what: str, paper: str,
                       view: tuple[float, float, float, float] | None = None) -> dict[str, Any]:
     runs = []
@@ -49,26 +46,14 @@ def cavity_case(ctx: Context) -> dict[str, Any]:
                              view=(0.0, -1.2, 6.0, 2.0))
 
 
-def _generate() -> Any:
-    try:
-        from ..topology import generate  # type: ignore[attr-defined]
-    except ImportError:
-        return None
-    return generate
-
-
 @case("high_lift", "Multi-element high-lift: 30P-30N", "Figs. 17-18")
 def high_lift(ctx: Context) -> dict[str, Any]:
-    gen = _generate()
-    if gen is None:
-        return {"status": NEEDS_AUTO, "runs": [], "measures": {}, "claim": NEEDS_AUTO, "holds": None,
-                "paragraph": "The paper's 30P-30N case needs an automatic topology of about 80 blocks; "
-                             "mbtopo.topology.generate is not in this build, so the case was not run."}
     from ..demo import bundled_30p30n
     from ..geometry import Domain, box
+    from ..topology import generate
 
     dom = Domain.from_files(bundled_30p30n(), farfield=box(chords=20.0), names=["slat", "main", "flap"])
-    topo = gen(dom, p=30)
+    topo = generate(dom, p=30)
     return _improvement_case(ctx, topo, ctx.n(20_000), "30P-30N",
                              "The paper's Figs. 17-18 process an 80-block topology of the 30P-30N section; ours "
                              "comes from mbtopo.topology.generate.", view=(-0.2, -0.4, 1.3, 0.3))
@@ -112,10 +97,6 @@ def williams_case(ctx: Context) -> dict[str, Any]:
 
 @case("auto_pipeline", "Future work: 30P-30N from geometry alone", "§ future work")
 def auto_pipeline(ctx: Context) -> dict[str, Any]:
-    if _generate() is None:
-        return {"status": NEEDS_AUTO, "runs": [], "measures": {}, "claim": NEEDS_AUTO, "holds": None,
-                "paragraph": "Geometry alone to grid and export needs mbtopo.topology.generate, which is not in "
-                             "this build; run `mbtopo run examples/cases/auto_30p30n.toml` once it is."}
     from ..pipeline import load_case, run_case
 
     spec = load_case(_auto_case_file())
