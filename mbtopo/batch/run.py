@@ -160,7 +160,7 @@ def _finished(case: Case, out: Path) -> bool:
     return r is not None and r.get("status") == "ok"
 
 
-def _record_death(runner: str, case: Case, folder: Path, why: str) -> None:
+def _record_death(case: Case, folder: Path, why: str) -> None:
     row = {"case_id": case.id, "status": "error", "error": why, "seconds": float("nan")}
     _flatten("param", case.params, row)
     atomic_write_text(folder / "row.json", json.dumps(row, sort_keys=True, allow_nan=True) + "\n")
@@ -187,7 +187,7 @@ def _run_local(todo: list[Case], runner: str, out: Path, workers: int, done: Cal
                         for d in pending:
                             deaths[d.id] = deaths.get(d.id, 0) + 1
                         for d in [d for d in pending if deaths[d.id] > MAX_WORKER_DEATHS]:
-                            _record_death(runner, d, out / "cases" / d.id,
+                            _record_death(d, out / "cases" / d.id,
                                           f"worker process died {deaths[d.id]} times while running this case")
                             done(d)
                         pending = [d for d in pending if deaths[d.id] <= MAX_WORKER_DEATHS]
@@ -214,7 +214,7 @@ def _run_dask(todo: list[Case], runner: str, out: Path, scheduler: Any, done: Ca
                 try:
                     f.result()
                 except Exception as exc:  # KilledWorker and the like: the case could not run
-                    _record_death(runner, c, out / "cases" / c.id, f"{type(exc).__name__}: {exc}")
+                    _record_death(c, out / "cases" / c.id, f"{type(exc).__name__}: {exc}")
                 done(c)
         except BaseException:
             client.cancel(list(futs))
