@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -145,8 +146,11 @@ def marine_hull(p: int = 10, beam: float = 2.0, draft: float = 0.8, bilge: float
     return from_blocks(Domain(outer), xy, blocks, p)
 
 
+_WILLIAMS_DATA = Path(__file__).resolve().parents[1] / "data" / "williams"
+
+
 def williams_files() -> list[Path]:
-    """The Williams two-element files (main, flap) from the repository's ``tests/data/williams``.
+    """The Williams two-element files (main, flap) shipped in ``mbtopo/data/williams``.
 
     Set ``MBTOPO_WILLIAMS_DIR`` to read them from elsewhere.
 
@@ -155,26 +159,67 @@ def williams_files() -> list[Path]:
     >>> [p.name for p in williams_files()]
     ['williams_main.dat', 'williams_flap.dat']
     """
-    base = Path(os.environ.get("MBTOPO_WILLIAMS_DIR", Path(__file__).resolve().parents[2] / "tests" / "data" / "williams"))
+    base = Path(os.environ.get("MBTOPO_WILLIAMS_DIR", _WILLIAMS_DATA))
     return [base / "williams_main.dat", base / "williams_flap.dat"]
 
 
-def _extreme(lp: Loop, key: int, largest: bool) -> np.ndarray:
-    a = lp.points[:, key]
-    return lp.points[int(np.argmax(a) if largest else np.argmin(a))].copy()
+def _nearest(lp: Loop, target: Any) -> np.ndarray:
+    """The point of ``lp`` nearest to ``target`` (a loop point, so the vertex is on the loop)."""
+    return lp.points[int(np.argmin(np.hypot(*(lp.points - np.asarray(target, dtype=float)).T)))].copy()
+
+
+def _into_fluid(lp: Loop, q: np.ndarray) -> np.ndarray:
+    """Unit normal of ``lp`` at its point ``q``, pointing into the domain (left of the loop direction)."""
+    pts = lp.points
+    i = int(np.argmin(np.hypot(*(pts - q).T)))
+    d = pts[(i + 1) % len(pts)] - pts[i - 1]
+    d = d / np.hypot(*d)
+    return np.array([-d[1], d[0]])
+
+
+def _bridge(a: np.ndarray, na: np.ndarray, b: np.ndarray, nb: np.ndarray, reach: float) -> np.ndarray:
+    """Cubic Bezier from ``a`` to ``b`` leaving ``a`` along ``na`` and arriving at ``b`` along ``-nb``."""
+    s = np.linspace(0.0, 1.0, 41)[:, None]
+    c = (a, a + reach * na, b + reach * nb, b)
+    return (1 - s) ** 3 * c[0] + 3 * (1 - s) ** 2 * s * c[1] + 3 * (1 - s) * s ** 2 * c[2] + s ** 3 * c[3]
+
+
+#: Where the two Williams starts differ: far-field vertices (x of the top ones above the main LE,
+#: from the main TE and from the free vertex P; x of the bottom ones below the main LE, from M,
+#: from F_l and from the flap TE; y of the east ones for the flap and main wakes), P, and whether
+#: the slot-inlet curve M-F_l is bent to leave both walls along their normals (A) or straight (B).
+_WILLIAMS_STARTS: dict[str, dict[str, Any]] = {
+    "A": {"top": (0.0, 0.9, 2.2), "bot": (-3.2, -1.8, 1.6, 3.0), "east": (-2.5, -0.6), "P": (1.42, -0.05),
+          "bent": True},
+    "B": {"top": (-0.6, 1.2, 2.6), "bot": (-3.6, -2.4, 1.2, 2.6), "east": (-3.0, -0.3), "P": (1.5, -0.02),
+          "bent": False},
+}
+
+#: Williams slot-inlet vertices: M on the main lower surface and F_l on the flap lower surface
+#: (the loop points nearest these targets), and how far (chords) the bent inlet curve of start A
+#: runs along each wall normal before turning (the Bezier control distance).
+_WILLIAMS_M, _WILLIAMS_FL, _WILLIAMS_REACH = (0.6, -0.05), (1.18, -0.108), 0.12
 
 
 def williams(variant: str = "A", p: int = 10, half: float = 5.0) -> Topology:
-    """A coarse straight-sided 11-block H-type topology round the Williams main + flap (Figs. 21-24).
+    """A coarse 12-block H-type topology round the Williams main + flap (Figs. 21-24).
 
-    Main element vertices at its leading and trailing edges, flap vertices at its leading and
-    trailing edges; a short interior curve crosses the slot from the main trailing edge to the
-    flap leading edge. Lines run from the edges to the top and bottom of a square far field of
-    half-width ``half`` about (0.65, 0) and a wake line to its right side. One free vertex above
-    the slot joins the slot blocks to the top. ``variant`` "A" and "B" have the same connectivity
-    and different starting positions of the far-field vertices and of the free vertex (B leans
-    moves every far-field vertex and the free vertex), so processing both tests
-    whether the result depends on the start.
+    The flap sits under the main element's sharp trailing edge (slot gap about 0.022 chord).
+    The main TE gets four blocks (the k = 4 treatment of a sharp edge): its upper normal runs to
+    the top of the far field, its lower normal ``c`` crosses the slot to ``F_u``, the flap point
+    nearest the main TE, and its wake line runs above the flap to a free vertex ``P`` above the
+    flap TE. Between ``c`` and the wake line, a strip block covers the flap's upper surface
+    (the slot exit). The slot-inlet block is bounded by the main lower surface from ``M``
+    (x about 0.6) to the TE, ``c``, the flap nose from ``F_u`` round the leading edge to
+    ``F_l`` on the flap lower surface, and the inlet curve ``M``-``F_l``. The flap TE gets the
+    same four-block treatment (upper normal to ``P``, wake, lower line). ``P`` is the only free
+    vertex; lines run from the walls to a square far field of half-width ``half`` about (0.65, 0).
+
+    ``variant`` "A" and "B" share this connectivity. A has well-placed block corners: the
+    inlet curve leaves the main and arrives at the flap along their normals (a cubic Bezier,
+    its only curved start). B is straight-sided throughout, so its slot-inlet block is the
+    paper's "irregularly shaped block at the leading edge of the flap" (corners of about 14 and
+    20 degrees at ``M`` and ``F_l``); its far-field vertices and ``P`` also start elsewhere.
 
     Raises
     ------
@@ -187,22 +232,14 @@ def williams(variant: str = "A", p: int = 10, half: float = 5.0) -> Topology:
     --------
     >>> t = williams("A", p=6).validate()
     >>> t.n_blocks, int((~t.vertex_fixed).sum())
-    (11, 1)
+    (12, 1)
     """
-    if variant not in ("A", "B"):
+    if variant not in _WILLIAMS_STARTS:
         raise TopologyError(f"williams: variant must be 'A' or 'B', got {variant!r}")
-    if variant == "A":
-        top = [0.0, 0.8, 1.8, 4.6]       # N0 above LE_m, N1 from TE_m, Nm, N2 from TE_f
-        bot = [-3.0, -2.0, -0.5, 1.5]    # S0, S1, S2, S3
-        g = [1.4, 0.6]
-    else:
-        top = [-0.6, 1.2, 2.6, 3.5]
-        bot = [-3.6, -2.6, 0.0, 2.5]
-        g = [1.7, 1.5]
-    return _williams_layout(top, bot, g, p, half)
+    return _williams_layout(_WILLIAMS_STARTS[variant], p, half)
 
 
-def _williams_layout(top: list[float], bot: list[float], g: list[float], p: int, half: float) -> Topology:
+def _williams_layout(start: dict[str, Any], p: int, half: float) -> Topology:
     files = williams_files()
     for f in files:
         if not f.is_file():
@@ -210,13 +247,21 @@ def _williams_layout(top: list[float], bot: list[float], g: list[float], p: int,
     main, flap = read_airfoil(files[0], name="main"), read_airfoil(files[1], name="flap")
     ff = square_farfield(half, centre=(0.65, 0.0))
     x0, y0, x1, y1 = ff.bbox
-    le_m, te_m = _extreme(main, 0, False), _extreme(main, 0, True)
-    le_f, te_f = _extreme(flap, 0, False), _extreme(flap, 0, True)
-    # 0 SW 1 S0 2 S1 3 S2 4 S3 5 SE 6 E 7 NE 8 N2 9 Nm 10 N1 11 N0 12 NW 13 W
-    # 14 LE_m 15 TE_m 16 LE_f 17 TE_f 18 G (free)
-    xy = [[x0, y0], [bot[0], y0], [bot[1], y0], [bot[2], y0], [bot[3], y0], [x1, y0], [x1, float(te_f[1])],
-          [x1, y1], [top[3], y1], [top[2], y1], [top[1], y1], [top[0], y1], [x0, y1], [x0, float(le_m[1])],
-          le_m, te_m, le_f, te_f, g]
-    blocks = [[13, 14, 11, 12], [14, 15, 10, 11], [15, 16, 18, 10], [16, 17, 8, 18], [18, 8, 9, 10],
-              [17, 6, 7, 8], [0, 1, 14, 13], [1, 2, 15, 14], [2, 3, 16, 15], [3, 4, 17, 16], [4, 5, 6, 17]]
-    return from_blocks(Domain(ff, [main, flap]), xy, blocks, p)
+    le_m = main.points[int(np.argmin(main.points[:, 0]))].copy()
+    te_m = main.points[int(np.argmax(main.points[:, 0]))].copy()
+    te_f = flap.points[int(np.argmax(flap.points[:, 0]))].copy()
+    m, f_l, f_u = _nearest(main, _WILLIAMS_M), _nearest(flap, _WILLIAMS_FL), _nearest(flap, te_m)
+    top, bot, (y_ef, y_ep) = start["top"], start["bot"], start["east"]
+    names = ["SW", "S0", "S1", "S2", "S3", "SE", "Ef", "Ep", "NE", "N2", "N1", "N0", "NW", "W",
+             "LEm", "TEm", "M", "Fl", "Fu", "TEf", "P"]
+    xy = [[x0, y0], [bot[0], y0], [bot[1], y0], [bot[2], y0], [bot[3], y0], [x1, y0], [x1, y_ef], [x1, y_ep],
+          [x1, y1], [top[2], y1], [top[1], y1], [top[0], y1], [x0, y1], [x0, float(le_m[1])],
+          le_m, te_m, m, f_l, f_u, te_f, start["P"]]
+    v = {n: i for i, n in enumerate(names)}
+    corners = ["W LEm N0 NW", "LEm TEm N1 N0", "TEm P N2 N1", "P Ep NE N2", "Fu TEf P TEm", "TEf Ef Ep P",
+               "M Fl Fu TEm", "SW S0 LEm W", "S0 S1 M LEm", "S1 S2 Fl M", "S2 S3 TEf Fl", "S3 SE Ef TEf"]
+    blocks = [[v[n] for n in c.split()] for c in corners]
+    shaped = None
+    if start["bent"]:
+        shaped = {(v["M"], v["Fl"]): _bridge(m, _into_fluid(main, m), f_l, _into_fluid(flap, f_l), _WILLIAMS_REACH)}
+    return from_blocks(Domain(ff, [main, flap]), xy, blocks, p, interior_points=shaped)
