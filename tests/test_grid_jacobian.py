@@ -11,6 +11,7 @@ import mbtopo as mt
 from mbtopo.geometry import Domain, naca
 from mbtopo.gallery import shapes
 from mbtopo.grid.quality import corner_jacobians
+from mbtopo.process import Weights, optimise
 from mbtopo.topology import generate as autotopo
 from mbtopo.topology.examples import block_grid, c3_naca0012, o8_naca0012, two_block_shape
 
@@ -30,11 +31,18 @@ HAND_MADE = {
     "marine_hull": lambda: shapes.marine_hull(),
 }
 
-# The Williams H-type starting topologies: block 2 has a reflex (203 deg) corner and 5.5 and
-# 12.6 deg corners at the main trailing edge; measured, at 1e-5 the grid has 149 (A) and 123 (B)
-# inverted cells there (smallest corner Jacobian -2.6e-7, -2.2e-7), still 147 / 92 after
-# optimise(method="lbfgs", outer_iterations=3); at 1e-3 still 1 cell (A). Not fixed.
+# The Williams starts (12 blocks; docs/gallery.md) and what the gallery's optimisers make of them
+# (300 trials per curve, seed 0). Annealing moves the main TE's wake line so far that the
+# blocks at the main TE fold: measured 16 cells of block 4 (A, least corner Jacobian -1.6e-5)
+# and 12 cells of block 2 (B, -3.6e-10), both at the main trailing edge. Not fixed.
 WILLIAMS = {"williams_A": lambda: shapes.williams("A"), "williams_B": lambda: shapes.williams("B")}
+PROCESSED = {f"williams_{v}_{m}": (v, m) for v in "AB" for m in ("random", "lbfgs", "anneal")}
+FOLDS_AFTER_PROCESSING = {"williams_A_anneal", "williams_B_anneal"}
+
+
+def _processed(variant: str, method: str) -> mt.topology.Topology:
+    return optimise(shapes.williams(variant), Weights(), method, seed=0, trials_per_curve=300).topology
+
 
 AUTOMATIC = {
     "auto_naca0012": lambda: autotopo(Domain.with_farfield([naca("0012", n=60)], "box:5"), p=5),
@@ -52,14 +60,15 @@ def min_jacobian(g: mt.grid.MultiBlockGrid) -> tuple[float, float]:
 
 SLOW = {"auto_cylinder", "auto_cavity", "auto_nozzle"}  # 8-14 s each; auto_naca0012 is the fast sample
 CASES = [pytest.param(n, marks=pytest.mark.slow) if n in SLOW else n for n in list(HAND_MADE) + list(AUTOMATIC)]
+CASES += list(WILLIAMS)
 CASES += [pytest.param(n, marks=pytest.mark.xfail(strict=True, raises=mt.errors.GridError,
-                                                  reason="Williams block 2 folds at the main TE, measured"))
-          for n in WILLIAMS]
+                                                  reason="annealed Williams folds at the main TE, measured"))
+          if n in FOLDS_AFTER_PROCESSING else n for n in PROCESSED]
 
 
 @pytest.mark.parametrize("name", CASES)
 def test_positive_jacobian_at_wall_spacing_1e5(name: str) -> None:
-    topo = {**HAND_MADE, **AUTOMATIC, **WILLIAMS}[name]()
+    topo = _processed(*PROCESSED[name]) if name in PROCESSED else {**HAND_MADE, **AUTOMATIC, **WILLIAMS}[name]()
     g = mt.grid.generate(topo, wall_spacing=WALL, max_cells=8000)
     jmin, smin = min_jacobian(g)
     assert jmin > 0.0 and smin > 0.0, f"{name}: min corner Jacobian {jmin:.3g}, min sine {smin:.3g}"

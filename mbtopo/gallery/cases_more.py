@@ -88,7 +88,9 @@ def williams_case(ctx: Context) -> dict[str, Any]:
             "; ".join(f"{m} {final[('A', m)]:.4g} / {final[('B', m)]:.4g} ({rel[m]:.0%} apart, "
                       f"{'same' if same[m] else 'not the same'} within {GALLERY_SAME_COST_REL:.0%})" for m in rel) +
             f". Lowest: start {best[0]} with {best[1]}. All results free of crossings: {'yes' if valid else 'no'}. "
-            "A and B share their connectivity and differ in starting positions (mbtopo.gallery.shapes.williams).")
+            "A and B share their 12-block connectivity; A's slot-inlet curve leaves both walls along their normals, "
+            "B is straight-sided, with an irregularly shaped block at the flap leading edge, and starts its far-field "
+            "and free vertices elsewhere (mbtopo.gallery.shapes.williams).")
     return {"runs": runs, "measures": {"final": {f"{v}_{m}": c for (v, m), c in final.items()}, "rel_diff": rel,
                                        "same_cost": same, "valid": valid},
             "claim": "A and B both process to valid topologies; same cost reported per method", "holds": valid,

@@ -13,7 +13,7 @@ import numpy as np
 
 from .. import _core, constants
 from ..errors import GridError
-from .multiblock import MultiBlockGrid
+from .multiblock import MultiBlockGrid, side_slice
 
 __all__ = ["SmoothReport", "smooth_nodes", "smooth_grid", "wall_layer_anchors"]
 
@@ -146,6 +146,10 @@ def wall_layer_anchors(grid: MultiBlockGrid, layers: str = "line") -> np.ndarray
     if layers not in ("first", "boundary-layer", "line"):
         raise GridError(f"layers must be 'first', 'boundary-layer' or 'line', got {layers!r}")
     anchor = np.full(grid.n_nodes, -1, dtype=np.int64)
+    wall_node = np.zeros(grid.n_nodes, dtype=bool)
+    for p in grid.patches:
+        if p.kind == "wall":
+            wall_node[side_slice(grid.node_ids[p.block], p.side)] = True
     for p in grid.patches:
         if p.kind != "wall":
             continue
@@ -163,7 +167,11 @@ def wall_layer_anchors(grid: MultiBlockGrid, layers: str = "line") -> np.ndarray
         seg = np.hypot(*np.diff(lx, axis=1).transpose(2, 0, 1))  # (n_along, n_away - 1)
         depth = np.ones(len(lid), dtype=np.int64)
         if layers == "line":
-            depth = np.full(len(lid), seg.shape[1] - 1, dtype=np.int64)
+            # a line that ends on a wall too (a slot between two elements): each wall's chain
+            # stops at its middle, or the second wall's first layer would keep the anchor of the
+            # first wall's chain and lose its spacing (Williams slot-inlet block: 1800x)
+            full = seg.shape[1] - 1
+            depth = np.where(wall_node[lid[:, -1]], max(1, full // 2), full).astype(np.int64)
         if layers == "boundary-layer":
             ok = seg < tang[:, None]
             depth = np.where(ok.all(1), seg.shape[1] - 1, np.argmin(ok, axis=1))

@@ -1,0 +1,122 @@
+"""Issue 6 on the gallery's hand-made topologies: elliptic smoothing never lowers the minimum
+corner Jacobian, keeps the wall spacing within 5 %, improves the worst orthogonality over the
+nodes it moves, and where the overall worst does not improve, it sits at a node it cannot move.
+Measured figures: docs/grid.md, "Smoothing and the worst orthogonality"."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from mbtopo import _core
+from mbtopo.gallery import shapes
+from mbtopo.grid import algebraic_grid, assign_intervals, smooth_grid
+from mbtopo.grid.multiblock import MultiBlockGrid
+from mbtopo.grid.quality import first_layer_heights, node_orthogonality, quality
+from mbtopo.grid.walllayer import enforce_wall_spacing
+from mbtopo.topology.examples import c3_naca0012, o8_naca0012, two_block_shape
+
+WALL = 1e-5
+
+CASES = {
+    "o8_naca0012": lambda: o8_naca0012(p=20),
+    "c3_naca0012": lambda: c3_naca0012(p=20),
+    "c3_naca0012_lean17": lambda: c3_naca0012(p=20, lean_deg=17.0),
+    "two_block_shape": lambda: two_block_shape(p=10),
+    "nozzle_plume": shapes.nozzle_plume,
+    "cavity": shapes.cavity,
+    "marine_hull": shapes.marine_hull,
+    "williams_A": lambda: shapes.williams("A"),
+    "williams_B": lambda: shapes.williams("B"),
+}
+
+
+def _tfi(name: str) -> MultiBlockGrid:
+    """The grid before smoothing (without generate's validity check: the Williams TFI folds)."""
+    t = CASES[name]()
+    n = assign_intervals(t, max_cells=8000, wall_spacing=WALL)
+    return enforce_wall_spacing(algebraic_grid(t, n, WALL), WALL)
+
+
+def _movable(g: MultiBlockGrid) -> np.ndarray:
+    """Per node: does the smoother move it (not on a patch, four cells closing round it)."""
+    fixed = np.zeros(g.n_nodes, dtype=bool)
+    fixed[g.boundary_nodes()] = True
+    st = _core.build_stencil(np.ascontiguousarray(g.cells(), dtype=np.int64), g.n_nodes, fixed.astype(np.uint8))
+    out = np.zeros(g.n_nodes, dtype=bool)
+    out[np.asarray(st.free_nodes)] = True
+    return out
+
+
+def _worst(g: MultiBlockGrid, mask: np.ndarray | None = None) -> tuple[float, int]:
+    """Largest |angle - 90| (degrees) over the nodes in ``mask`` (all nodes if None), and its node."""
+    best, node = -1.0, -1
+    for x, ids in zip(g.blocks, g.node_ids):
+        d = np.abs(node_orthogonality(x) - 90.0)
+        if mask is not None:
+            d = np.where(mask[ids], d, -1.0)
+        k = np.unravel_index(int(np.argmax(d)), d.shape)
+        if d[k] > best:
+            best, node = float(d[k]), int(ids[k])
+    return best, node
+
+
+@pytest.fixture(scope="module")
+def grids():  # type: ignore[no-untyped-def]
+    cache: dict[str, tuple[MultiBlockGrid, MultiBlockGrid]] = {}
+
+    def get(name: str) -> tuple[MultiBlockGrid, MultiBlockGrid]:
+        if name not in cache:
+            g0 = _tfi(name)
+            cache[name] = (g0, smooth_grid(g0)[0])
+        return cache[name]
+    return get
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_minimum_jacobians_never_decrease_and_wall_spacing_kept(grids, name: str) -> None:  # type: ignore[no-untyped-def]
+    g0, g1 = grids(name)
+    q0, q1 = quality(g0), quality(g1)
+    assert q1["min_jacobian"] >= q0["min_jacobian"]
+    assert q1["min_scaled_jacobian"] >= q0["min_scaled_jacobian"]
+    h = first_layer_heights(g1)
+    assert np.all(np.abs(h / WALL - 1.0) < 0.05), float(np.abs(h / WALL - 1.0).max())
+
+
+# Williams B (straight-sided start): its slot-inlet block's TFI folds at F_l (least corner
+# Jacobian -0.0104) and after smoothing the worst cell there is all but degenerate (least corner
+# sine 3e-11); its worst orthogonality, over the moved nodes and over all, grows from 89.991 to
+# 89.994 deg at a moved node next to F_l (measured at 8000 cells). Not fixed.
+B_FOLDED = "williams_B"
+
+
+def _xfail_for(names: set[str], reason: str) -> list:  # type: ignore[type-arg]
+    return [pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=reason)) if n in names else n
+            for n in sorted(CASES)]
+
+
+@pytest.mark.parametrize("name", _xfail_for({B_FOLDED}, "measured, see B_FOLDED"))
+def test_worst_orthogonality_improves_over_the_nodes_smoothing_moves(grids, name: str) -> None:  # type: ignore[no-untyped-def]
+    g0, g1 = grids(name)
+    m = _movable(g0)
+    assert _worst(g1, m)[0] < _worst(g0, m)[0]
+
+
+@pytest.mark.parametrize("name", _xfail_for({B_FOLDED}, "measured, see B_FOLDED"))
+def test_where_the_overall_worst_does_not_improve_smoothing_cannot_move_it(grids, name: str) -> None:  # type: ignore[no-untyped-def]
+    g0, g1 = grids(name)
+    (w0, _), (w1, node) = _worst(g0), _worst(g1)
+    if w1 >= w0:
+        assert not _movable(g0)[node], (w0, w1, node)
+
+
+# marine_hull: the overall worst grows, 80.03 -> 81.05 deg, at the valence-3 free vertex
+# (-1.6 b, -2.2 draft) = (-1.6, -1.76), which the smoother keeps fixed while it moves the
+# nodes next to it (measured at 8000 cells; docs/grid.md). Not fixed.
+GROWS = {"marine_hull", B_FOLDED}
+
+
+@pytest.mark.parametrize("name", _xfail_for(GROWS, "measured, see GROWS and B_FOLDED"))
+def test_overall_worst_orthogonality_does_not_grow(grids, name: str) -> None:  # type: ignore[no-untyped-def]
+    g0, g1 = grids(name)
+    assert _worst(g1)[0] <= _worst(g0)[0]
