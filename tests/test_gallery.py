@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 
@@ -84,3 +85,20 @@ def test_gallery_cli_unknown_case_is_one_line(tmp_path, capsys):
     assert main(["gallery", "--out", str(tmp_path), "--case", "nope"]) == 1
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "unknown gallery case(s) nope" in err
+
+
+def test_williams_data_ships_inside_the_package(monkeypatch, tmp_path):
+    # an installed wheel has no tests/ folder: the gallery reads mbtopo/data/williams
+    import mbtopo
+    from mbtopo.errors import InvalidGeometryError
+    from mbtopo.gallery.shapes import williams, williams_files
+
+    monkeypatch.delenv("MBTOPO_WILLIAMS_DIR", raising=False)
+    files = williams_files()
+    package = Path(mbtopo.__file__).resolve().parent
+    assert all(f.is_file() and package in f.parents for f in files)
+    assert (files[0].parent / "LICENSE").is_file()
+    monkeypatch.setenv("MBTOPO_WILLIAMS_DIR", str(tmp_path))
+    assert williams_files()[0] == tmp_path / "williams_main.dat"
+    with pytest.raises(InvalidGeometryError, match="williams_main.dat not found"):
+        williams("A")
