@@ -126,7 +126,8 @@ def wall_layer_anchors(grid: MultiBlockGrid, layers: str = "line") -> np.ndarray
     ``"boundary-layer"`` continues up every line leaving a wall: node k is anchored to node
     k - 1 while the line's segment there is shorter than the spacing along the wall, that is in
     the high-aspect-ratio cells of the wall layer. ``"line"`` (the default) anchors every node
-    of every line leaving a wall, up to the last one before the block's far side. Anchored
+    of every line leaving a wall, up to and including the one on the block's far side (up to
+    the middle of a line that ends on a wall too). Anchored
     segments keep their lengths exactly, and only their directions change; so the wall
     spacing and the stretching along wall-normal lines survive smoothing while the lines turn
     toward orthogonality (measured on o8_naca0012/c3_naca0012 with 20 000 cells, ``"line"``
@@ -170,8 +171,12 @@ def wall_layer_anchors(grid: MultiBlockGrid, layers: str = "line") -> np.ndarray
             # a line that ends on a wall too (a slot between two elements): each wall's chain
             # stops at its middle, or the second wall's first layer would keep the anchor of the
             # first wall's chain and lose its spacing (Williams slot-inlet block: 1800x)
-            full = seg.shape[1] - 1
-            depth = np.where(wall_node[lid[:, -1]], max(1, full // 2), full).astype(np.int64)
+            # Otherwise every node up to the block's far side is anchored, that side's node too
+            # (smooth_grid drops anchors of fixed nodes): an interface node left free took up the
+            # chain's whole change of length in one segment (o8 at 20 000 cells: expansion
+            # ratio 3.49 below the middle ring's interface, 2.45 with it anchored).
+            full = seg.shape[1]
+            depth = np.where(wall_node[lid[:, -1]], max(1, (full - 1) // 2), full).astype(np.int64)
         if layers == "boundary-layer":
             ok = seg < tang[:, None]
             depth = np.where(ok.all(1), seg.shape[1] - 1, np.argmin(ok, axis=1))
