@@ -32,9 +32,9 @@ HAND_MADE = {
 }
 
 # The Williams starts (12 blocks; docs/gallery.md) and what the gallery's optimisers make of them
-# (300 trials per curve, seed 0). Annealing moves the main TE's wake line so far that the
-# blocks at the main TE fold: measured 16 cells of block 4 (A, least corner Jacobian -1.6e-5)
-# and 12 cells of block 2 (B, -3.6e-10), both at the main trailing edge. Not fixed.
+# (300 trials per curve, seed 0). After annealing the grids fold: measured 1 cell of block 2 at
+# the main TE (A, least corner Jacobian -1.1e-11) and 5 cells of block 4, the slot strip, near
+# (1.34, -0.117) above the flap TE (B, -5.6e-6). Not fixed.
 WILLIAMS = {"williams_A": lambda: shapes.williams("A"), "williams_B": lambda: shapes.williams("B")}
 PROCESSED = {f"williams_{v}_{m}": (v, m) for v in "AB" for m in ("random", "lbfgs", "anneal")}
 FOLDS_AFTER_PROCESSING = {"williams_A_anneal", "williams_B_anneal"}
@@ -62,7 +62,7 @@ SLOW = {"auto_cylinder", "auto_cavity", "auto_nozzle"}  # 8-14 s each; auto_naca
 CASES = [pytest.param(n, marks=pytest.mark.slow) if n in SLOW else n for n in list(HAND_MADE) + list(AUTOMATIC)]
 CASES += list(WILLIAMS)
 CASES += [pytest.param(n, marks=pytest.mark.xfail(strict=True, raises=mt.errors.GridError,
-                                                  reason="annealed Williams folds at the main TE, measured"))
+                                                  reason="annealed Williams folds, measured"))
           if n in FOLDS_AFTER_PROCESSING else n for n in PROCESSED]
 
 
