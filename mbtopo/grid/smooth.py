@@ -13,7 +13,7 @@ import numpy as np
 
 from .. import _core, constants
 from ..errors import GridError
-from .multiblock import MultiBlockGrid
+from .multiblock import MultiBlockGrid, side_slice
 
 __all__ = ["SmoothReport", "smooth_nodes", "smooth_grid", "wall_layer_anchors"]
 
@@ -126,7 +126,8 @@ def wall_layer_anchors(grid: MultiBlockGrid, layers: str = "line") -> np.ndarray
     ``"boundary-layer"`` continues up every line leaving a wall: node k is anchored to node
     k - 1 while the line's segment there is shorter than the spacing along the wall, that is in
     the high-aspect-ratio cells of the wall layer. ``"line"`` (the default) anchors every node
-    of every line leaving a wall, up to the last one before the block's far side. Anchored
+    of every line leaving a wall, up to and including the one on the block's far side (up to
+    the middle of a line that ends on a wall too). Anchored
     segments keep their lengths exactly, and only their directions change; so the wall
     spacing and the stretching along wall-normal lines survive smoothing while the lines turn
     toward orthogonality (measured on o8_naca0012/c3_naca0012 with 20 000 cells, ``"line"``
@@ -146,6 +147,10 @@ def wall_layer_anchors(grid: MultiBlockGrid, layers: str = "line") -> np.ndarray
     if layers not in ("first", "boundary-layer", "line"):
         raise GridError(f"layers must be 'first', 'boundary-layer' or 'line', got {layers!r}")
     anchor = np.full(grid.n_nodes, -1, dtype=np.int64)
+    wall_node = np.zeros(grid.n_nodes, dtype=bool)
+    for p in grid.patches:
+        if p.kind == "wall":
+            wall_node[side_slice(grid.node_ids[p.block], p.side)] = True
     for p in grid.patches:
         if p.kind != "wall":
             continue
@@ -163,7 +168,15 @@ def wall_layer_anchors(grid: MultiBlockGrid, layers: str = "line") -> np.ndarray
         seg = np.hypot(*np.diff(lx, axis=1).transpose(2, 0, 1))  # (n_along, n_away - 1)
         depth = np.ones(len(lid), dtype=np.int64)
         if layers == "line":
-            depth = np.full(len(lid), seg.shape[1] - 1, dtype=np.int64)
+            # a line that ends on a wall too (a slot between two elements): each wall's chain
+            # stops at its middle, or the second wall's first layer would keep the anchor of the
+            # first wall's chain and lose its spacing (Williams slot-inlet block: 1800x)
+            # Otherwise every node up to the block's far side is anchored, that side's node too
+            # (smooth_grid drops anchors of fixed nodes): an interface node left free took up the
+            # chain's whole change of length in one segment (o8 at 20 000 cells: expansion
+            # ratio 3.49 below the middle ring's interface, 2.45 with it anchored).
+            full = seg.shape[1]
+            depth = np.where(wall_node[lid[:, -1]], max(1, (full - 1) // 2), full).astype(np.int64)
         if layers == "boundary-layer":
             ok = seg < tang[:, None]
             depth = np.where(ok.all(1), seg.shape[1] - 1, np.argmin(ok, axis=1))
