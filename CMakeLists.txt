@@ -32,6 +32,10 @@ add_library(mbtopo_core STATIC
 )
 target_include_directories(mbtopo_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
 target_compile_options(mbtopo_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
+# sqrt without the errno branch, so that it is inlined and can be vectorised. Results are
+# unchanged (sqrt is correctly rounded either way; no input is negative). No -march: wheels
+# must run on any x86-64.
+target_compile_options(mbtopo_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
 
 # --- the ONE translation unit that includes CGAL (about 1.2 GB RAM to compile) ------------
 add_library(mbtopo_medial STATIC
