@@ -47,6 +47,8 @@ TrialEngine::TrialEngine(const CostModel& model, const CostWeights& weights, std
   cce_.assign(nc, 0.0);
   ccv_.assign(m.corners().size(), 0.0);
   area_.assign(nb, 0.0);
+  nch_ = (p_ - 2) / kChunk + 1;
+  cbox_.assign(size_t(nc * nch_ * 4), 0.0);
   pt_stamp_.assign(nc * p_, 0);
   pt_slot_.assign(nc * p_, 0);
   interior_mask_.assign(nc, 0);
@@ -114,7 +116,10 @@ void TrialEngine::curve_stats(int64_t c, double& len, double& shoe, double* bb) 
 
 void TrialEngine::full_eval() {
   const int64_t nc = m.nc();
-  for (int64_t c = 0; c < nc; ++c) curve_stats(c, len_[c], shoe_[c], &bbox_[4 * c]);
+  for (int64_t c = 0; c < nc; ++c) {
+    curve_stats(c, len_[c], shoe_[c], &bbox_[4 * c]);
+    curve_chunk_boxes(x.data() + c * p_ * 2, &cbox_[c * nch_ * 4]);
+  }
   cs = ce = cv = 0.0;
   for (int64_t i : m.interior_curves()) {
     const auto& o = m.opposites()[i];
@@ -191,6 +196,7 @@ void TrialEngine::next_stamp() {
     for (auto* v : {&pt_stamp_, &c_stamp_, &dep_stamp_, &k_stamp_, &b_stamp_, &cand_stamp_})
       std::fill(v->begin(), v->end(), 0u);
     stamp_ = 1;
+    cbox_stamp_ = 0;
   }
 }
 
@@ -450,60 +456,111 @@ bool TrialEngine::valid_local() {
     }
     if (!(a > 0.0)) return false;
   }
-  // crossings: moved segments against every segment bounding the blocks touched, culled by
-  // the bounding boxes of the candidate curve, of the moved range and of chunks of it
-  constexpr int64_t kChunk = 6;
-  for (size_t s = 0; s < moved_.size(); ++s) {
-    const Range& r = moved_[s];
-    int64_t slo = std::max<int64_t>(r.lo - 1, 0), shi = std::min<int64_t>(r.hi, p_ - 2);
-    const double* q = X + r.c * p_ * 2;
-    chunk_box_.clear();
-    double bb[4] = {q[2 * slo], q[2 * slo + 1], q[2 * slo], q[2 * slo + 1]};
-    for (int64_t c0 = slo; c0 <= shi; c0 += kChunk) {
-      int64_t c1 = std::min(shi, c0 + kChunk - 1);
-      double cb[4] = {q[2 * c0], q[2 * c0 + 1], q[2 * c0], q[2 * c0 + 1]};
-      for (int64_t j = c0 + 1; j <= c1 + 1; ++j) {
-        cb[0] = std::min(cb[0], q[2 * j]);
-        cb[1] = std::min(cb[1], q[2 * j + 1]);
-        cb[2] = std::max(cb[2], q[2 * j]);
-        cb[3] = std::max(cb[3], q[2 * j + 1]);
+  // crossings: moved segments against every segment bounding the blocks touched
+  moved_chunk_boxes();
+  cand_.clear();
+  for (int64_t b : aff_b_)
+    for (int sd = 0; sd < 4; ++sd) {
+      int64_t cc = m.side_curve(b, sd);
+      if (cand_stamp_[cc] != stamp_) {
+        cand_stamp_[cc] = stamp_;
+        cand_.push_back(cc);
       }
-      chunk_box_.insert(chunk_box_.end(), cb, cb + 4);
-      bb[0] = std::min(bb[0], cb[0]);
-      bb[1] = std::min(bb[1], cb[1]);
-      bb[2] = std::max(bb[2], cb[2]);
-      bb[3] = std::max(bb[3], cb[3]);
     }
-    const int64_t nchunk = int64_t(chunk_box_.size() / 4);
-    for (int64_t b : aff_b_)
-      for (int sd = 0; sd < 4; ++sd) {
-        int64_t cc = m.side_curve(b, sd);
-        const double* cb = c_stamp_[cc] == stamp_ ? &new_bbox_[4 * c_slot_[cc]] : &bbox_[4 * cc];
-        if (cb[2] < bb[0] || cb[0] > bb[2] || cb[3] < bb[1] || cb[1] > bb[3]) continue;
-        const double* o = X + cc * p_ * 2;
-        // a curve whose segments all advance along its chord cannot cross itself
-        if (cc == r.c && monotone(q)) continue;
-        for (int64_t k = 0; k + 1 < p_; ++k) {
+  for (size_t s = 0; s < moved_.size(); ++s)
+    if (!crossing_free(s)) return false;
+  return true;
+}
+
+namespace {
+inline bool boxes_apart(const double* a, const double* b) {
+  return a[2] < b[0] || a[0] > b[2] || a[3] < b[1] || a[1] > b[3];
+}
+}  // namespace
+
+void TrialEngine::curve_chunk_boxes(const double* q, double* out) const {
+  for (int64_t ch = 0; ch < nch_; ++ch) {
+    const int64_t j0 = ch * kChunk, j1 = std::min(p_ - 1, j0 + kChunk);
+    double* cb = out + 4 * ch;
+    cb[0] = cb[2] = q[2 * j0];
+    cb[1] = cb[3] = q[2 * j0 + 1];
+    for (int64_t j = j0 + 1; j <= j1; ++j) {
+      cb[0] = std::min(cb[0], q[2 * j]);
+      cb[1] = std::min(cb[1], q[2 * j + 1]);
+      cb[2] = std::max(cb[2], q[2 * j]);
+      cb[3] = std::max(cb[3], q[2 * j + 1]);
+    }
+  }
+}
+
+void TrialEngine::moved_chunk_boxes() {
+  if (cbox_stamp_ == stamp_) return;
+  cbox_stamp_ = stamp_;
+  new_cbox_.resize(moved_.size() * size_t(nch_ * 4));
+  for (size_t s = 0; s < moved_.size(); ++s)
+    curve_chunk_boxes(x.data() + moved_[s].c * p_ * 2, &new_cbox_[s * size_t(nch_ * 4)]);
+}
+
+// Moved segments of slot s against every segment of the candidate curves (each curve once),
+// culled by curve, chunk and segment bounding boxes (culling only what cannot cross). A pair
+// of two moved segments is tested once: in the pass of the earlier slot.
+bool TrialEngine::crossing_free(size_t s) {
+  const double* X = x.data();
+  const Range& r = moved_[s];
+  const int64_t slo = std::max<int64_t>(r.lo - 1, 0), shi = std::min<int64_t>(r.hi, p_ - 2);
+  const double* q = X + r.c * p_ * 2;
+  const double* mb = &new_cbox_[s * size_t(nch_ * 4)];
+  const int64_t mlo = slo / kChunk, mhi = shi / kChunk;
+  double bb[4] = {mb[4 * mlo], mb[4 * mlo + 1], mb[4 * mlo + 2], mb[4 * mlo + 3]};
+  for (int64_t ch = mlo + 1; ch <= mhi; ++ch) {
+    bb[0] = std::min(bb[0], mb[4 * ch]);
+    bb[1] = std::min(bb[1], mb[4 * ch + 1]);
+    bb[2] = std::max(bb[2], mb[4 * ch + 2]);
+    bb[3] = std::max(bb[3], mb[4 * ch + 3]);
+  }
+  int self_mono = -1;  // a curve whose segments all advance along its chord cannot cross itself
+  for (int64_t cc : cand_) {
+    const bool cc_moved = c_stamp_[cc] == stamp_;
+    const int64_t cslot = cc_moved ? c_slot_[cc] : -1;
+    if (boxes_apart(cc_moved ? &new_bbox_[4 * cslot] : &bbox_[4 * cc], bb)) continue;
+    if (cc == r.c) {
+      if (self_mono < 0) self_mono = monotone(q) ? 1 : 0;
+      if (self_mono) continue;
+    }
+    // segments of cc moved in an earlier slot were tested against all of r.c in its pass
+    int64_t xlo = 1, xhi = 0;
+    if (cc_moved && cslot < int64_t(s)) {
+      xlo = std::max<int64_t>(moved_[cslot].lo - 1, 0);
+      xhi = std::min<int64_t>(moved_[cslot].hi, p_ - 2);
+    }
+    const double* ob = cc_moved ? &new_cbox_[size_t(cslot) * size_t(nch_ * 4)] : &cbox_[cc * nch_ * 4];
+    const double* o = X + cc * p_ * 2;
+    for (int64_t och = 0; och < nch_; ++och) {
+      if (boxes_apart(ob + 4 * och, bb)) continue;
+      const int64_t k0 = och * kChunk, k1 = std::min(p_ - 2, k0 + kChunk - 1);
+      for (int64_t mch = mlo; mch <= mhi; ++mch) {
+        const double* kb = mb + 4 * mch;
+        if (boxes_apart(ob + 4 * och, kb)) continue;
+        const int64_t j0 = std::max(slo, mch * kChunk), j1 = std::min(shi, mch * kChunk + kChunk - 1);
+        for (int64_t k = k0; k <= k1; ++k) {
+          if (k >= xlo && k <= xhi) continue;
           const double *e0 = o + 2 * k, *e1 = e0 + 2;
-          double lx = std::min(e0[0], e1[0]), hx = std::max(e0[0], e1[0]);
-          double ly = std::min(e0[1], e1[1]), hy = std::max(e0[1], e1[1]);
-          if (hx < bb[0] || lx > bb[2] || hy < bb[1] || ly > bb[3]) continue;
-          for (int64_t ch = 0; ch < nchunk; ++ch) {
-            const double* kb = &chunk_box_[4 * ch];
-            if (hx < kb[0] || lx > kb[2] || hy < kb[1] || ly > kb[3]) continue;
-            int64_t j1 = std::min(shi, slo + (ch + 1) * kChunk - 1);
-            for (int64_t j = slo + ch * kChunk; j <= j1; ++j) {
-              if (cc == r.c && k == j) continue;
-              if (segments_cross(q + 2 * j, q + 2 * j + 2, e0, e1)) return false;
-            }
+          const double sb[4] = {std::min(e0[0], e1[0]), std::min(e0[1], e1[1]), std::max(e0[0], e1[0]),
+                                std::max(e0[1], e1[1])};
+          if (boxes_apart(sb, kb)) continue;
+          for (int64_t j = j0; j <= j1; ++j) {
+            if (cc == r.c && k == j) continue;
+            if (segments_cross(q + 2 * j, q + 2 * j + 2, e0, e1)) return false;
           }
         }
       }
+    }
   }
   return true;
 }
 
 void TrialEngine::accept() {
+  moved_chunk_boxes();
   for (const Range& r : moved_) dirty_[r.c] = 1;
   for (size_t s = 0; s < moved_.size(); ++s) {
     int64_t c = moved_[s].c;
@@ -512,6 +569,7 @@ void TrialEngine::accept() {
     len_[c] = new_len_[s];
     shoe_[c] = new_shoe_[s];
     std::copy(&new_bbox_[4 * s], &new_bbox_[4 * s] + 4, &bbox_[4 * c]);
+    std::copy(&new_cbox_[s * size_t(nch_ * 4)], &new_cbox_[(s + 1) * size_t(nch_ * 4)], &cbox_[c * nch_ * 4]);
   }
   for (size_t a = 0; a < aff_c_.size(); ++a) {
     ccs_[aff_c_[a]] = new_ct_[a].cs;

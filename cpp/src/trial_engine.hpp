@@ -97,7 +97,17 @@ class TrialEngine {
   std::vector<double> cos2_;  // cos^2 section weights, [(w - 1) * (p + 1) + |j - j_c|]
   void pair_distances(int64_t i, int k, int64_t jlo, int64_t jhi, double* out) const;
   CurveTerm term_from(int64_t i, double sq0, double sq1, double li, double la, double lb) const;
-  std::vector<double> new_cv_, new_area_, chunk_box_;
+  std::vector<double> new_cv_, new_area_;
+  // Crossing test: bounding boxes of fixed chunks of kChunk segments of every curve (current
+  // state), and of the moved curves after the move (per moved slot, filled by chunk_boxes()).
+  static constexpr int64_t kChunk = 6;
+  int64_t nch_ = 1;  // chunks per curve
+  std::vector<double> cbox_, new_cbox_;
+  uint32_t cbox_stamp_ = 0;  // stamp_ of the trial new_cbox_ was filled for
+  std::vector<int64_t> cand_;
+  void curve_chunk_boxes(const double* q, double* out) const;
+  void moved_chunk_boxes();
+  bool crossing_free(size_t s);  // moved slot s against the curves bounding the touched blocks
   double d_cv_ = 0, d_cs_ = 0, d_ce_ = 0;
   void next_stamp();
   void curve_stats(int64_t c, double& len, double& shoe, double* bb) const;
