@@ -26,10 +26,20 @@ double strip_min_area(const CostModel& m, const double* x, int64_t b, int pair, 
   if (!m.strip_checked(b, pair)) return std::numeric_limits<double>::infinity();
   tlo = std::max<int64_t>(tlo, 0);
   thi = std::min<int64_t>(thi, p - 2);
+  // point t of side s is base[s] + step[s] * t (side_point with the lookups done once)
+  const double* base[2];
+  int64_t step[2];
+  for (int h = 0; h < 2; ++h) {
+    const int s = pair + 2 * h;
+    const double* c = x + m.side_curve(b, s) * p * 2;
+    const bool rev = m.side_reversed(b, s);
+    base[h] = rev ? c + 2 * (p - 1) : c;
+    step[h] = rev ? -2 : 2;
+  }
   double mn = std::numeric_limits<double>::infinity();
   for (int64_t t = tlo; t <= thi; ++t) {
-    const double* q[4] = {side_point(m, x, b, pair, t), side_point(m, x, b, pair, t + 1),
-                          side_point(m, x, b, pair + 2, p - 2 - t), side_point(m, x, b, pair + 2, p - 1 - t)};
+    const double* q[4] = {base[0] + step[0] * t, base[0] + step[0] * (t + 1), base[1] + step[1] * (p - 2 - t),
+                          base[1] + step[1] * (p - 1 - t)};
     double a2 = 0.0;
     for (int k = 0; k < 4; ++k) {
       const double* u = q[k];

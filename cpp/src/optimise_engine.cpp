@@ -64,6 +64,18 @@ TrialEngine::TrialEngine(const CostModel& model, const CostWeights& weights, std
   sq_.assign(nc * 2, 0.0);
   const int64_t wmax = std::max<int64_t>(1, p_ / 2);
   cos2_.assign(wmax * (p_ + 1), 0.0);
+  seg_buf_.assign(size_t(p_), 0.0);
+  // trial scratch, sized for the largest move (every point of every curve, at a refresh)
+  saved_idx_.assign(size_t(nc * p_), 0);
+  saved_xy_.assign(size_t(2 * nc * p_), 0.0);
+  dscratch_.assign(size_t(2 * nc * p_), 0.0);
+  moved_.reserve(size_t(nc));
+  aff_c_.reserve(size_t(nc));
+  aff_k_.reserve(m.corners().size());
+  aff_b_.reserve(size_t(nb));
+  cand_.reserve(size_t(nc));
+  upd_.reserve(size_t(2 * nc));
+  dfull_.assign(size_t(p_), 0.0);
   for (int64_t hw = 1; hw <= wmax; ++hw)
     for (int64_t d = 0; d <= hw; ++d) {
       double c = std::cos(kPi * double(d) / (2.0 * double(hw + 1)));
@@ -81,10 +93,18 @@ void TrialEngine::pair_distances(int64_t i, int k, int64_t jlo, int64_t jhi, dou
   const Opposite& o = m.opposites()[i][k];
   const double* xi = x.data() + i * p_ * 2;
   const double* xo = x.data() + o.curve * p_ * 2;
-  for (int64_t j = jlo; j <= jhi; ++j) {
-    int64_t mm = o.flip ? p_ - 1 - j : j;
-    double dx = xi[2 * j] - xo[2 * mm], dy = xi[2 * j + 1] - xo[2 * mm + 1];
-    out[j - jlo] = std::sqrt(dx * dx + dy * dy);
+  // two loops without a branch inside, so that the compiler can vectorise the square roots
+  if (o.flip) {
+    const double* xr = xo + 2 * (p_ - 1);
+    for (int64_t j = jlo; j <= jhi; ++j) {
+      double dx = xi[2 * j] - xr[-2 * j], dy = xi[2 * j + 1] - xr[1 - 2 * j];
+      out[j - jlo] = std::sqrt(dx * dx + dy * dy);
+    }
+  } else {
+    for (int64_t j = jlo; j <= jhi; ++j) {
+      double dx = xi[2 * j] - xo[2 * j], dy = xi[2 * j + 1] - xo[2 * j + 1];
+      out[j - jlo] = std::sqrt(dx * dx + dy * dy);
+    }
   }
 }
 
@@ -98,14 +118,19 @@ CurveTerm TrialEngine::term_from(int64_t i, double sq0, double sq1, double li, d
 
 void TrialEngine::curve_stats(int64_t c, double& len, double& shoe, double* bb) const {
   const double* q = x.data() + c * p_ * 2;
+  // segment lengths first (independent square roots, vectorisable), then the sums in order
+  double* seg = seg_buf_.data();
+  for (int64_t j = 0; j + 1 < p_; ++j) {
+    double dx = q[2 * j + 2] - q[2 * j], dy = q[2 * j + 3] - q[2 * j + 1];
+    seg[j] = std::sqrt(dx * dx + dy * dy);
+  }
   len = 0.0;
   shoe = 0.0;
   bb[0] = bb[2] = q[0];
   bb[1] = bb[3] = q[1];
   for (int64_t j = 0; j + 1 < p_; ++j) {
     const double *a = q + 2 * j, *b = a + 2;
-    double dx = b[0] - a[0], dy = b[1] - a[1];
-    len += std::sqrt(dx * dx + dy * dy);
+    len += seg[j];
     shoe += a[0] * b[1] - a[1] * b[0];
     bb[0] = std::min(bb[0], b[0]);
     bb[1] = std::min(bb[1], b[1]);
@@ -203,8 +228,7 @@ void TrialEngine::next_stamp() {
 void TrialEngine::begin() {
   next_stamp();
   moved_.clear();
-  saved_idx_.clear();
-  saved_xy_.clear();
+  n_saved_ = 0;
   saved_v_.clear();
   saved_vval_.clear();
   saved_t_.clear();
@@ -214,26 +238,24 @@ void TrialEngine::begin() {
   aff_b_.clear();
 }
 
-void TrialEngine::displace(int64_t c, int64_t j, double dx, double dy) {
-  int64_t pt = c * p_ + j;
-  if (pt_stamp_[pt] != stamp_) {
-    pt_stamp_[pt] = stamp_;
-    pt_slot_[pt] = int64_t(saved_idx_.size());
-    saved_idx_.push_back(pt);
-    saved_xy_.push_back(x[2 * pt]);
-    saved_xy_.push_back(x[2 * pt + 1]);
-  }
-  x[2 * pt] += dx;
-  x[2 * pt + 1] += dy;
+void TrialEngine::touch_curve(int64_t c, int64_t lo, int64_t hi) {
   if (c_stamp_[c] != stamp_) {
     c_stamp_[c] = stamp_;
     c_slot_[c] = int64_t(moved_.size());
-    moved_.push_back({c, j, j});
+    moved_.push_back({c, lo, hi});
   } else {
     Range& r = moved_[c_slot_[c]];
-    r.lo = std::min(r.lo, j);
-    r.hi = std::max(r.hi, j);
+    r.lo = std::min(r.lo, lo);
+    r.hi = std::max(r.hi, hi);
   }
+}
+
+void TrialEngine::displace(int64_t c, int64_t j, double dx, double dy) {
+  int64_t pt = c * p_ + j;
+  save_point(pt);
+  x[2 * pt] += dx;
+  x[2 * pt + 1] += dy;
+  touch_curve(c, j, j);
 }
 
 void TrialEngine::place(int64_t c, int64_t j, double px, double py) {
@@ -316,9 +338,14 @@ void TrialEngine::displace_vertex(int64_t v, double dx, double dy) {
   for (int64_t ce : m.vertex_curve_ends(v)) {
     int64_t c = ce / 2;
     bool at_end = (ce % 2) == 1;
+    // as displace() for each point k = 0 .. p-2 from the vertex, with the range set once
+    touch_curve(c, at_end ? 1 : 0, at_end ? p_ - 1 : p_ - 2);
     for (int64_t k = 0; k + 1 < p_; ++k) {
       double wt = 1.0 - double(k) / double(p_ - 1);
-      displace(c, at_end ? p_ - 1 - k : k, wt * dx, wt * dy);
+      int64_t pt = c * p_ + (at_end ? p_ - 1 - k : k);
+      save_point(pt);
+      x[2 * pt] += wt * dx;
+      x[2 * pt + 1] += wt * dy;
     }
   }
 }
@@ -341,7 +368,7 @@ double TrialEngine::delta() {
       }
   new_ct_.resize(aff_c_.size());
   upd_.clear();
-  dscratch_.clear();
+  size_t dscr_n = 0;
   d_cs_ = d_ce_ = d_cv_ = 0.0;
   for (size_t a = 0; a < aff_c_.size(); ++a) {
     int64_t i = aff_c_[a];
@@ -364,16 +391,21 @@ double TrialEngine::delta() {
       }
       sq[k] = sq_[i * 2 + k];
       if (jhi < jlo) continue;
-      size_t off = dscratch_.size();
-      dscratch_.resize(off + size_t(jhi - jlo + 1));
+      size_t off = dscr_n;
+      dscr_n += size_t(jhi - jlo + 1);
       double* nd = &dscratch_[off];
       pair_distances(i, k, jlo, jhi, nd);
       const double* od = &dist_[(i * 2 + k) * p_];
-      auto dnew = [&](int64_t j) { return (j >= jlo && j <= jhi) ? nd[j - jlo] : od[j]; };
+      // the distances after the move on [tlo - 1, thi + 1]: new on [jlo, jhi], old elsewhere
+      const int64_t tlo = std::max<int64_t>(1, jlo - 1), thi = std::min<int64_t>(p_ - 2, jhi + 1);
+      double* dn = dfull_.data();
+      for (int64_t j = tlo - 1; j < jlo; ++j) dn[j] = od[j];
+      std::copy(nd, nd + (jhi - jlo + 1), dn + jlo);
+      for (int64_t j = jhi + 1; j <= thi + 1; ++j) dn[j] = od[j];
       double s_old = 0.0, s_new = 0.0;
-      for (int64_t t = std::max<int64_t>(1, jlo - 1); t <= std::min<int64_t>(p_ - 2, jhi + 1); ++t) {
+      for (int64_t t = tlo; t <= thi; ++t) {
         double A0 = od[t + 1] - 2.0 * od[t] + od[t - 1];
-        double A1 = dnew(t + 1) - 2.0 * dnew(t) + dnew(t - 1);
+        double A1 = dn[t + 1] - 2.0 * dn[t] + dn[t - 1];
         s_old += A0 * A0;
         s_new += A1 * A1;
       }
@@ -586,7 +618,7 @@ void TrialEngine::accept() {
 }
 
 void TrialEngine::reject() {
-  for (size_t s = 0; s < saved_idx_.size(); ++s) {
+  for (int64_t s = 0; s < n_saved_; ++s) {
     x[2 * saved_idx_[s]] = saved_xy_[2 * s];
     x[2 * saved_idx_[s] + 1] = saved_xy_[2 * s + 1];
   }

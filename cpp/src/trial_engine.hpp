@@ -76,7 +76,18 @@ class TrialEngine {
   std::vector<uint8_t> dirty_;  // curves moved since the last refresh
   bool all_dirty_ = true;
   std::vector<double> resample_buf_;
-  std::vector<int64_t> saved_idx_;
+  std::vector<int64_t> saved_idx_;  // points saved in this trial: the first n_saved_ entries
+  int64_t n_saved_ = 0;
+  void save_point(int64_t pt) {  // keep the value before the trial, once per point
+    if (pt_stamp_[pt] == stamp_) return;
+    pt_stamp_[pt] = stamp_;
+    pt_slot_[pt] = n_saved_;
+    saved_idx_[size_t(n_saved_)] = pt;
+    saved_xy_[size_t(2 * n_saved_)] = x[2 * pt];
+    saved_xy_[size_t(2 * n_saved_ + 1)] = x[2 * pt + 1];
+    ++n_saved_;
+  }
+  void touch_curve(int64_t c, int64_t lo, int64_t hi);  // mark points lo..hi of c as moved
   std::vector<int64_t> saved_v_, saved_t_;
   std::vector<double> saved_vval_, saved_tval_;
   void resample_exterior(int64_t c);
@@ -93,7 +104,9 @@ class TrialEngine {
     double sq;
   };
   std::vector<PairUpdate> upd_;
-  std::vector<double> dscratch_;
+  std::vector<double> dscratch_;  // new distances of the pairs in upd_ (2 nc p: all of them)
+  mutable std::vector<double> seg_buf_;  // p: segment lengths of one curve (curve_stats)
+  std::vector<double> dfull_;            // p: distances of one pair after the move (delta)
   std::vector<double> cos2_;  // cos^2 section weights, [(w - 1) * (p + 1) + |j - j_c|]
   void pair_distances(int64_t i, int k, int64_t jlo, int64_t jhi, double* out) const;
   CurveTerm term_from(int64_t i, double sq0, double sq1, double li, double la, double lb) const;
