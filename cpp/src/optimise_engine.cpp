@@ -116,34 +116,38 @@ CurveTerm TrialEngine::term_from(int64_t i, double sq0, double sq1, double li, d
   return r;
 }
 
-void TrialEngine::curve_stats(int64_t c, double& len, double& shoe, double* bb) const {
+double TrialEngine::curve_length(int64_t c) const {
   const double* q = x.data() + c * p_ * 2;
-  // segment lengths first (independent square roots, vectorisable), then the sums in order
+  // segment lengths first (independent square roots, vectorisable), then the sum in order
   double* seg = seg_buf_.data();
   for (int64_t j = 0; j + 1 < p_; ++j) {
     double dx = q[2 * j + 2] - q[2 * j], dy = q[2 * j + 3] - q[2 * j + 1];
     seg[j] = std::sqrt(dx * dx + dy * dy);
   }
-  len = 0.0;
+  double len = 0.0;
+  for (int64_t j = 0; j + 1 < p_; ++j) len += seg[j];
+  return len;
+}
+
+void TrialEngine::curve_shape(int64_t c, double& shoe, double* bb, double* cb) const {
+  const double* q = x.data() + c * p_ * 2;
   shoe = 0.0;
-  bb[0] = bb[2] = q[0];
-  bb[1] = bb[3] = q[1];
-  for (int64_t j = 0; j + 1 < p_; ++j) {
-    const double *a = q + 2 * j, *b = a + 2;
-    len += seg[j];
-    shoe += a[0] * b[1] - a[1] * b[0];
-    bb[0] = std::min(bb[0], b[0]);
-    bb[1] = std::min(bb[1], b[1]);
-    bb[2] = std::max(bb[2], b[0]);
-    bb[3] = std::max(bb[3], b[1]);
+  for (int64_t j = 0; j + 1 < p_; ++j) shoe += q[2 * j] * q[2 * j + 3] - q[2 * j + 1] * q[2 * j + 2];
+  curve_chunk_boxes(q, cb);
+  std::copy(cb, cb + 4, bb);
+  for (int64_t ch = 1; ch < nch_; ++ch) {
+    bb[0] = std::min(bb[0], cb[4 * ch]);
+    bb[1] = std::min(bb[1], cb[4 * ch + 1]);
+    bb[2] = std::max(bb[2], cb[4 * ch + 2]);
+    bb[3] = std::max(bb[3], cb[4 * ch + 3]);
   }
 }
 
 void TrialEngine::full_eval() {
   const int64_t nc = m.nc();
   for (int64_t c = 0; c < nc; ++c) {
-    curve_stats(c, len_[c], shoe_[c], &bbox_[4 * c]);
-    curve_chunk_boxes(x.data() + c * p_ * 2, &cbox_[c * nch_ * 4]);
+    len_[c] = curve_length(c);
+    curve_shape(c, shoe_[c], &bbox_[4 * c], &cbox_[c * nch_ * 4]);
   }
   cs = ce = cv = 0.0;
   for (int64_t i : m.interior_curves()) {
@@ -221,7 +225,7 @@ void TrialEngine::next_stamp() {
     for (auto* v : {&pt_stamp_, &c_stamp_, &dep_stamp_, &k_stamp_, &b_stamp_, &cand_stamp_})
       std::fill(v->begin(), v->end(), 0u);
     stamp_ = 1;
-    cbox_stamp_ = 0;
+    shape_stamp_ = 0;
   }
 }
 
@@ -357,9 +361,7 @@ double TrialEngine::cur_len(int64_t c) const {
 double TrialEngine::delta() {
   const size_t nm = moved_.size();
   new_len_.resize(nm);
-  new_shoe_.resize(nm);
-  new_bbox_.resize(4 * nm);
-  for (size_t s = 0; s < nm; ++s) curve_stats(moved_[s].c, new_len_[s], new_shoe_[s], &new_bbox_[4 * s]);
+  for (size_t s = 0; s < nm; ++s) new_len_[s] = curve_length(moved_[s].c);
   for (const Range& r : moved_)
     for (int64_t i : m.dependents(r.c))
       if (dep_stamp_[i] != stamp_) {
@@ -443,6 +445,7 @@ bool TrialEngine::monotone(const double* q) const {
 
 bool TrialEngine::valid_local() {
   const double* X = x.data();
+  moved_shapes();
   // no new hairpin: along an interior curve, the joints next to the moved points may not turn
   // back (consecutive segments with a negative dot product) more often than before the move
   auto px = [&](int64_t pt, int d, bool before) {
@@ -489,7 +492,6 @@ bool TrialEngine::valid_local() {
     if (!(a > 0.0)) return false;
   }
   // crossings: moved segments against every segment bounding the blocks touched
-  moved_chunk_boxes();
   cand_.clear();
   for (int64_t b : aff_b_)
     for (int sd = 0; sd < 4; ++sd) {
@@ -525,12 +527,15 @@ void TrialEngine::curve_chunk_boxes(const double* q, double* out) const {
   }
 }
 
-void TrialEngine::moved_chunk_boxes() {
-  if (cbox_stamp_ == stamp_) return;
-  cbox_stamp_ = stamp_;
-  new_cbox_.resize(moved_.size() * size_t(nch_ * 4));
-  for (size_t s = 0; s < moved_.size(); ++s)
-    curve_chunk_boxes(x.data() + moved_[s].c * p_ * 2, &new_cbox_[s * size_t(nch_ * 4)]);
+void TrialEngine::moved_shapes() {
+  if (shape_stamp_ == stamp_) return;
+  shape_stamp_ = stamp_;
+  const size_t nm = moved_.size();
+  new_shoe_.resize(nm);
+  new_bbox_.resize(4 * nm);
+  new_cbox_.resize(nm * size_t(nch_ * 4));
+  for (size_t s = 0; s < nm; ++s)
+    curve_shape(moved_[s].c, new_shoe_[s], &new_bbox_[4 * s], &new_cbox_[s * size_t(nch_ * 4)]);
 }
 
 // Moved segments of slot s against every segment of the candidate curves (each curve once),
@@ -592,7 +597,7 @@ bool TrialEngine::crossing_free(size_t s) {
 }
 
 void TrialEngine::accept() {
-  moved_chunk_boxes();
+  moved_shapes();
   for (const Range& r : moved_) dirty_[r.c] = 1;
   for (size_t s = 0; s < moved_.size(); ++s) {
     int64_t c = moved_[s].c;

@@ -92,7 +92,8 @@ class TrialEngine {
   std::vector<double> saved_vval_, saved_tval_;
   void resample_exterior(int64_t c);
   std::vector<double> saved_xy_;
-  std::vector<double> new_len_, new_shoe_, new_bbox_;   // per moved slot
+  // per moved slot: length (delta), shoelace sum, bounding box, chunk boxes (moved_shapes)
+  std::vector<double> new_len_, new_shoe_, new_bbox_;
   std::vector<int64_t> aff_c_, aff_k_, aff_b_;
   std::vector<CurveTerm> new_ct_;
   // cached distances a_j (k = 0) and b_j (k = 1) of each interior curve, and sum of A_j^2
@@ -105,25 +106,27 @@ class TrialEngine {
   };
   std::vector<PairUpdate> upd_;
   std::vector<double> dscratch_;  // new distances of the pairs in upd_ (2 nc p: all of them)
-  mutable std::vector<double> seg_buf_;  // p: segment lengths of one curve (curve_stats)
+  mutable std::vector<double> seg_buf_;  // p: segment lengths of one curve (curve_length)
   std::vector<double> dfull_;            // p: distances of one pair after the move (delta)
   std::vector<double> cos2_;  // cos^2 section weights, [(w - 1) * (p + 1) + |j - j_c|]
   void pair_distances(int64_t i, int k, int64_t jlo, int64_t jhi, double* out) const;
   CurveTerm term_from(int64_t i, double sq0, double sq1, double li, double la, double lb) const;
   std::vector<double> new_cv_, new_area_;
   // Crossing test: bounding boxes of fixed chunks of kChunk segments of every curve (current
-  // state), and of the moved curves after the move (per moved slot, filled by chunk_boxes()).
+  // state), and of the moved curves after the move (per moved slot).
   static constexpr int64_t kChunk = 6;
   int64_t nch_ = 1;  // chunks per curve
   std::vector<double> cbox_, new_cbox_;
-  uint32_t cbox_stamp_ = 0;  // stamp_ of the trial new_cbox_ was filled for
+  uint32_t shape_stamp_ = 0;  // stamp_ of the trial new_shoe_, new_bbox_, new_cbox_ are for
   std::vector<int64_t> cand_;
   void curve_chunk_boxes(const double* q, double* out) const;
-  void moved_chunk_boxes();
+  // new_shoe_, new_bbox_, new_cbox_ of the moved curves (only needed once a move is wanted)
+  void moved_shapes();
   bool crossing_free(size_t s);  // moved slot s against the curves bounding the touched blocks
   double d_cv_ = 0, d_cs_ = 0, d_ce_ = 0;
   void next_stamp();
-  void curve_stats(int64_t c, double& len, double& shoe, double* bb) const;
+  double curve_length(int64_t c) const;
+  void curve_shape(int64_t c, double& shoe, double* bb, double* cb) const;  // shoelace, boxes
   double cur_len(int64_t c) const;
   bool monotone(const double* q) const;  // every segment has a positive dot with the chord
 };
