@@ -9,15 +9,31 @@
 
 namespace mbtopo {
 
+namespace {
+// Point t of side s of block b is base + step * t (side_point with the lookups done once).
+struct SideWalk {
+  const double* base;
+  int64_t step;
+  const double* at(int64_t t) const { return base + step * t; }
+};
+SideWalk side_walk(const CostModel& m, const double* x, int64_t b, int s) {
+  const int64_t p = m.p();
+  const double* c = x + m.side_curve(b, s) * p * 2;
+  return m.side_reversed(b, s) ? SideWalk{c + 2 * (p - 1), -2} : SideWalk{c, 2};
+}
+}  // namespace
+
 double block_area(const CostModel& m, const double* x, int64_t b) {
   const int64_t p = m.p();
   double s2 = 0.0;
-  for (int s = 0; s < 4; ++s)
+  for (int s = 0; s < 4; ++s) {
+    const SideWalk w = side_walk(m, x, b, s);
     for (int64_t t = 0; t + 1 < p; ++t) {
-      const double* a = side_point(m, x, b, s, t);
-      const double* c = side_point(m, x, b, s, t + 1);
+      const double* a = w.at(t);
+      const double* c = w.at(t + 1);
       s2 += a[0] * c[1] - a[1] * c[0];
     }
+  }
   return 0.5 * s2;
 }
 
@@ -26,20 +42,10 @@ double strip_min_area(const CostModel& m, const double* x, int64_t b, int pair, 
   if (!m.strip_checked(b, pair)) return std::numeric_limits<double>::infinity();
   tlo = std::max<int64_t>(tlo, 0);
   thi = std::min<int64_t>(thi, p - 2);
-  // point t of side s is base[s] + step[s] * t (side_point with the lookups done once)
-  const double* base[2];
-  int64_t step[2];
-  for (int h = 0; h < 2; ++h) {
-    const int s = pair + 2 * h;
-    const double* c = x + m.side_curve(b, s) * p * 2;
-    const bool rev = m.side_reversed(b, s);
-    base[h] = rev ? c + 2 * (p - 1) : c;
-    step[h] = rev ? -2 : 2;
-  }
+  const SideWalk w0 = side_walk(m, x, b, pair), w1 = side_walk(m, x, b, pair + 2);
   double mn = std::numeric_limits<double>::infinity();
   for (int64_t t = tlo; t <= thi; ++t) {
-    const double* q[4] = {base[0] + step[0] * t, base[0] + step[0] * (t + 1), base[1] + step[1] * (p - 2 - t),
-                          base[1] + step[1] * (p - 1 - t)};
+    const double* q[4] = {w0.at(t), w0.at(t + 1), w1.at(p - 2 - t), w1.at(p - 1 - t)};
     double a2 = 0.0;
     for (int k = 0; k < 4; ++k) {
       const double* u = q[k];

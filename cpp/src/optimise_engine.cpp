@@ -12,8 +12,9 @@ namespace mbtopo {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-void resample(const double* q, int64_t p, double* out) {
-  std::vector<double> s(p, 0.0);
+// s: scratch of p values (arclengths)
+void resample(const double* q, int64_t p, double* out, double* s) {
+  s[0] = 0.0;
   for (int64_t j = 1; j < p; ++j)
     s[j] = s[j - 1] + std::sqrt((q[2 * j] - q[2 * j - 2]) * (q[2 * j] - q[2 * j - 2]) +
                                 (q[2 * j + 1] - q[2 * j - 1]) * (q[2 * j + 1] - q[2 * j - 1]));
@@ -74,6 +75,7 @@ TrialEngine::TrialEngine(const CostModel& model, const CostWeights& weights, std
   aff_k_.reserve(m.corners().size());
   aff_b_.reserve(size_t(nb));
   cand_.reserve(size_t(nc));
+  visit_.assign(size_t(nc), 0u);
   upd_.reserve(size_t(2 * nc));
   dfull_.assign(size_t(p_), 0.0);
   for (int64_t hw = 1; hw <= wmax; ++hw)
@@ -183,11 +185,11 @@ bool TrialEngine::refresh(bool respace) {
     // validity test applies, and it is kept only as a whole
     begin();
     std::vector<double>& y = resample_buf_;
-    y.resize(size_t(p_ * 2));
+    y.resize(size_t(p_ * 3));
     for (int64_t c : m.interior_curves()) {
       if (!all_dirty_ && !dirty_[c]) continue;
       const double* q = x.data() + c * p_ * 2;
-      resample(q, p_, y.data());
+      resample(q, p_, y.data(), y.data() + 2 * p_);
       for (int64_t j = 1; j + 1 < p_; ++j) {
         double dx = y[2 * j] - q[2 * j], dy = y[2 * j + 1] - q[2 * j + 1];
         if (dx != 0.0 || dy != 0.0) displace(c, j, dx, dy);
@@ -501,6 +503,7 @@ bool TrialEngine::valid_local() {
         cand_.push_back(cc);
       }
     }
+  build_grid();
   for (size_t s = 0; s < moved_.size(); ++s)
     if (!crossing_free(s)) return false;
   return true;
@@ -541,13 +544,22 @@ void TrialEngine::moved_shapes() {
 // Moved segments of slot s against every segment of the candidate curves (each curve once),
 // culled by curve, chunk and segment bounding boxes (culling only what cannot cross). A pair
 // of two moved segments is tested once: in the pass of the earlier slot.
-bool TrialEngine::crossing_free(size_t s) {
-  const double* X = x.data();
+TrialEngine::Span TrialEngine::span(size_t s) const {
   const Range& r = moved_[s];
-  const int64_t slo = std::max<int64_t>(r.lo - 1, 0), shi = std::min<int64_t>(r.hi, p_ - 2);
-  const double* q = X + r.c * p_ * 2;
-  const double* mb = &new_cbox_[s * size_t(nch_ * 4)];
-  const int64_t mlo = slo / kChunk, mhi = shi / kChunk;
+  Span sp;
+  sp.slo = std::max<int64_t>(r.lo - 1, 0);
+  sp.shi = std::min<int64_t>(r.hi, p_ - 2);
+  sp.mlo = sp.slo / kChunk;
+  sp.mhi = sp.shi / kChunk;
+  sp.q = x.data() + r.c * p_ * 2;
+  sp.mb = &new_cbox_[s * size_t(nch_ * 4)];
+  return sp;
+}
+
+bool TrialEngine::crossing_free(size_t s) {
+  const Span sp = span(s);
+  const int64_t mlo = sp.mlo, mhi = sp.mhi;
+  const double* mb = sp.mb;
   double bb[4] = {mb[4 * mlo], mb[4 * mlo + 1], mb[4 * mlo + 2], mb[4 * mlo + 3]};
   for (int64_t ch = mlo + 1; ch <= mhi; ++ch) {
     bb[0] = std::min(bb[0], mb[4 * ch]);
@@ -556,44 +568,111 @@ bool TrialEngine::crossing_free(size_t s) {
     bb[3] = std::max(bb[3], mb[4 * ch + 3]);
   }
   int self_mono = -1;  // a curve whose segments all advance along its chord cannot cross itself
-  for (int64_t cc : cand_) {
-    const bool cc_moved = c_stamp_[cc] == stamp_;
-    const int64_t cslot = cc_moved ? c_slot_[cc] : -1;
-    if (boxes_apart(cc_moved ? &new_bbox_[4 * cslot] : &bbox_[4 * cc], bb)) continue;
-    if (cc == r.c) {
-      if (self_mono < 0) self_mono = monotone(q) ? 1 : 0;
-      if (self_mono) continue;
-    }
-    // segments of cc moved in an earlier slot were tested against all of r.c in its pass
-    int64_t xlo = 1, xhi = 0;
-    if (cc_moved && cslot < int64_t(s)) {
-      xlo = std::max<int64_t>(moved_[cslot].lo - 1, 0);
-      xhi = std::min<int64_t>(moved_[cslot].hi, p_ - 2);
-    }
-    const double* ob = cc_moved ? &new_cbox_[size_t(cslot) * size_t(nch_ * 4)] : &cbox_[cc * nch_ * 4];
-    const double* o = X + cc * p_ * 2;
-    for (int64_t och = 0; och < nch_; ++och) {
-      if (boxes_apart(ob + 4 * och, bb)) continue;
-      const int64_t k0 = och * kChunk, k1 = std::min(p_ - 2, k0 + kChunk - 1);
-      for (int64_t mch = mlo; mch <= mhi; ++mch) {
-        const double* kb = mb + 4 * mch;
-        if (boxes_apart(ob + 4 * och, kb)) continue;
-        const int64_t j0 = std::max(slo, mch * kChunk), j1 = std::min(shi, mch * kChunk + kChunk - 1);
-        for (int64_t k = k0; k <= k1; ++k) {
-          if (k >= xlo && k <= xhi) continue;
-          const double *e0 = o + 2 * k, *e1 = e0 + 2;
-          const double sb[4] = {std::min(e0[0], e1[0]), std::min(e0[1], e1[1]), std::max(e0[0], e1[0]),
-                                std::max(e0[1], e1[1])};
-          if (boxes_apart(sb, kb)) continue;
-          for (int64_t j = j0; j <= j1; ++j) {
-            if (cc == r.c && k == j) continue;
-            if (segments_cross(q + 2 * j, q + 2 * j + 2, e0, e1)) return false;
-          }
+  if (grid_n_ == 0) {
+    for (int64_t cc : cand_)
+      if (!candidate_free(s, sp, cc, bb, self_mono)) return false;
+    return true;
+  }
+  // many curves moved (a refresh): only the candidates in the grid cells that bb covers
+  if (++visit_id_ == 0) {
+    std::fill(visit_.begin(), visit_.end(), 0u);
+    visit_id_ = 1;
+  }
+  const int64_t i0 = grid_cell(bb[0], 0), i1 = grid_cell(bb[2], 0), k0 = grid_cell(bb[1], 1), k1 = grid_cell(bb[3], 1);
+  for (int64_t i = i0; i <= i1; ++i)
+    for (int64_t k = k0; k <= k1; ++k)
+      for (int64_t u = grid_start_[i * grid_n_ + k]; u < grid_start_[i * grid_n_ + k + 1]; ++u) {
+        const int64_t cc = grid_items_[size_t(u)];
+        if (visit_[cc] == visit_id_) continue;
+        visit_[cc] = visit_id_;
+        if (!candidate_free(s, sp, cc, bb, self_mono)) return false;
+      }
+  return true;
+}
+
+// Moved segments of slot s (bounding box bb) against every segment of candidate curve cc.
+bool TrialEngine::candidate_free(size_t s, const Span& sp, int64_t cc, const double* bb, int& self_mono) const {
+  const Range& r = moved_[s];
+  const int64_t slo = sp.slo, shi = sp.shi, mlo = sp.mlo, mhi = sp.mhi;
+  const double *q = sp.q, *mb = sp.mb;
+  const bool cc_moved = c_stamp_[cc] == stamp_;
+  const int64_t cslot = cc_moved ? c_slot_[cc] : -1;
+  if (boxes_apart(cc_moved ? &new_bbox_[4 * cslot] : &bbox_[4 * cc], bb)) return true;
+  if (cc == r.c) {
+    if (self_mono < 0) self_mono = monotone(q) ? 1 : 0;
+    if (self_mono) return true;
+  }
+  // segments of cc moved in an earlier slot were tested against all of r.c in its pass
+  int64_t xlo = 1, xhi = 0;
+  if (cc_moved && cslot < int64_t(s)) {
+    xlo = std::max<int64_t>(moved_[cslot].lo - 1, 0);
+    xhi = std::min<int64_t>(moved_[cslot].hi, p_ - 2);
+  }
+  const double* ob = cc_moved ? &new_cbox_[size_t(cslot) * size_t(nch_ * 4)] : &cbox_[cc * nch_ * 4];
+  const double* o = x.data() + cc * p_ * 2;
+  for (int64_t och = 0; och < nch_; ++och) {
+    if (boxes_apart(ob + 4 * och, bb)) continue;
+    const int64_t k0 = och * kChunk, k1 = std::min(p_ - 2, k0 + kChunk - 1);
+    for (int64_t mch = mlo; mch <= mhi; ++mch) {
+      const double* kb = mb + 4 * mch;
+      if (boxes_apart(ob + 4 * och, kb)) continue;
+      const int64_t j0 = std::max(slo, mch * kChunk), j1 = std::min(shi, mch * kChunk + kChunk - 1);
+      for (int64_t k = k0; k <= k1; ++k) {
+        if (k >= xlo && k <= xhi) continue;
+        const double *e0 = o + 2 * k, *e1 = e0 + 2;
+        const double sb[4] = {std::min(e0[0], e1[0]), std::min(e0[1], e1[1]), std::max(e0[0], e1[0]),
+                              std::max(e0[1], e1[1])};
+        if (boxes_apart(sb, kb)) continue;
+        for (int64_t j = j0; j <= j1; ++j) {
+          if (cc == r.c && k == j) continue;
+          if (segments_cross(q + 2 * j, q + 2 * j + 2, e0, e1)) return false;
         }
       }
     }
   }
   return true;
+}
+
+int64_t TrialEngine::grid_cell(double v, int a) const {
+  const double r = (v - grid_lo_[a]) / grid_h_[a];
+  return r <= 0.0 ? 0 : std::min<int64_t>(grid_n_ - 1, int64_t(r));
+}
+
+// A uniform grid of the candidates' bounding boxes, used when many curves moved at once.
+void TrialEngine::build_grid() {
+  grid_n_ = 0;
+  if (moved_.size() < kGridMoved) return;
+  auto box = [&](int64_t cc) { return c_stamp_[cc] == stamp_ ? &new_bbox_[4 * c_slot_[cc]] : &bbox_[4 * cc]; };
+  double lo[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  double hi[2] = {-lo[0], -lo[1]};
+  for (int64_t cc : cand_)
+    for (int a = 0; a < 2; ++a) {
+      lo[a] = std::min(lo[a], box(cc)[a]);
+      hi[a] = std::max(hi[a], box(cc)[2 + a]);
+    }
+  grid_n_ = std::max<int64_t>(1, int64_t(std::sqrt(double(cand_.size()))));
+  for (int a = 0; a < 2; ++a) {
+    grid_lo_[a] = lo[a];
+    grid_h_[a] = hi[a] > lo[a] ? (hi[a] - lo[a]) / double(grid_n_) : 1.0;
+  }
+  grid_start_.assign(size_t(grid_n_ * grid_n_ + 1), 0);
+  for (int pass = 0; pass < 2; ++pass) {
+    if (pass == 1) {
+      for (size_t k = 1; k < grid_start_.size(); ++k) grid_start_[k] += grid_start_[k - 1];
+      grid_items_.resize(size_t(grid_start_.back()));
+      grid_fill_.assign(grid_start_.begin(), grid_start_.end() - 1);
+    }
+    for (int64_t cc : cand_) {
+      const double* b = box(cc);
+      for (int64_t i = grid_cell(b[0], 0); i <= grid_cell(b[2], 0); ++i)
+        for (int64_t k = grid_cell(b[1], 1); k <= grid_cell(b[3], 1); ++k) {
+          if (pass == 0)
+            ++grid_start_[i * grid_n_ + k + 1];
+          else
+            grid_items_[size_t(grid_fill_[i * grid_n_ + k]++)] = cc;
+        }
+    }
+  }
 }
 
 void TrialEngine::accept() {

@@ -123,6 +123,21 @@ class TrialEngine {
   // new_shoe_, new_bbox_, new_cbox_ of the moved curves (only needed once a move is wanted)
   void moved_shapes();
   bool crossing_free(size_t s);  // moved slot s against the curves bounding the touched blocks
+  struct Span {  // the moved segments slo..shi of a slot, their chunks mlo..mhi and boxes mb
+    int64_t slo, shi, mlo, mhi;
+    const double *q, *mb;
+  };
+  Span span(size_t s) const;
+  bool candidate_free(size_t s, const Span& sp, int64_t cc, const double* bb, int& self_mono) const;
+  // moves of at least kGridMoved curves (refreshes) find their candidates in a uniform grid
+  static constexpr size_t kGridMoved = 8;
+  int64_t grid_n_ = 0;  // cells per axis, 0: no grid for this trial
+  double grid_lo_[2] = {0.0, 0.0}, grid_h_[2] = {1.0, 1.0};
+  std::vector<int64_t> grid_start_, grid_fill_, grid_items_;
+  std::vector<uint32_t> visit_;
+  uint32_t visit_id_ = 0;
+  void build_grid();
+  int64_t grid_cell(double v, int a) const;
   double d_cv_ = 0, d_cs_ = 0, d_ce_ = 0;
   void next_stamp();
   double curve_length(int64_t c) const;
