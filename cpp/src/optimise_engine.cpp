@@ -69,7 +69,7 @@ TrialEngine::TrialEngine(const CostModel& model, const CostWeights& weights, std
   // trial scratch, sized for the largest move (every point of every curve, at a refresh)
   saved_idx_.assign(size_t(nc * p_), 0);
   saved_xy_.assign(size_t(2 * nc * p_), 0.0);
-  dscratch_.assign(size_t(2 * nc * p_), 0.0);
+  dscratch_.assign(size_t(2 * nc * p_), 0.0);  // at most p per pair
   moved_.reserve(size_t(nc));
   aff_c_.reserve(size_t(nc));
   aff_k_.reserve(m.corners().size());
@@ -77,7 +77,6 @@ TrialEngine::TrialEngine(const CostModel& model, const CostWeights& weights, std
   cand_.reserve(size_t(nc));
   visit_.assign(size_t(nc), 0u);
   upd_.reserve(size_t(2 * nc));
-  dfull_.assign(size_t(p_), 0.0);
   for (int64_t hw = 1; hw <= wmax; ++hw)
     for (int64_t d = 0; d <= hw; ++d) {
       double c = std::cos(kPi * double(d) / (2.0 * double(hw + 1)));
@@ -360,6 +359,36 @@ double TrialEngine::cur_len(int64_t c) const {
   return c_stamp_[c] == stamp_ ? new_len_[c_slot_[c]] : len_[c];
 }
 
+// u.sq = sq_ - (sum over [tlo, thi] of A_t^2 before) + (the same after) for one or two pairs.
+void TrialEngine::diff_sums(PairUpdate* u0, PairUpdate* u1) const {
+  PairUpdate* us[2] = {u0, u1};
+  const double* od[2];
+  const double* dn[2];
+  int64_t n[2] = {0, 0};
+  double so[2] = {0.0, 0.0}, sn[2] = {0.0, 0.0};
+  const int np = u1 ? 2 : 1;
+  for (int h = 0; h < np; ++h) {
+    od[h] = &dist_[(us[h]->i * 2 + us[h]->k) * p_ + us[h]->tlo];  // od[h][v]: distance tlo + v
+    dn[h] = &dscratch_[us[h]->base + 1];                          // dn[h][v]: the same after
+    n[h] = us[h]->thi - us[h]->tlo + 1;
+  }
+  auto step = [&](int h, int64_t v) {
+    double A0 = od[h][v + 1] - 2.0 * od[h][v] + od[h][v - 1];
+    double A1 = dn[h][v + 1] - 2.0 * dn[h][v] + dn[h][v - 1];
+    so[h] += A0 * A0;
+    sn[h] += A1 * A1;
+  };
+  const int64_t both = np == 2 ? std::min(n[0], n[1]) : 0;
+  for (int64_t v = 0; v < both; ++v) {
+    step(0, v);
+    step(1, v);
+  }
+  for (int h = 0; h < np; ++h) {
+    for (int64_t v = both; v < n[h]; ++v) step(h, v);
+    us[h]->sq = sq_[us[h]->i * 2 + us[h]->k] - so[h] + sn[h];
+  }
+}
+
 double TrialEngine::delta() {
   const size_t nm = moved_.size();
   new_len_.resize(nm);
@@ -374,12 +403,12 @@ double TrialEngine::delta() {
   upd_.clear();
   size_t dscr_n = 0;
   d_cs_ = d_ce_ = d_cv_ = 0.0;
+  // 1. the pairs (i, opposite k) whose distances changed: new distances on [jlo, jhi] (the hull
+  // of both moved ranges), stored with the old ones next to them, on [tlo - 1, thi + 1]
   for (size_t a = 0; a < aff_c_.size(); ++a) {
     int64_t i = aff_c_[a];
     const auto& o = m.opposites()[i];
-    double sq[2];
     for (int k = 0; k < 2; ++k) {
-      // points j of the pair (i, opposite k) whose distance changed: hull of both moved ranges
       int64_t jlo = p_, jhi = -1;
       if (c_stamp_[i] == stamp_) {
         const Range& r = moved_[c_slot_[i]];
@@ -393,29 +422,30 @@ double TrialEngine::delta() {
         jlo = std::min(jlo, lo);
         jhi = std::max(jhi, hi);
       }
-      sq[k] = sq_[i * 2 + k];
       if (jhi < jlo) continue;
-      size_t off = dscr_n;
-      dscr_n += size_t(jhi - jlo + 1);
-      double* nd = &dscratch_[off];
-      pair_distances(i, k, jlo, jhi, nd);
-      const double* od = &dist_[(i * 2 + k) * p_];
-      // the distances after the move on [tlo - 1, thi + 1]: new on [jlo, jhi], old elsewhere
       const int64_t tlo = std::max<int64_t>(1, jlo - 1), thi = std::min<int64_t>(p_ - 2, jhi + 1);
-      double* dn = dfull_.data();
-      for (int64_t j = tlo - 1; j < jlo; ++j) dn[j] = od[j];
-      std::copy(nd, nd + (jhi - jlo + 1), dn + jlo);
-      for (int64_t j = jhi + 1; j <= thi + 1; ++j) dn[j] = od[j];
-      double s_old = 0.0, s_new = 0.0;
-      for (int64_t t = tlo; t <= thi; ++t) {
-        double A0 = od[t + 1] - 2.0 * od[t] + od[t - 1];
-        double A1 = dn[t + 1] - 2.0 * dn[t] + dn[t - 1];
-        s_old += A0 * A0;
-        s_new += A1 * A1;
-      }
-      sq[k] = sq[k] - s_old + s_new;
-      upd_.push_back({i, jlo, jhi, k, off, sq[k]});
+      const size_t base = dscr_n;  // dscratch_[base + j - (tlo - 1)]: distance j after the move
+      dscr_n += size_t(thi - tlo + 3);
+      double* dn = &dscratch_[base];
+      const double* od = &dist_[(i * 2 + k) * p_];
+      for (int64_t j = tlo - 1; j < jlo; ++j) dn[j - tlo + 1] = od[j];
+      pair_distances(i, k, jlo, jhi, dn + (jlo - tlo + 1));
+      for (int64_t j = jhi + 1; j <= thi + 1; ++j) dn[j - tlo + 1] = od[j];
+      upd_.push_back({i, jlo, jhi, k, base + size_t(jlo - tlo + 1), 0.0, tlo, thi, base, a});
     }
+  }
+  // 2. sums of the squared second differences before and after, over [tlo, thi]: two pairs at
+  // a time (independent chains of additions; each sum keeps its own order)
+  size_t u = 0;
+  for (; u + 1 < upd_.size(); u += 2) diff_sums(&upd_[u], &upd_[u + 1]);
+  if (u < upd_.size()) diff_sums(&upd_[u], nullptr);
+  // 3. the terms of the affected curves
+  u = 0;
+  for (size_t a = 0; a < aff_c_.size(); ++a) {
+    int64_t i = aff_c_[a];
+    const auto& o = m.opposites()[i];
+    double sq[2] = {sq_[i * 2], sq_[i * 2 + 1]};
+    for (; u < upd_.size() && upd_[u].a == a; ++u) sq[upd_[u].k] = upd_[u].sq;
     new_ct_[a] = term_from(i, sq[0], sq[1], cur_len(i), cur_len(o[0].curve), cur_len(o[1].curve));
     d_cs_ += new_ct_[a].cs - ccs_[i];
     d_ce_ += new_ct_[a].ce - cce_[i];

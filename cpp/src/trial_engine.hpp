@@ -101,13 +101,16 @@ class TrialEngine {
   struct PairUpdate {
     int64_t i, jlo, jhi;
     int k;
-    size_t off;
-    double sq;
+    size_t off;  // dscratch_[off ..]: new distances jlo..jhi
+    double sq;   // sum of A_j^2 after the move
+    int64_t tlo, thi;  // the second differences that changed
+    size_t base;       // dscratch_[base ..]: distances tlo-1 .. thi+1 after the move
+    size_t a;          // index into aff_c_
   };
+  void diff_sums(PairUpdate* u0, PairUpdate* u1) const;
   std::vector<PairUpdate> upd_;
-  std::vector<double> dscratch_;  // new distances of the pairs in upd_ (2 nc p: all of them)
+  std::vector<double> dscratch_;  // distances of the pairs in upd_ after the move (2 nc (p+2))
   mutable std::vector<double> seg_buf_;  // p: segment lengths of one curve (curve_length)
-  std::vector<double> dfull_;            // p: distances of one pair after the move (delta)
   std::vector<double> cos2_;  // cos^2 section weights, [(w - 1) * (p + 1) + |j - j_c|]
   void pair_distances(int64_t i, int k, int64_t jlo, int64_t jhi, double* out) const;
   CurveTerm term_from(int64_t i, double sq0, double sq1, double li, double la, double lb) const;
