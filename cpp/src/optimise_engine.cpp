@@ -66,6 +66,7 @@ TrialEngine::TrialEngine(const CostModel& model, const CostWeights& weights, std
   const int64_t wmax = std::max<int64_t>(1, p_ / 2);
   cos2_.assign(wmax * (p_ + 1), 0.0);
   seg_buf_.assign(size_t(p_), 0.0);
+  hair_buf_.assign(size_t(2 * p_), 0.0);
   // trial scratch, sized for the largest move (every point of every curve, at a refresh)
   saved_idx_.assign(size_t(nc * p_), 0);
   saved_xy_.assign(size_t(2 * nc * p_), 0.0);
@@ -480,22 +481,28 @@ bool TrialEngine::valid_local() {
   moved_shapes();
   // no new hairpin: along an interior curve, the joints next to the moved points may not turn
   // back (consecutive segments with a negative dot product) more often than before the move
-  auto px = [&](int64_t pt, int d, bool before) {
-    return before && pt_stamp_[pt] == stamp_ ? saved_xy_[size_t(2 * pt_slot_[pt] + d)] : X[2 * pt + d];
+  auto turns = [&](const double* y, int64_t jlo, int64_t jhi) {
+    int64_t n = 0;
+    for (int64_t j = jlo; j <= jhi; ++j) {
+      const double ax = y[2 * j] - y[2 * j - 2], ay = y[2 * j + 1] - y[2 * j - 1];
+      const double bx = y[2 * j + 2] - y[2 * j], by = y[2 * j + 3] - y[2 * j + 1];
+      if (ax * bx + ay * by < 0.0) ++n;
+    }
+    return n;
   };
+  double* old = hair_buf_.data();  // the curve's points jlo-1 .. jhi+1 before the move
   for (const Range& r : moved_) {
     if (!interior_mask_[r.c]) continue;
     const int64_t base = r.c * p_;
     const int64_t jlo = std::max<int64_t>(1, r.lo - 1), jhi = std::min<int64_t>(p_ - 2, r.hi + 1);
-    int64_t turns[2] = {0, 0};
-    for (int b = 0; b < 2; ++b)
-      for (int64_t j = jlo; j <= jhi; ++j) {
-        const int64_t i0 = base + j - 1, i1 = base + j, i2 = base + j + 1;
-        const double ax = px(i1, 0, b) - px(i0, 0, b), ay = px(i1, 1, b) - px(i0, 1, b);
-        const double bx = px(i2, 0, b) - px(i1, 0, b), by = px(i2, 1, b) - px(i1, 1, b);
-        if (ax * bx + ay * by < 0.0) ++turns[b];
-      }
-    if (turns[0] > turns[1]) return false;
+    const double* q = X + 2 * base;
+    for (int64_t j = jlo - 1; j <= jhi + 1; ++j) {
+      const int64_t pt = base + j;
+      const bool saved = pt_stamp_[pt] == stamp_;
+      old[2 * j] = saved ? saved_xy_[size_t(2 * pt_slot_[pt])] : q[2 * j];
+      old[2 * j + 1] = saved ? saved_xy_[size_t(2 * pt_slot_[pt] + 1)] : q[2 * j + 1];
+    }
+    if (turns(q, jlo, jhi) > turns(old, jlo, jhi)) return false;
   }
   // sub-quads next to the moved points, and the signed areas of the blocks touched
   for (size_t s = 0; s < moved_.size(); ++s) {

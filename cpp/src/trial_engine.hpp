@@ -111,6 +111,7 @@ class TrialEngine {
   std::vector<PairUpdate> upd_;
   std::vector<double> dscratch_;  // distances of the pairs in upd_ after the move (2 nc (p+2))
   mutable std::vector<double> seg_buf_;  // p: segment lengths of one curve (curve_length)
+  std::vector<double> hair_buf_;         // 2p: one curve's points before the move (valid_local)
   std::vector<double> cos2_;  // cos^2 section weights, [(w - 1) * (p + 1) + |j - j_c|]
   void pair_distances(int64_t i, int k, int64_t jlo, int64_t jhi, double* out) const;
   CurveTerm term_from(int64_t i, double sq0, double sq1, double li, double la, double lb) const;
