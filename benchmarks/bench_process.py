@@ -61,9 +61,8 @@ def run(repeats: int, n_per_curve: int, numpy_trials: int) -> dict[str, float]:
     w = Weights()
     rate, cpu_rate, secs, costs = [], [], [], []
     for r in range(repeats):
-        c0 = time.thread_time()
         res = optimise(topo, w, method="random", seed=r, trials_per_curve=n_per_curve, early_stop=False)
-        cpu_rate.append(res.trials / (time.thread_time() - c0))
+        cpu_rate.append(res.trials / res.cpu_seconds)  # the kernel call only, as res.seconds
         rate.append(res.trials / res.seconds)
         secs.append(res.seconds)
         costs.append(res.final.total)

@@ -149,12 +149,12 @@ def optimise(topology: Any, weights: Weights | None = None, method: str = "lbfgs
     if slide_boundary:
         arrays.update(slide_arrays(topology))
     n_interior = int(arrays["curve_interior"].sum())
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.thread_time()
     r = _core.process_optimise(
         arrays, w.kv, w.ks_for(arrays["points"].shape[1]), w.ke, w.flags, METHODS[method], seed % (1 << 64), n_per * max(n_interior, 1),
         refresh_every, respace, early_stop, PROCESS_CONV_REL, float(smooth_eps), outer_iterations,
         inner_iterations, PROCESS_D_SCALE, PROCESS_PROGRESS_SECONDS, progress)
-    seconds = time.perf_counter() - t0
+    seconds, cpu_seconds = time.perf_counter() - t0, time.thread_time() - c0
     if slide_boundary:
         processed = rebuild(topology, np.asarray(r["points"]), np.asarray(r["vertex_s"]))
     else:
@@ -164,5 +164,5 @@ def optimise(topology: Any, weights: Weights | None = None, method: str = "lbfgs
     return Result(topology=processed, initial=initial, final=cost(processed, w), history=history,
                   method=method, status=str(r["status"]), trials=int(r["trials"]),
                   accepted=int(r["accepted"]), refreshes=int(r["refreshes"]),
-                  rejected_invalid=int(r["rejected_invalid"]), seconds=seconds,
+                  rejected_invalid=int(r["rejected_invalid"]), seconds=seconds, cpu_seconds=cpu_seconds,
                   diagnostics=diagnostics(processed))

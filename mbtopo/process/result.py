@@ -31,7 +31,10 @@ class Result:
         Trial moves (iterations for L-BFGS), accepted ones, a-bar/b-bar refreshes, and moves
         rejected only because they would fold or cross.
     seconds : float
-        Wall time of the run.
+        Wall time of the run (the kernel call).
+    cpu_seconds : float
+        CPU time of the calling thread during the kernel call: the kernel is single-threaded
+        and runs in that thread, so this is its time on one core, free of other jobs' load.
     diagnostics : dict
         ``crossings``, ``hairpins``, ``min_block_area``, ``min_subquad_area`` of the result, and
         where the minima are: ``min_block``, ``min_subquad_block``, ``min_subquad_side`` (0 for
@@ -49,6 +52,7 @@ class Result:
     refreshes: int
     rejected_invalid: int
     seconds: float
+    cpu_seconds: float
     diagnostics: dict[str, float]
 
     def table(self) -> str:
