@@ -432,7 +432,17 @@ double TrialEngine::delta() {
       for (int64_t j = tlo - 1; j < jlo; ++j) dn[j - tlo + 1] = od[j];
       pair_distances(i, k, jlo, jhi, dn + (jlo - tlo + 1));
       for (int64_t j = jhi + 1; j <= thi + 1; ++j) dn[j - tlo + 1] = od[j];
-      upd_.push_back({i, jlo, jhi, k, base + size_t(jlo - tlo + 1), 0.0, tlo, thi, base, a});
+      PairUpdate& u = upd_.emplace_back();  // fields one by one (no struct copy through the stack)
+      u.i = i;
+      u.jlo = jlo;
+      u.jhi = jhi;
+      u.k = k;
+      u.off = base + size_t(jlo - tlo + 1);
+      u.sq = 0.0;
+      u.tlo = tlo;
+      u.thi = thi;
+      u.base = base;
+      u.a = a;
     }
   }
   // 2. sums of the squared second differences before and after, over [tlo, thi]: two pairs at
