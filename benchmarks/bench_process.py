@@ -96,17 +96,19 @@ def markdown(f: dict[str, float], command: str) -> str:
         f"| initial C_t | {f['initial']:.5g} |",
         f"| random search, N = 20,000 per curve ({f['trials']:,} trials): time | {f['random_seconds']:.2f} s |",
         f"| random search: trial moves per second, wall clock (target >= 2 million) | {f['random_rate'] / 1e6:.3f} million/s |",
-        f"| random search: trial moves per CPU-second of the calling thread | {f['random_cpu_rate'] / 1e6:.3f} million/s |",
+        f"| random search: trial moves per CPU-second (calling thread, kernel call) | {f['random_cpu_rate'] / 1e6:.3f} million/s |",
         f"| random search: final C_t (a-bar, b-bar on the final shape) | {f['random_cost']:.5g} |",
         f"| L-BFGS: time to reach that C_t | {reach} |",
         f"| numpy reference, same kind of random trials with full re-evaluation | {f['numpy_rate']:.0f} trials/s |",
         f"| kernel / numpy reference trial rate | {f['random_rate'] / f['numpy_rate']:.0f}x |",
         "",
         "The trial rate includes the refreshes (every 100 accepted moves: re-spacing of the curves moved "
-        "since the last refresh, checked like a move, a-bar/b-bar, full re-evaluation). Vertex moves (a quarter of the trials) carry "
-        "whole curves and cost several times a section move; they dominate the time.",
+        "since the last refresh, checked like a move, a-bar/b-bar, full re-evaluation). Both rates time the kernel call "
+        "only (`Result.seconds`, `Result.cpu_seconds`: wall clock and the calling thread's CPU time; the kernel is "
+        "single-threaded and runs in that thread). On this shared machine the CPU-time rate is the one to read. "
+        "What the time goes to: the next section.",
         "",
-        f"Command: `{command}`  ", f"Machine: {machine()}  ", f"Load average when run: {load_average()}", ""])
+        f"Command: `{command}` (`make bench` runs it with the defaults)  ", f"Machine: {machine()}  ", f"Load average when run: {load_average()}", ""])
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -117,7 +119,8 @@ def main(argv: list[str] | None = None) -> int:
                     help=f"only print; by default '{SECTION}' in docs/benchmarks.md is updated")
     args = ap.parse_args(argv)
     figures = run(args.repeats, args.trials_per_curve, args.numpy_trials)
-    text = markdown(figures, "make bench  (benchmarks/run_all.py runs benchmarks/bench_process.py)")
+    given = sys.argv[1:] if argv is None else argv
+    text = markdown(figures, " ".join([".venv/bin/python benchmarks/bench_process.py", *given]))
     print(text)
     if args.write_docs:
         write_section(SECTION, text)
