@@ -196,12 +196,10 @@ bool TrialEngine::refresh(bool respace) {
       }
     }
     if (!moved_.empty()) {
-      delta();
+      // kept on validity alone (its cost does not decide); no delta()/accept() bookkeeping:
+      // full_eval() below rebuilds every cached term from the points either way
       kept = valid_local();
-      if (kept)
-        accept();
-      else
-        reject();
+      if (!kept) reject();
     }
   }
   std::fill(dirty_.begin(), dirty_.end(), 0);
