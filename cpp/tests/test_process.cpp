@@ -8,6 +8,7 @@
 #include "mbtopo/cost.hpp"
 #include "mbtopo/optimise.hpp"
 #include "mbtopo/validity.hpp"
+#include "../src/trial_engine.hpp"
 
 static int failures = 0, checks = 0;
 #define CHECK(cond)                                                                  \
@@ -48,6 +49,50 @@ static mbtopo::TopologyArrays two_blocks(int64_t p, double bend) {
   return t;
 }
 
+// n x n unit blocks on [0, n]^2, straight curves of p points; interior curves and vertices free.
+// Curve numbering: horizontal (i, j) -> (i+1, j) first, then vertical (i, j) -> (i, j+1).
+static mbtopo::TopologyArrays patch(int64_t n, int64_t p) {
+  mbtopo::TopologyArrays t;
+  t.p = p;
+  t.nv = (n + 1) * (n + 1);
+  t.nb = n * n;
+  auto vid = [&](int64_t i, int64_t j) { return j * (n + 1) + i; };
+  for (int64_t j = 0; j <= n; ++j)
+    for (int64_t i = 0; i <= n; ++i) {
+      t.vertex_xy.push_back(double(i));
+      t.vertex_xy.push_back(double(j));
+      t.vertex_free.push_back(i > 0 && i < n && j > 0 && j < n);
+    }
+  auto add_curve = [&](int64_t a, int64_t b, bool interior) {
+    t.curve_ends.push_back(a);
+    t.curve_ends.push_back(b);
+    t.curve_interior.push_back(interior);
+    const double* pa = &t.vertex_xy[2 * a];
+    const double* pb = &t.vertex_xy[2 * b];
+    for (int64_t k = 0; k < p; ++k) {
+      double s = double(k) / double(p - 1);
+      t.points.push_back(k == p - 1 ? pb[0] : pa[0] + s * (pb[0] - pa[0]));
+      t.points.push_back(k == p - 1 ? pb[1] : pa[1] + s * (pb[1] - pa[1]));
+    }
+  };
+  for (int64_t j = 0; j <= n; ++j)
+    for (int64_t i = 0; i < n; ++i) add_curve(vid(i, j), vid(i + 1, j), j > 0 && j < n);
+  const int64_t nh = n * (n + 1);
+  for (int64_t i = 0; i <= n; ++i)
+    for (int64_t j = 0; j < n; ++j) add_curve(vid(i, j), vid(i, j + 1), i > 0 && i < n);
+  t.nc = int64_t(t.curve_interior.size());
+  for (int64_t j = 0; j < n; ++j)
+    for (int64_t i = 0; i < n; ++i) {
+      for (int64_t v : {vid(i, j), vid(i + 1, j), vid(i + 1, j + 1), vid(i, j + 1)}) t.block_corners.push_back(v);
+      const int64_t sides[4][2] = {{j * n + i, 0}, {nh + (i + 1) * n + j, 0}, {(j + 1) * n + i, 1}, {nh + i * n + j, 1}};
+      for (auto& sd : sides) {
+        t.block_sides.push_back(sd[0]);
+        t.block_sides.push_back(sd[1]);
+      }
+    }
+  return t;
+}
+
 int main() {
   mbtopo::CostWeights w{1e-2, 1.0, 1e-2, false};
   {
@@ -79,6 +124,42 @@ int main() {
       y[k] = v0;
       CHECK(std::fabs(g[k] - (fp - fm) / (2 * h)) <= 1e-5 * std::fabs(g[k]) + 1e-8);
     }
+  {
+    // a move of many curves (the size of a refresh's re-spacing, whose crossing candidates
+    // come from a grid): the local validity test agrees with the whole-topology test whenever
+    // the move adds no hairpin (the one condition only the local test has); both outcomes occur
+    const int64_t p = 12;
+    mbtopo::CostModel pm(patch(4, p));
+    mbtopo::TrialEngine e(pm, w, pm.arrays().points);
+    e.refresh(false);
+    mbtopo::Rng rng(5);
+    const auto& ic = pm.interior_curves();
+    const int64_t hairpins0 = mbtopo::interior_hairpins(pm, e.x.data());
+    int passed = 0, rejected = 0, disagree = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+      e.begin();
+      for (int k = 0; k < 10; ++k) {  // a sine bump across each of 10 curves
+        int64_t c = ic[rng.below(int64_t(ic.size()))];
+        const double* q = e.x.data() + c * p * 2;
+        double tx = q[2 * p - 2] - q[0], ty = q[2 * p - 1] - q[1], l = std::hypot(tx, ty);
+        double amp = 1.2 * rng.symmetric();
+        for (int64_t j = 1; j + 1 < p; ++j) {
+          double d = amp * std::sin(3.14159265358979 * double(j) / double(p - 1));
+          e.displace(c, j, -d * ty / l, d * tx / l);
+        }
+      }
+      e.delta();
+      bool local = e.valid_local();
+      if (mbtopo::interior_hairpins(pm, e.x.data()) == hairpins0) {
+        if (local != mbtopo::is_valid(pm, e.x.data())) ++disagree;
+        (local ? passed : rejected) += 1;
+      }
+      e.reject();
+    }
+    CHECK(disagree == 0);
+    CHECK(passed > 10 && rejected > 10);
+    CHECK(mbtopo::is_valid(pm, e.x.data()));
+  }
   mbtopo::ProcessOptions o;
   auto r = mbtopo::process(m, w, o, nullptr);
   CHECK(mbtopo::is_valid(m, r.points.data()));
