@@ -61,6 +61,14 @@ def test_stochastic_methods_are_deterministic_for_a_seed(method: str) -> None:
     assert not np.array_equal(r1.topology.kernel_arrays()["points"], r3.topology.kernel_arrays()["points"])
 
 
+def test_cpu_seconds_is_the_kernel_threads_time() -> None:
+    # the kernel runs single-threaded in the calling thread: its CPU time is positive and no
+    # more than the wall time of the same call (the benchmark's CPU rate relies on both)
+    r = optimise(patch(3, 2, p=8, seed=2), method="random", seed=1, trials_per_curve=2000, early_stop=False)
+    assert r.trials > 0
+    assert 0.0 < r.cpu_seconds <= r.seconds + 1e-3
+
+
 def test_progress_can_stop_a_run_and_the_state_is_returned() -> None:
     topo = patch(4, 4, p=12, seed=3)
     calls: list[tuple[int, int, float]] = []
