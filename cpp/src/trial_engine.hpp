@@ -109,7 +109,7 @@ class TrialEngine {
   };
   void diff_sums(PairUpdate* u0, PairUpdate* u1) const;
   std::vector<PairUpdate> upd_;
-  std::vector<double> dscratch_;  // distances of the pairs in upd_ after the move (2 nc (p+2))
+  std::vector<double> dscratch_;  // distances of the pairs in upd_ after the move (2 nc p: p a pair at most)
   mutable std::vector<double> seg_buf_;  // p: segment lengths of one curve (curve_length)
   std::vector<double> hair_buf_;         // 2p: one curve's points before the move (valid_local)
   std::vector<double> cos2_;  // cos^2 section weights, [(w - 1) * (p + 1) + |j - j_c|]
