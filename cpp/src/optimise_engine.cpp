@@ -12,8 +12,9 @@ namespace mbtopo {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-void resample(const double* q, int64_t p, double* out) {
-  std::vector<double> s(p, 0.0);
+// s: scratch of p values (arclengths)
+void resample(const double* q, int64_t p, double* out, double* s) {
+  s[0] = 0.0;
   for (int64_t j = 1; j < p; ++j)
     s[j] = s[j - 1] + std::sqrt((q[2 * j] - q[2 * j - 2]) * (q[2 * j] - q[2 * j - 2]) +
                                 (q[2 * j + 1] - q[2 * j - 1]) * (q[2 * j + 1] - q[2 * j - 1]));
@@ -47,6 +48,8 @@ TrialEngine::TrialEngine(const CostModel& model, const CostWeights& weights, std
   cce_.assign(nc, 0.0);
   ccv_.assign(m.corners().size(), 0.0);
   area_.assign(nb, 0.0);
+  nch_ = (p_ - 2) / kChunk + 1;
+  cbox_.assign(size_t(nc * nch_ * 4), 0.0);
   pt_stamp_.assign(nc * p_, 0);
   pt_slot_.assign(nc * p_, 0);
   interior_mask_.assign(nc, 0);
@@ -62,6 +65,19 @@ TrialEngine::TrialEngine(const CostModel& model, const CostWeights& weights, std
   sq_.assign(nc * 2, 0.0);
   const int64_t wmax = std::max<int64_t>(1, p_ / 2);
   cos2_.assign(wmax * (p_ + 1), 0.0);
+  seg_buf_.assign(size_t(p_), 0.0);
+  hair_buf_.assign(size_t(2 * p_), 0.0);
+  // trial scratch, sized for the largest move (every point of every curve, at a refresh)
+  saved_idx_.assign(size_t(nc * p_), 0);
+  saved_xy_.assign(size_t(2 * nc * p_), 0.0);
+  dscratch_.assign(size_t(2 * nc * p_), 0.0);  // at most p per pair
+  moved_.reserve(size_t(nc));
+  aff_c_.reserve(size_t(nc));
+  aff_k_.reserve(m.corners().size());
+  aff_b_.reserve(size_t(nb));
+  cand_.reserve(size_t(nc));
+  visit_.assign(size_t(nc), 0u);
+  upd_.reserve(size_t(2 * nc));
   for (int64_t hw = 1; hw <= wmax; ++hw)
     for (int64_t d = 0; d <= hw; ++d) {
       double c = std::cos(kPi * double(d) / (2.0 * double(hw + 1)));
@@ -79,10 +95,18 @@ void TrialEngine::pair_distances(int64_t i, int k, int64_t jlo, int64_t jhi, dou
   const Opposite& o = m.opposites()[i][k];
   const double* xi = x.data() + i * p_ * 2;
   const double* xo = x.data() + o.curve * p_ * 2;
-  for (int64_t j = jlo; j <= jhi; ++j) {
-    int64_t mm = o.flip ? p_ - 1 - j : j;
-    double dx = xi[2 * j] - xo[2 * mm], dy = xi[2 * j + 1] - xo[2 * mm + 1];
-    out[j - jlo] = std::sqrt(dx * dx + dy * dy);
+  // two loops without a branch inside, so that the compiler can vectorise the square roots
+  if (o.flip) {
+    const double* xr = xo + 2 * (p_ - 1);
+    for (int64_t j = jlo; j <= jhi; ++j) {
+      double dx = xi[2 * j] - xr[-2 * j], dy = xi[2 * j + 1] - xr[1 - 2 * j];
+      out[j - jlo] = std::sqrt(dx * dx + dy * dy);
+    }
+  } else {
+    for (int64_t j = jlo; j <= jhi; ++j) {
+      double dx = xi[2 * j] - xo[2 * j], dy = xi[2 * j + 1] - xo[2 * j + 1];
+      out[j - jlo] = std::sqrt(dx * dx + dy * dy);
+    }
   }
 }
 
@@ -94,27 +118,39 @@ CurveTerm TrialEngine::term_from(int64_t i, double sq0, double sq1, double li, d
   return r;
 }
 
-void TrialEngine::curve_stats(int64_t c, double& len, double& shoe, double* bb) const {
+double TrialEngine::curve_length(int64_t c) const {
   const double* q = x.data() + c * p_ * 2;
-  len = 0.0;
-  shoe = 0.0;
-  bb[0] = bb[2] = q[0];
-  bb[1] = bb[3] = q[1];
+  // segment lengths first (independent square roots, vectorisable), then the sum in order
+  double* seg = seg_buf_.data();
   for (int64_t j = 0; j + 1 < p_; ++j) {
-    const double *a = q + 2 * j, *b = a + 2;
-    double dx = b[0] - a[0], dy = b[1] - a[1];
-    len += std::sqrt(dx * dx + dy * dy);
-    shoe += a[0] * b[1] - a[1] * b[0];
-    bb[0] = std::min(bb[0], b[0]);
-    bb[1] = std::min(bb[1], b[1]);
-    bb[2] = std::max(bb[2], b[0]);
-    bb[3] = std::max(bb[3], b[1]);
+    double dx = q[2 * j + 2] - q[2 * j], dy = q[2 * j + 3] - q[2 * j + 1];
+    seg[j] = std::sqrt(dx * dx + dy * dy);
+  }
+  double len = 0.0;
+  for (int64_t j = 0; j + 1 < p_; ++j) len += seg[j];
+  return len;
+}
+
+void TrialEngine::curve_shape(int64_t c, double& shoe, double* bb, double* cb) const {
+  const double* q = x.data() + c * p_ * 2;
+  shoe = 0.0;
+  for (int64_t j = 0; j + 1 < p_; ++j) shoe += q[2 * j] * q[2 * j + 3] - q[2 * j + 1] * q[2 * j + 2];
+  curve_chunk_boxes(q, cb);
+  std::copy(cb, cb + 4, bb);
+  for (int64_t ch = 1; ch < nch_; ++ch) {
+    bb[0] = std::min(bb[0], cb[4 * ch]);
+    bb[1] = std::min(bb[1], cb[4 * ch + 1]);
+    bb[2] = std::max(bb[2], cb[4 * ch + 2]);
+    bb[3] = std::max(bb[3], cb[4 * ch + 3]);
   }
 }
 
 void TrialEngine::full_eval() {
   const int64_t nc = m.nc();
-  for (int64_t c = 0; c < nc; ++c) curve_stats(c, len_[c], shoe_[c], &bbox_[4 * c]);
+  for (int64_t c = 0; c < nc; ++c) {
+    len_[c] = curve_length(c);
+    curve_shape(c, shoe_[c], &bbox_[4 * c], &cbox_[c * nch_ * 4]);
+  }
   cs = ce = cv = 0.0;
   for (int64_t i : m.interior_curves()) {
     const auto& o = m.opposites()[i];
@@ -149,23 +185,21 @@ bool TrialEngine::refresh(bool respace) {
     // validity test applies, and it is kept only as a whole
     begin();
     std::vector<double>& y = resample_buf_;
-    y.resize(size_t(p_ * 2));
+    y.resize(size_t(p_ * 3));
     for (int64_t c : m.interior_curves()) {
       if (!all_dirty_ && !dirty_[c]) continue;
       const double* q = x.data() + c * p_ * 2;
-      resample(q, p_, y.data());
+      resample(q, p_, y.data(), y.data() + 2 * p_);
       for (int64_t j = 1; j + 1 < p_; ++j) {
         double dx = y[2 * j] - q[2 * j], dy = y[2 * j + 1] - q[2 * j + 1];
         if (dx != 0.0 || dy != 0.0) displace(c, j, dx, dy);
       }
     }
     if (!moved_.empty()) {
-      delta();
+      // kept on validity alone (its cost does not decide); no delta()/accept() bookkeeping:
+      // full_eval() below rebuilds every cached term from the points either way
       kept = valid_local();
-      if (kept)
-        accept();
-      else
-        reject();
+      if (!kept) reject();
     }
   }
   std::fill(dirty_.begin(), dirty_.end(), 0);
@@ -191,14 +225,14 @@ void TrialEngine::next_stamp() {
     for (auto* v : {&pt_stamp_, &c_stamp_, &dep_stamp_, &k_stamp_, &b_stamp_, &cand_stamp_})
       std::fill(v->begin(), v->end(), 0u);
     stamp_ = 1;
+    shape_stamp_ = 0;
   }
 }
 
 void TrialEngine::begin() {
   next_stamp();
   moved_.clear();
-  saved_idx_.clear();
-  saved_xy_.clear();
+  n_saved_ = 0;
   saved_v_.clear();
   saved_vval_.clear();
   saved_t_.clear();
@@ -208,26 +242,24 @@ void TrialEngine::begin() {
   aff_b_.clear();
 }
 
-void TrialEngine::displace(int64_t c, int64_t j, double dx, double dy) {
-  int64_t pt = c * p_ + j;
-  if (pt_stamp_[pt] != stamp_) {
-    pt_stamp_[pt] = stamp_;
-    pt_slot_[pt] = int64_t(saved_idx_.size());
-    saved_idx_.push_back(pt);
-    saved_xy_.push_back(x[2 * pt]);
-    saved_xy_.push_back(x[2 * pt + 1]);
-  }
-  x[2 * pt] += dx;
-  x[2 * pt + 1] += dy;
+void TrialEngine::touch_curve(int64_t c, int64_t lo, int64_t hi) {
   if (c_stamp_[c] != stamp_) {
     c_stamp_[c] = stamp_;
     c_slot_[c] = int64_t(moved_.size());
-    moved_.push_back({c, j, j});
+    moved_.push_back({c, lo, hi});
   } else {
     Range& r = moved_[c_slot_[c]];
-    r.lo = std::min(r.lo, j);
-    r.hi = std::max(r.hi, j);
+    r.lo = std::min(r.lo, lo);
+    r.hi = std::max(r.hi, hi);
   }
+}
+
+void TrialEngine::displace(int64_t c, int64_t j, double dx, double dy) {
+  int64_t pt = c * p_ + j;
+  save_point(pt);
+  x[2 * pt] += dx;
+  x[2 * pt + 1] += dy;
+  touch_curve(c, j, j);
 }
 
 void TrialEngine::place(int64_t c, int64_t j, double px, double py) {
@@ -310,9 +342,14 @@ void TrialEngine::displace_vertex(int64_t v, double dx, double dy) {
   for (int64_t ce : m.vertex_curve_ends(v)) {
     int64_t c = ce / 2;
     bool at_end = (ce % 2) == 1;
+    // as displace() for each point k = 0 .. p-2 from the vertex, with the range set once
+    touch_curve(c, at_end ? 1 : 0, at_end ? p_ - 1 : p_ - 2);
     for (int64_t k = 0; k + 1 < p_; ++k) {
       double wt = 1.0 - double(k) / double(p_ - 1);
-      displace(c, at_end ? p_ - 1 - k : k, wt * dx, wt * dy);
+      int64_t pt = c * p_ + (at_end ? p_ - 1 - k : k);
+      save_point(pt);
+      x[2 * pt] += wt * dx;
+      x[2 * pt + 1] += wt * dy;
     }
   }
 }
@@ -321,12 +358,40 @@ double TrialEngine::cur_len(int64_t c) const {
   return c_stamp_[c] == stamp_ ? new_len_[c_slot_[c]] : len_[c];
 }
 
+// u.sq = sq_ - (sum over [tlo, thi] of A_t^2 before) + (the same after) for one or two pairs.
+void TrialEngine::diff_sums(PairUpdate* u0, PairUpdate* u1) const {
+  PairUpdate* us[2] = {u0, u1};
+  const double* od[2];
+  const double* dn[2];
+  int64_t n[2] = {0, 0};
+  double so[2] = {0.0, 0.0}, sn[2] = {0.0, 0.0};
+  const int np = u1 ? 2 : 1;
+  for (int h = 0; h < np; ++h) {
+    od[h] = &dist_[(us[h]->i * 2 + us[h]->k) * p_ + us[h]->tlo];  // od[h][v]: distance tlo + v
+    dn[h] = &dscratch_[us[h]->base + 1];                          // dn[h][v]: the same after
+    n[h] = us[h]->thi - us[h]->tlo + 1;
+  }
+  auto step = [&](int h, int64_t v) {
+    double A0 = od[h][v + 1] - 2.0 * od[h][v] + od[h][v - 1];
+    double A1 = dn[h][v + 1] - 2.0 * dn[h][v] + dn[h][v - 1];
+    so[h] += A0 * A0;
+    sn[h] += A1 * A1;
+  };
+  const int64_t both = np == 2 ? std::min(n[0], n[1]) : 0;
+  for (int64_t v = 0; v < both; ++v) {
+    step(0, v);
+    step(1, v);
+  }
+  for (int h = 0; h < np; ++h) {
+    for (int64_t v = both; v < n[h]; ++v) step(h, v);
+    us[h]->sq = sq_[us[h]->i * 2 + us[h]->k] - so[h] + sn[h];
+  }
+}
+
 double TrialEngine::delta() {
   const size_t nm = moved_.size();
   new_len_.resize(nm);
-  new_shoe_.resize(nm);
-  new_bbox_.resize(4 * nm);
-  for (size_t s = 0; s < nm; ++s) curve_stats(moved_[s].c, new_len_[s], new_shoe_[s], &new_bbox_[4 * s]);
+  for (size_t s = 0; s < nm; ++s) new_len_[s] = curve_length(moved_[s].c);
   for (const Range& r : moved_)
     for (int64_t i : m.dependents(r.c))
       if (dep_stamp_[i] != stamp_) {
@@ -335,14 +400,14 @@ double TrialEngine::delta() {
       }
   new_ct_.resize(aff_c_.size());
   upd_.clear();
-  dscratch_.clear();
+  size_t dscr_n = 0;
   d_cs_ = d_ce_ = d_cv_ = 0.0;
+  // 1. the pairs (i, opposite k) whose distances changed: new distances on [jlo, jhi] (the hull
+  // of both moved ranges), stored with the old ones next to them, on [tlo - 1, thi + 1]
   for (size_t a = 0; a < aff_c_.size(); ++a) {
     int64_t i = aff_c_[a];
     const auto& o = m.opposites()[i];
-    double sq[2];
     for (int k = 0; k < 2; ++k) {
-      // points j of the pair (i, opposite k) whose distance changed: hull of both moved ranges
       int64_t jlo = p_, jhi = -1;
       if (c_stamp_[i] == stamp_) {
         const Range& r = moved_[c_slot_[i]];
@@ -356,24 +421,40 @@ double TrialEngine::delta() {
         jlo = std::min(jlo, lo);
         jhi = std::max(jhi, hi);
       }
-      sq[k] = sq_[i * 2 + k];
       if (jhi < jlo) continue;
-      size_t off = dscratch_.size();
-      dscratch_.resize(off + size_t(jhi - jlo + 1));
-      double* nd = &dscratch_[off];
-      pair_distances(i, k, jlo, jhi, nd);
+      const int64_t tlo = std::max<int64_t>(1, jlo - 1), thi = std::min<int64_t>(p_ - 2, jhi + 1);
+      const size_t base = dscr_n;  // dscratch_[base + j - (tlo - 1)]: distance j after the move
+      dscr_n += size_t(thi - tlo + 3);
+      double* dn = &dscratch_[base];
       const double* od = &dist_[(i * 2 + k) * p_];
-      auto dnew = [&](int64_t j) { return (j >= jlo && j <= jhi) ? nd[j - jlo] : od[j]; };
-      double s_old = 0.0, s_new = 0.0;
-      for (int64_t t = std::max<int64_t>(1, jlo - 1); t <= std::min<int64_t>(p_ - 2, jhi + 1); ++t) {
-        double A0 = od[t + 1] - 2.0 * od[t] + od[t - 1];
-        double A1 = dnew(t + 1) - 2.0 * dnew(t) + dnew(t - 1);
-        s_old += A0 * A0;
-        s_new += A1 * A1;
-      }
-      sq[k] = sq[k] - s_old + s_new;
-      upd_.push_back({i, jlo, jhi, k, off, sq[k]});
+      for (int64_t j = tlo - 1; j < jlo; ++j) dn[j - tlo + 1] = od[j];
+      pair_distances(i, k, jlo, jhi, dn + (jlo - tlo + 1));
+      for (int64_t j = jhi + 1; j <= thi + 1; ++j) dn[j - tlo + 1] = od[j];
+      PairUpdate& u = upd_.emplace_back();  // fields one by one (no struct copy through the stack)
+      u.i = i;
+      u.jlo = jlo;
+      u.jhi = jhi;
+      u.k = k;
+      u.off = base + size_t(jlo - tlo + 1);
+      u.sq = 0.0;
+      u.tlo = tlo;
+      u.thi = thi;
+      u.base = base;
+      u.a = a;
     }
+  }
+  // 2. sums of the squared second differences before and after, over [tlo, thi]: two pairs at
+  // a time (independent chains of additions; each sum keeps its own order)
+  size_t u = 0;
+  for (; u + 1 < upd_.size(); u += 2) diff_sums(&upd_[u], &upd_[u + 1]);
+  if (u < upd_.size()) diff_sums(&upd_[u], nullptr);
+  // 3. the terms of the affected curves
+  u = 0;
+  for (size_t a = 0; a < aff_c_.size(); ++a) {
+    int64_t i = aff_c_[a];
+    const auto& o = m.opposites()[i];
+    double sq[2] = {sq_[i * 2], sq_[i * 2 + 1]};
+    for (; u < upd_.size() && upd_[u].a == a; ++u) sq[upd_[u].k] = upd_[u].sq;
     new_ct_[a] = term_from(i, sq[0], sq[1], cur_len(i), cur_len(o[0].curve), cur_len(o[1].curve));
     d_cs_ += new_ct_[a].cs - ccs_[i];
     d_ce_ += new_ct_[a].ce - cce_[i];
@@ -405,24 +486,31 @@ bool TrialEngine::monotone(const double* q) const {
 
 bool TrialEngine::valid_local() {
   const double* X = x.data();
+  moved_shapes();
   // no new hairpin: along an interior curve, the joints next to the moved points may not turn
   // back (consecutive segments with a negative dot product) more often than before the move
-  auto px = [&](int64_t pt, int d, bool before) {
-    return before && pt_stamp_[pt] == stamp_ ? saved_xy_[size_t(2 * pt_slot_[pt] + d)] : X[2 * pt + d];
+  auto turns = [&](const double* y, int64_t jlo, int64_t jhi) {
+    int64_t n = 0;
+    for (int64_t j = jlo; j <= jhi; ++j) {
+      const double ax = y[2 * j] - y[2 * j - 2], ay = y[2 * j + 1] - y[2 * j - 1];
+      const double bx = y[2 * j + 2] - y[2 * j], by = y[2 * j + 3] - y[2 * j + 1];
+      if (ax * bx + ay * by < 0.0) ++n;
+    }
+    return n;
   };
+  double* old = hair_buf_.data();  // the curve's points jlo-1 .. jhi+1 before the move
   for (const Range& r : moved_) {
     if (!interior_mask_[r.c]) continue;
     const int64_t base = r.c * p_;
     const int64_t jlo = std::max<int64_t>(1, r.lo - 1), jhi = std::min<int64_t>(p_ - 2, r.hi + 1);
-    int64_t turns[2] = {0, 0};
-    for (int b = 0; b < 2; ++b)
-      for (int64_t j = jlo; j <= jhi; ++j) {
-        const int64_t i0 = base + j - 1, i1 = base + j, i2 = base + j + 1;
-        const double ax = px(i1, 0, b) - px(i0, 0, b), ay = px(i1, 1, b) - px(i0, 1, b);
-        const double bx = px(i2, 0, b) - px(i1, 0, b), by = px(i2, 1, b) - px(i1, 1, b);
-        if (ax * bx + ay * by < 0.0) ++turns[b];
-      }
-    if (turns[0] > turns[1]) return false;
+    const double* q = X + 2 * base;
+    for (int64_t j = jlo - 1; j <= jhi + 1; ++j) {
+      const int64_t pt = base + j;
+      const bool saved = pt_stamp_[pt] == stamp_;
+      old[2 * j] = saved ? saved_xy_[size_t(2 * pt_slot_[pt])] : q[2 * j];
+      old[2 * j + 1] = saved ? saved_xy_[size_t(2 * pt_slot_[pt] + 1)] : q[2 * j + 1];
+    }
+    if (turns(q, jlo, jhi) > turns(old, jlo, jhi)) return false;
   }
   // sub-quads next to the moved points, and the signed areas of the blocks touched
   for (size_t s = 0; s < moved_.size(); ++s) {
@@ -450,60 +538,190 @@ bool TrialEngine::valid_local() {
     }
     if (!(a > 0.0)) return false;
   }
-  // crossings: moved segments against every segment bounding the blocks touched, culled by
-  // the bounding boxes of the candidate curve, of the moved range and of chunks of it
-  constexpr int64_t kChunk = 6;
-  for (size_t s = 0; s < moved_.size(); ++s) {
-    const Range& r = moved_[s];
-    int64_t slo = std::max<int64_t>(r.lo - 1, 0), shi = std::min<int64_t>(r.hi, p_ - 2);
-    const double* q = X + r.c * p_ * 2;
-    chunk_box_.clear();
-    double bb[4] = {q[2 * slo], q[2 * slo + 1], q[2 * slo], q[2 * slo + 1]};
-    for (int64_t c0 = slo; c0 <= shi; c0 += kChunk) {
-      int64_t c1 = std::min(shi, c0 + kChunk - 1);
-      double cb[4] = {q[2 * c0], q[2 * c0 + 1], q[2 * c0], q[2 * c0 + 1]};
-      for (int64_t j = c0 + 1; j <= c1 + 1; ++j) {
-        cb[0] = std::min(cb[0], q[2 * j]);
-        cb[1] = std::min(cb[1], q[2 * j + 1]);
-        cb[2] = std::max(cb[2], q[2 * j]);
-        cb[3] = std::max(cb[3], q[2 * j + 1]);
+  // crossings: moved segments against every segment bounding the blocks touched
+  cand_.clear();
+  for (int64_t b : aff_b_)
+    for (int sd = 0; sd < 4; ++sd) {
+      int64_t cc = m.side_curve(b, sd);
+      if (cand_stamp_[cc] != stamp_) {
+        cand_stamp_[cc] = stamp_;
+        cand_.push_back(cc);
       }
-      chunk_box_.insert(chunk_box_.end(), cb, cb + 4);
-      bb[0] = std::min(bb[0], cb[0]);
-      bb[1] = std::min(bb[1], cb[1]);
-      bb[2] = std::max(bb[2], cb[2]);
-      bb[3] = std::max(bb[3], cb[3]);
     }
-    const int64_t nchunk = int64_t(chunk_box_.size() / 4);
-    for (int64_t b : aff_b_)
-      for (int sd = 0; sd < 4; ++sd) {
-        int64_t cc = m.side_curve(b, sd);
-        const double* cb = c_stamp_[cc] == stamp_ ? &new_bbox_[4 * c_slot_[cc]] : &bbox_[4 * cc];
-        if (cb[2] < bb[0] || cb[0] > bb[2] || cb[3] < bb[1] || cb[1] > bb[3]) continue;
-        const double* o = X + cc * p_ * 2;
-        // a curve whose segments all advance along its chord cannot cross itself
-        if (cc == r.c && monotone(q)) continue;
-        for (int64_t k = 0; k + 1 < p_; ++k) {
-          const double *e0 = o + 2 * k, *e1 = e0 + 2;
-          double lx = std::min(e0[0], e1[0]), hx = std::max(e0[0], e1[0]);
-          double ly = std::min(e0[1], e1[1]), hy = std::max(e0[1], e1[1]);
-          if (hx < bb[0] || lx > bb[2] || hy < bb[1] || ly > bb[3]) continue;
-          for (int64_t ch = 0; ch < nchunk; ++ch) {
-            const double* kb = &chunk_box_[4 * ch];
-            if (hx < kb[0] || lx > kb[2] || hy < kb[1] || ly > kb[3]) continue;
-            int64_t j1 = std::min(shi, slo + (ch + 1) * kChunk - 1);
-            for (int64_t j = slo + ch * kChunk; j <= j1; ++j) {
-              if (cc == r.c && k == j) continue;
-              if (segments_cross(q + 2 * j, q + 2 * j + 2, e0, e1)) return false;
-            }
-          }
+  build_grid();
+  for (size_t s = 0; s < moved_.size(); ++s)
+    if (!crossing_free(s)) return false;
+  return true;
+}
+
+namespace {
+inline bool boxes_apart(const double* a, const double* b) {
+  return a[2] < b[0] || a[0] > b[2] || a[3] < b[1] || a[1] > b[3];
+}
+}  // namespace
+
+void TrialEngine::curve_chunk_boxes(const double* q, double* out) const {
+  for (int64_t ch = 0; ch < nch_; ++ch) {
+    const int64_t j0 = ch * kChunk, j1 = std::min(p_ - 1, j0 + kChunk);
+    double* cb = out + 4 * ch;
+    cb[0] = cb[2] = q[2 * j0];
+    cb[1] = cb[3] = q[2 * j0 + 1];
+    for (int64_t j = j0 + 1; j <= j1; ++j) {
+      cb[0] = std::min(cb[0], q[2 * j]);
+      cb[1] = std::min(cb[1], q[2 * j + 1]);
+      cb[2] = std::max(cb[2], q[2 * j]);
+      cb[3] = std::max(cb[3], q[2 * j + 1]);
+    }
+  }
+}
+
+void TrialEngine::moved_shapes() {
+  if (shape_stamp_ == stamp_) return;
+  shape_stamp_ = stamp_;
+  const size_t nm = moved_.size();
+  new_shoe_.resize(nm);
+  new_bbox_.resize(4 * nm);
+  new_cbox_.resize(nm * size_t(nch_ * 4));
+  for (size_t s = 0; s < nm; ++s)
+    curve_shape(moved_[s].c, new_shoe_[s], &new_bbox_[4 * s], &new_cbox_[s * size_t(nch_ * 4)]);
+}
+
+// Moved segments of slot s against every segment of the candidate curves (each curve once),
+// culled by curve, chunk and segment bounding boxes (culling only what cannot cross). A pair
+// of two moved segments is tested once: in the pass of the earlier slot.
+TrialEngine::Span TrialEngine::span(size_t s) const {
+  const Range& r = moved_[s];
+  Span sp;
+  sp.slo = std::max<int64_t>(r.lo - 1, 0);
+  sp.shi = std::min<int64_t>(r.hi, p_ - 2);
+  sp.mlo = sp.slo / kChunk;
+  sp.mhi = sp.shi / kChunk;
+  sp.q = x.data() + r.c * p_ * 2;
+  sp.mb = &new_cbox_[s * size_t(nch_ * 4)];
+  return sp;
+}
+
+bool TrialEngine::crossing_free(size_t s) {
+  const Span sp = span(s);
+  const int64_t mlo = sp.mlo, mhi = sp.mhi;
+  const double* mb = sp.mb;
+  double bb[4] = {mb[4 * mlo], mb[4 * mlo + 1], mb[4 * mlo + 2], mb[4 * mlo + 3]};
+  for (int64_t ch = mlo + 1; ch <= mhi; ++ch) {
+    bb[0] = std::min(bb[0], mb[4 * ch]);
+    bb[1] = std::min(bb[1], mb[4 * ch + 1]);
+    bb[2] = std::max(bb[2], mb[4 * ch + 2]);
+    bb[3] = std::max(bb[3], mb[4 * ch + 3]);
+  }
+  int self_mono = -1;  // a curve whose segments all advance along its chord cannot cross itself
+  if (grid_n_ == 0) {
+    for (int64_t cc : cand_)
+      if (!candidate_free(s, sp, cc, bb, self_mono)) return false;
+    return true;
+  }
+  // many curves moved (a refresh): only the candidates in the grid cells that bb covers
+  if (++visit_id_ == 0) {
+    std::fill(visit_.begin(), visit_.end(), 0u);
+    visit_id_ = 1;
+  }
+  const int64_t i0 = grid_cell(bb[0], 0), i1 = grid_cell(bb[2], 0), k0 = grid_cell(bb[1], 1), k1 = grid_cell(bb[3], 1);
+  for (int64_t i = i0; i <= i1; ++i)
+    for (int64_t k = k0; k <= k1; ++k)
+      for (int64_t u = grid_start_[i * grid_n_ + k]; u < grid_start_[i * grid_n_ + k + 1]; ++u) {
+        const int64_t cc = grid_items_[size_t(u)];
+        if (visit_[cc] == visit_id_) continue;
+        visit_[cc] = visit_id_;
+        if (!candidate_free(s, sp, cc, bb, self_mono)) return false;
+      }
+  return true;
+}
+
+// Moved segments of slot s (bounding box bb) against every segment of candidate curve cc.
+bool TrialEngine::candidate_free(size_t s, const Span& sp, int64_t cc, const double* bb, int& self_mono) const {
+  const Range& r = moved_[s];
+  const int64_t slo = sp.slo, shi = sp.shi, mlo = sp.mlo, mhi = sp.mhi;
+  const double *q = sp.q, *mb = sp.mb;
+  const bool cc_moved = c_stamp_[cc] == stamp_;
+  const int64_t cslot = cc_moved ? c_slot_[cc] : -1;
+  if (boxes_apart(cc_moved ? &new_bbox_[4 * cslot] : &bbox_[4 * cc], bb)) return true;
+  if (cc == r.c) {
+    if (self_mono < 0) self_mono = monotone(q) ? 1 : 0;
+    if (self_mono) return true;
+  }
+  // segments of cc moved in an earlier slot were tested against all of r.c in its pass
+  int64_t xlo = 1, xhi = 0;
+  if (cc_moved && cslot < int64_t(s)) {
+    xlo = std::max<int64_t>(moved_[cslot].lo - 1, 0);
+    xhi = std::min<int64_t>(moved_[cslot].hi, p_ - 2);
+  }
+  const double* ob = cc_moved ? &new_cbox_[size_t(cslot) * size_t(nch_ * 4)] : &cbox_[cc * nch_ * 4];
+  const double* o = x.data() + cc * p_ * 2;
+  for (int64_t och = 0; och < nch_; ++och) {
+    if (boxes_apart(ob + 4 * och, bb)) continue;
+    const int64_t k0 = och * kChunk, k1 = std::min(p_ - 2, k0 + kChunk - 1);
+    for (int64_t mch = mlo; mch <= mhi; ++mch) {
+      const double* kb = mb + 4 * mch;
+      if (boxes_apart(ob + 4 * och, kb)) continue;
+      const int64_t j0 = std::max(slo, mch * kChunk), j1 = std::min(shi, mch * kChunk + kChunk - 1);
+      for (int64_t k = k0; k <= k1; ++k) {
+        if (k >= xlo && k <= xhi) continue;
+        const double *e0 = o + 2 * k, *e1 = e0 + 2;
+        const double sb[4] = {std::min(e0[0], e1[0]), std::min(e0[1], e1[1]), std::max(e0[0], e1[0]),
+                              std::max(e0[1], e1[1])};
+        if (boxes_apart(sb, kb)) continue;
+        for (int64_t j = j0; j <= j1; ++j) {
+          if (cc == r.c && k == j) continue;
+          if (segments_cross(q + 2 * j, q + 2 * j + 2, e0, e1)) return false;
         }
       }
+    }
   }
   return true;
 }
 
+int64_t TrialEngine::grid_cell(double v, int a) const {
+  const double r = (v - grid_lo_[a]) / grid_h_[a];
+  return r <= 0.0 ? 0 : std::min<int64_t>(grid_n_ - 1, int64_t(r));
+}
+
+// A uniform grid of the candidates' bounding boxes, used when many curves moved at once.
+void TrialEngine::build_grid() {
+  grid_n_ = 0;
+  if (moved_.size() < kGridMoved) return;
+  auto box = [&](int64_t cc) { return c_stamp_[cc] == stamp_ ? &new_bbox_[4 * c_slot_[cc]] : &bbox_[4 * cc]; };
+  double lo[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  double hi[2] = {-lo[0], -lo[1]};
+  for (int64_t cc : cand_)
+    for (int a = 0; a < 2; ++a) {
+      lo[a] = std::min(lo[a], box(cc)[a]);
+      hi[a] = std::max(hi[a], box(cc)[2 + a]);
+    }
+  grid_n_ = std::max<int64_t>(1, int64_t(std::sqrt(double(cand_.size()))));
+  for (int a = 0; a < 2; ++a) {
+    grid_lo_[a] = lo[a];
+    grid_h_[a] = hi[a] > lo[a] ? (hi[a] - lo[a]) / double(grid_n_) : 1.0;
+  }
+  grid_start_.assign(size_t(grid_n_ * grid_n_ + 1), 0);
+  for (int pass = 0; pass < 2; ++pass) {
+    if (pass == 1) {
+      for (size_t k = 1; k < grid_start_.size(); ++k) grid_start_[k] += grid_start_[k - 1];
+      grid_items_.resize(size_t(grid_start_.back()));
+      grid_fill_.assign(grid_start_.begin(), grid_start_.end() - 1);
+    }
+    for (int64_t cc : cand_) {
+      const double* b = box(cc);
+      for (int64_t i = grid_cell(b[0], 0); i <= grid_cell(b[2], 0); ++i)
+        for (int64_t k = grid_cell(b[1], 1); k <= grid_cell(b[3], 1); ++k) {
+          if (pass == 0)
+            ++grid_start_[i * grid_n_ + k + 1];
+          else
+            grid_items_[size_t(grid_fill_[i * grid_n_ + k]++)] = cc;
+        }
+    }
+  }
+}
+
 void TrialEngine::accept() {
+  moved_shapes();
   for (const Range& r : moved_) dirty_[r.c] = 1;
   for (size_t s = 0; s < moved_.size(); ++s) {
     int64_t c = moved_[s].c;
@@ -512,6 +730,7 @@ void TrialEngine::accept() {
     len_[c] = new_len_[s];
     shoe_[c] = new_shoe_[s];
     std::copy(&new_bbox_[4 * s], &new_bbox_[4 * s] + 4, &bbox_[4 * c]);
+    std::copy(&new_cbox_[s * size_t(nch_ * 4)], &new_cbox_[(s + 1) * size_t(nch_ * 4)], &cbox_[c * nch_ * 4]);
   }
   for (size_t a = 0; a < aff_c_.size(); ++a) {
     ccs_[aff_c_[a]] = new_ct_[a].cs;
@@ -528,7 +747,7 @@ void TrialEngine::accept() {
 }
 
 void TrialEngine::reject() {
-  for (size_t s = 0; s < saved_idx_.size(); ++s) {
+  for (int64_t s = 0; s < n_saved_; ++s) {
     x[2 * saved_idx_[s]] = saved_xy_[2 * s];
     x[2 * saved_idx_[s] + 1] = saved_xy_[2 * s + 1];
   }

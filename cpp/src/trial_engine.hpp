@@ -76,12 +76,24 @@ class TrialEngine {
   std::vector<uint8_t> dirty_;  // curves moved since the last refresh
   bool all_dirty_ = true;
   std::vector<double> resample_buf_;
-  std::vector<int64_t> saved_idx_;
+  std::vector<int64_t> saved_idx_;  // points saved in this trial: the first n_saved_ entries
+  int64_t n_saved_ = 0;
+  void save_point(int64_t pt) {  // keep the value before the trial, once per point
+    if (pt_stamp_[pt] == stamp_) return;
+    pt_stamp_[pt] = stamp_;
+    pt_slot_[pt] = n_saved_;
+    saved_idx_[size_t(n_saved_)] = pt;
+    saved_xy_[size_t(2 * n_saved_)] = x[2 * pt];
+    saved_xy_[size_t(2 * n_saved_ + 1)] = x[2 * pt + 1];
+    ++n_saved_;
+  }
+  void touch_curve(int64_t c, int64_t lo, int64_t hi);  // mark points lo..hi of c as moved
   std::vector<int64_t> saved_v_, saved_t_;
   std::vector<double> saved_vval_, saved_tval_;
   void resample_exterior(int64_t c);
   std::vector<double> saved_xy_;
-  std::vector<double> new_len_, new_shoe_, new_bbox_;   // per moved slot
+  // per moved slot: length (delta), shoelace sum, bounding box, chunk boxes (moved_shapes)
+  std::vector<double> new_len_, new_shoe_, new_bbox_;
   std::vector<int64_t> aff_c_, aff_k_, aff_b_;
   std::vector<CurveTerm> new_ct_;
   // cached distances a_j (k = 0) and b_j (k = 1) of each interior curve, and sum of A_j^2
@@ -89,18 +101,51 @@ class TrialEngine {
   struct PairUpdate {
     int64_t i, jlo, jhi;
     int k;
-    size_t off;
-    double sq;
+    size_t off;  // dscratch_[off ..]: new distances jlo..jhi
+    double sq;   // sum of A_j^2 after the move
+    int64_t tlo, thi;  // the second differences that changed
+    size_t base;       // dscratch_[base ..]: distances tlo-1 .. thi+1 after the move
+    size_t a;          // index into aff_c_
   };
+  void diff_sums(PairUpdate* u0, PairUpdate* u1) const;
   std::vector<PairUpdate> upd_;
-  std::vector<double> dscratch_;
+  std::vector<double> dscratch_;  // distances of the pairs in upd_ after the move (2 nc p: p a pair at most)
+  mutable std::vector<double> seg_buf_;  // p: segment lengths of one curve (curve_length)
+  std::vector<double> hair_buf_;         // 2p: one curve's points before the move (valid_local)
   std::vector<double> cos2_;  // cos^2 section weights, [(w - 1) * (p + 1) + |j - j_c|]
   void pair_distances(int64_t i, int k, int64_t jlo, int64_t jhi, double* out) const;
   CurveTerm term_from(int64_t i, double sq0, double sq1, double li, double la, double lb) const;
-  std::vector<double> new_cv_, new_area_, chunk_box_;
+  std::vector<double> new_cv_, new_area_;
+  // Crossing test: bounding boxes of fixed chunks of kChunk segments of every curve (current
+  // state), and of the moved curves after the move (per moved slot).
+  static constexpr int64_t kChunk = 6;
+  int64_t nch_ = 1;  // chunks per curve
+  std::vector<double> cbox_, new_cbox_;
+  uint32_t shape_stamp_ = 0;  // stamp_ of the trial new_shoe_, new_bbox_, new_cbox_ are for
+  std::vector<int64_t> cand_;
+  void curve_chunk_boxes(const double* q, double* out) const;
+  // new_shoe_, new_bbox_, new_cbox_ of the moved curves (only needed once a move is wanted)
+  void moved_shapes();
+  bool crossing_free(size_t s);  // moved slot s against the curves bounding the touched blocks
+  struct Span {  // the moved segments slo..shi of a slot, their chunks mlo..mhi and boxes mb
+    int64_t slo, shi, mlo, mhi;
+    const double *q, *mb;
+  };
+  Span span(size_t s) const;
+  bool candidate_free(size_t s, const Span& sp, int64_t cc, const double* bb, int& self_mono) const;
+  // moves of at least kGridMoved curves (refreshes) find their candidates in a uniform grid
+  static constexpr size_t kGridMoved = 8;
+  int64_t grid_n_ = 0;  // cells per axis, 0: no grid for this trial
+  double grid_lo_[2] = {0.0, 0.0}, grid_h_[2] = {1.0, 1.0};
+  std::vector<int64_t> grid_start_, grid_fill_, grid_items_;
+  std::vector<uint32_t> visit_;
+  uint32_t visit_id_ = 0;
+  void build_grid();
+  int64_t grid_cell(double v, int a) const;
   double d_cv_ = 0, d_cs_ = 0, d_ce_ = 0;
   void next_stamp();
-  void curve_stats(int64_t c, double& len, double& shoe, double* bb) const;
+  double curve_length(int64_t c) const;
+  void curve_shape(int64_t c, double& shoe, double* bb, double* cb) const;  // shoelace, boxes
   double cur_len(int64_t c) const;
   bool monotone(const double* q) const;  // every segment has a positive dot with the chord
 };
