@@ -156,3 +156,25 @@ def test_crlf_line_endings_and_header_only(tmp_path: Path) -> None:
     g.write_text("just a name\nand another line\n")
     with pytest.raises(InvalidGeometryError, match=re.escape(str(g)) + r": no coordinate lines found"):
         read_airfoil(g)
+
+
+
+# Lines that the reader still rejects although it takes text notes after the points and a line of
+# 4 numbers directly before them (the UIUC quirks, docs/formats.md).
+STILL_REJECTED = [
+    # As naca23021 of the UIUC database: '......' where a value is missing.
+    ("placeholder_among_points.dat", r":4: non-numeric line '0\.0 \.\.\.\.\.\.' among the coordinates"),
+    # A text line is a note only after the last point; here points follow it.
+    ("note_then_points.dat", r":5: non-numeric line 'lower surface follows' among the coordinates \(header lines "
+     r"must come before the first point, notes after the last\)"),
+    ("trailing_numbers.dat", r":9: expected 2 or 3 numbers \(x y \[extra\]\), found 1 in '0\.25' after the last "
+     r"point \(a line of numbers only is a broken point, not a note\)"),
+    ("four_numbers_in_header.dat", r":2: expected 2 or 3 numbers .*found 4 .*header line only directly before the "
+     r"first point"),
+]
+
+
+@pytest.mark.parametrize(("name", "msg"), STILL_REJECTED, ids=[n for n, _ in STILL_REJECTED])
+def test_still_rejected_next_to_the_uiuc_quirks(name: str, msg: str) -> None:
+    with pytest.raises(InvalidGeometryError, match=_f(name) + msg):
+        read_airfoil(BAD / name)

@@ -149,3 +149,61 @@ def test_numeric_looking_name_line_is_a_header(tmp_path: Path) -> None:
     f.write_text("0012\n" + "\n".join(f"{x} {y}" for x, y in naca("0012", 20).points) + "\n")
     af = parse_airfoil(f)
     assert af.header == ["0012"] and af.format == "selig"
+
+
+# --- UIUC quirks (issue 5): each variant of the same e387 file reads as the same loop ----------
+
+E387 = DATA / "uiuc_single" / "e387.dat"
+
+
+def _e387_variant(tmp_path: Path, name: str, fmt, before: str = "", after: str = "") -> Path:
+    """e387 rewritten with ``fmt(x, y)`` per point, ``before`` the points and ``after`` them."""
+    af = parse_airfoil(E387)
+    f = tmp_path / f"{name}.dat"
+    f.write_text(af.header[0] + "\n" + before + "\n".join(fmt(float(x), float(y)) for x, y in af.points) + "\n" + after)
+    return f
+
+
+def _same_loop(f: Path) -> None:
+    a, b = read_airfoil(E387), read_airfoil(f)
+    assert np.array_equal(a.points, b.points)
+    assert a.features.tolist() == b.features.tolist()
+
+
+def test_trailing_notes_are_ignored(tmp_path: Path) -> None:
+    notes = ["", "Didier Chevenard 9/11/14", "http://www.example.org/profil.html",
+             "0.038 camber instead of 0.05", "\t\t1.35 avec 10 de volet", "", "modif 0.99993 -> 1.00000"]
+    f = _e387_variant(tmp_path, "notes", lambda x, y: f"{x!r} {y!r}", after="\n".join(notes) + "\n")
+    _same_loop(f)
+    assert parse_airfoil(f).notes == [n.strip() for n in notes if n]
+
+
+def test_trailing_notes_after_a_lednicer_file(tmp_path: Path) -> None:
+    f = tmp_path / "led.dat"
+    _write_lednicer(f, parse_airfoil(E387).points, True)
+    f.write_text(f.read_text() + "\nSource: a magazine, 1987\n")
+    af = parse_airfoil(f)
+    assert af.format == "lednicer" and af.notes == ["Source: a magazine, 1987"]
+
+
+def test_tabs_blank_lines_and_fortran_d_exponents(tmp_path: Path) -> None:
+    # 0.0D0 style: the D exponent of Fortran double precision output; tabs between the columns.
+    f = _e387_variant(tmp_path, "fortran", lambda x, y: f"\t{x:.15E}\t{y:.15E}".replace("E", "D"))
+    _same_loop(f)
+    g = _e387_variant(tmp_path, "blank", lambda x, y: f"{x!r} {y!r}\n")  # a blank line after each point
+    _same_loop(g)
+
+
+def test_repeated_closing_point_is_dropped(tmp_path: Path) -> None:
+    af = parse_airfoil(E387)
+    f = _e387_variant(tmp_path, "closed", lambda x, y: f"{x!r} {y!r}",
+                      after=f"{float(af.points[0][0])!r} {float(af.points[0][1])!r}\n")
+    assert len(parse_airfoil(f).points) == len(af.points) + 1
+    _same_loop(f)
+
+
+def test_four_numbers_directly_before_the_points_are_a_header(tmp_path: Path) -> None:
+    # TASOPT files: a name line, then a line of 4 numbers (plot limits), then the points.
+    f = _e387_variant(tmp_path, "tasopt", lambda x, y: f"{x!r} {y!r}", before="  -2.0  3.0  -2.5  3.5\n")
+    _same_loop(f)
+    assert parse_airfoil(f).header[1] == "-2.0  3.0  -2.5  3.5"

@@ -7,9 +7,17 @@
 * **plain**: numbers only (2 or 3 columns; the third, e.g. a pressure coefficient, is ignored),
   one point sequence, implicitly closed.
 
-Everywhere: whitespace or commas between numbers, ``#`` starts a comment, and the lines before
-the first line of 2 or 3 numbers are header lines (so a name line such as ``0012`` or ``NaN``
-is a header). The counts line is recognised by content, not by the file name:
+Everywhere: whitespace (spaces, tabs) or commas between numbers, ``#`` starts a comment, blank
+lines are ignored, a Fortran ``D`` exponent (``0.25D-01``) is read as ``E``. The coordinates are
+the lines from the first to the last line of 2 or 3 numbers, and every line between must be one:
+
+* the lines before them are header lines (so a name line such as ``0012`` or ``NaN`` is a
+  header); a line of 4 or more numbers is a header line only directly before the first point
+  (TASOPT files put plot limits there);
+* the lines after them are notes (an author, a URL, a date) if each has a word that is not a
+  number; they are ignored. A line of numbers only there is a broken point: an error.
+
+A repeated closing point, and any repeated point, is removed by :class:`Loop`. The counts line is recognised by content, not by the file name:
 two integral numbers of at least 2, followed by a first point that lies at the leading-edge end
 of the file's x range (a Selig file's second point is at the trailing edge).
 """
@@ -18,6 +26,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
@@ -52,6 +61,8 @@ class AirfoilFile:
         (n, 2) points in loop order (a Lednicer file's upper surface reversed, then its lower).
     lines : numpy.ndarray
         (n,) 1-based line number of each point.
+    notes : list of str
+        Text lines after the last point (an author, a URL), ignored.
     """
 
     path: str
@@ -59,6 +70,7 @@ class AirfoilFile:
     header: list[str]
     points: np.ndarray
     lines: np.ndarray = field(repr=False)
+    notes: list[str] = field(default_factory=list)
 
 
 def _read_text(path: Path) -> str:
@@ -84,15 +96,67 @@ def _read_text(path: Path) -> str:
     return text
 
 
+# A Fortran double-precision exponent (``0.25D-01``): Python's float() does not read it.
+_FORTRAN_D = re.compile(r"([+-]?(?:\d+\.?\d*|\.\d+))[dD]([+-]?\d+)")
+
+
+def _number(token: str) -> float:
+    try:
+        return float(token)
+    except ValueError:
+        m = _FORTRAN_D.fullmatch(token)
+        if m is None:
+            raise
+        return float(f"{m[1]}e{m[2]}")
+
+
 def _numbers(tokens: list[str]) -> list[float] | None:
     try:
-        return [float(t) for t in tokens]
+        return [_number(t) for t in tokens]
     except ValueError:
         return None
 
 
+@dataclass(frozen=True)
+class _Line:
+    """One non-blank line of a file: its number, text, numbers (None if any token is not one)."""
+
+    no: int
+    text: str
+    nums: list[float] | None
+    blank_before: bool  # a blank (or comment-only) line came just before it
+
+    @property
+    def is_point(self) -> bool:
+        return self.nums is not None and 2 <= len(self.nums) <= 3
+
+
+def _split_lines(text: str) -> list[_Line]:
+    out: list[_Line] = []
+    blank = False
+    for lineno, raw in enumerate(text.splitlines(), start=1):
+        tokens = raw.split("#", 1)[0].replace(",", " ").split()
+        if not tokens:
+            blank = True
+            continue
+        out.append(_Line(lineno, raw.strip(), _numbers(tokens), blank))
+        blank = False
+    return out
+
+
+def _wrong_columns(p: Path, ln: _Line, why: str = "") -> InvalidGeometryError:
+    assert ln.nums is not None
+    return InvalidGeometryError(
+        f"{p}:{ln.no}: expected 2 or 3 numbers (x y [extra]), found {len(ln.nums)} in {ln.text!r}{why}")
+
+
 def parse_airfoil(path: str | os.PathLike[str]) -> AirfoilFile:
     """Parse an aerofoil file into points in loop order, keeping each point's line number.
+
+    The coordinates are the lines from the first to the last line of 2 or 3 numbers. Before them
+    come header lines (any text, a line of 1 number, and a line of 4 or more numbers directly
+    before the first point); after them, text notes (lines with a word that is not a number,
+    such as an author or a URL), which are ignored. Between them, every line must be a point.
 
     Parameters
     ----------
@@ -107,53 +171,58 @@ def parse_airfoil(path: str | os.PathLike[str]) -> AirfoilFile:
     ------
     InvalidGeometryError
         Missing, empty or binary file; a non-numeric line among the coordinates, a line with the
-        wrong number of columns, a NaN or inf, a coordinate above
-        :data:`mbtopo.constants.MAX_COORDINATE` (all naming ``file:line``); a Lednicer counts line
-        that does not match the points present; fewer than 3 points.
+        wrong number of columns (among the coordinates or after them), a NaN or inf, a
+        coordinate above :data:`mbtopo.constants.MAX_COORDINATE` (all naming ``file:line``); a
+        Lednicer counts line that does not match the points present; fewer than 3 points.
 
     Examples
     --------
     >>> import tempfile, pathlib
     >>> d = pathlib.Path(tempfile.mkdtemp())
-    >>> _ = (d / "tri.dat").write_text("my section\\n1 0\\n0 0.1\\n0 -0.1\\n")
+    >>> _ = (d / "tri.dat").write_text("my section\\n1 0\\n0 0.1\\n0 -0.1\\nby J. Smith\\n")
     >>> af = parse_airfoil(d / "tri.dat")
-    >>> af.format, af.header, af.lines.tolist()
-    ('selig', ['my section'], [2, 3, 4])
+    >>> af.format, af.header, af.lines.tolist(), af.notes
+    ('selig', ['my section'], [2, 3, 4], ['by J. Smith'])
     """
     p = Path(path)
-    text = _read_text(p)
-    header: list[str] = []
+    lines = _split_lines(_read_text(p))
+    first = next((k for k, ln in enumerate(lines) if ln.is_point), None)
+    if first is None:
+        wrong = next((ln for ln in lines if ln.nums is not None and len(ln.nums) > 3), None)
+        if wrong is not None:
+            raise _wrong_columns(p, wrong)
+        raise InvalidGeometryError(f"{p}: no coordinate lines found ({len(lines)} text line(s), no numbers)")
+    last = max(k for k, ln in enumerate(lines) if ln.is_point)
+    # A line of 4 or more numbers is a header line only directly before the first point (TASOPT
+    # files put plot limits there); elsewhere in the header it is a point with too many columns.
+    for k, ln in enumerate(lines[:first]):
+        if ln.nums is not None and len(ln.nums) > 3 and k != first - 1:
+            raise _wrong_columns(p, ln, " (a line of 4 or more numbers is a header line only directly "
+                                        "before the first point)")
+    # After the last point, a line of numbers only is a broken point, not a note.
+    for ln in lines[last + 1:]:
+        if ln.nums is not None:
+            raise _wrong_columns(p, ln, " after the last point (a line of numbers only is a broken point, "
+                                        "not a note)")
     rows: list[tuple[int, list[float], str]] = []  # (line number, numbers, raw text)
     blank_after: set[int] = set()  # indices into rows after which a blank line came
-    for lineno, raw in enumerate(text.splitlines(), start=1):
-        body = raw.split("#", 1)[0].replace(",", " ")
-        tokens = body.split()
-        if not tokens:
-            if rows:
-                blank_after.add(len(rows) - 1)
-            continue
-        nums = _numbers(tokens)
-        if not rows and (nums is None or len(nums) < 2):
-            header.append(raw.strip())  # a name line, even one that reads as a number ("0012", "NaN")
-            continue
-        if nums is None:
-            if rows:
-                raise InvalidGeometryError(
-                    f"{p}:{lineno}: non-numeric line {raw.strip()!r} among the coordinates "
-                    f"(header lines must come before the first point)")
-            header.append(raw.strip())
-            continue
-        if not 2 <= len(nums) <= 3:
+    for ln in lines[first:last + 1]:
+        if ln.nums is None:
             raise InvalidGeometryError(
-                f"{p}:{lineno}: expected 2 or 3 numbers (x y [extra]), found {len(nums)} in {raw.strip()!r}")
-        if not all(math.isfinite(v) for v in nums[:2]):
-            raise InvalidGeometryError(f"{p}:{lineno}: coordinate is not finite (NaN or inf) in {raw.strip()!r}")
-        if max(abs(nums[0]), abs(nums[1])) > constants.MAX_COORDINATE:
+                f"{p}:{ln.no}: non-numeric line {ln.text!r} among the coordinates "
+                f"(header lines must come before the first point, notes after the last)")
+        if not ln.is_point:
+            raise _wrong_columns(p, ln)
+        if not all(math.isfinite(v) for v in ln.nums[:2]):
+            raise InvalidGeometryError(f"{p}:{ln.no}: coordinate is not finite (NaN or inf) in {ln.text!r}")
+        if max(abs(ln.nums[0]), abs(ln.nums[1])) > constants.MAX_COORDINATE:
             raise InvalidGeometryError(
-                f"{p}:{lineno}: coordinate magnitude above {constants.MAX_COORDINATE:g} in {raw.strip()!r}")
-        rows.append((lineno, nums, raw.strip()))
-    if not rows:
-        raise InvalidGeometryError(f"{p}: no coordinate lines found ({len(header)} text line(s), no numbers)")
+                f"{p}:{ln.no}: coordinate magnitude above {constants.MAX_COORDINATE:g} in {ln.text!r}")
+        if ln.blank_before and rows:
+            blank_after.add(len(rows) - 1)
+        rows.append((ln.no, ln.nums, ln.text))
+    header = [ln.text for ln in lines[:first]]
+    notes = [ln.text for ln in lines[last + 1:]]
     fmt: FileFormat = "selig" if header else "plain"
     if _is_lednicer_counts(rows):
         pts_rows = _lednicer_rows(p, rows, blank_after)
@@ -165,8 +234,8 @@ def parse_airfoil(path: str | os.PathLike[str]) -> AirfoilFile:
         raise InvalidGeometryError(
             f"{p}: only {len(pts_rows)} coordinate line(s) ({span}); a loop needs at least 3 points")
     pts = np.array([r[1][:2] for r in pts_rows], dtype=np.float64)
-    lines = np.array([r[0] for r in pts_rows], dtype=np.int64)
-    return AirfoilFile(str(p), fmt, header, pts, lines)
+    line_nos = np.array([r[0] for r in pts_rows], dtype=np.int64)
+    return AirfoilFile(str(p), fmt, header, pts, line_nos, notes)
 
 
 def _is_lednicer_counts(rows: list[tuple[int, list[float], str]]) -> bool:
