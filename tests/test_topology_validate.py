@@ -10,7 +10,7 @@ import pytest
 from mbtopo.errors import TopologyError
 from mbtopo.geometry import Domain, Loop, naca
 from mbtopo.topology import Topology, examples
-from mbtopo.topology.validate import count_hairpins, diagnostics, find_crossings
+from mbtopo.topology.validate import _contacts, count_hairpins, diagnostics, find_crossings
 
 
 def _two_block_parts(amp: float = 0.0) -> tuple[Domain, list[list[float]], list[list[int]]]:
@@ -133,6 +133,9 @@ def _brute_force_crossings(t: Topology) -> set[tuple[int, int, int, int]]:
     def on(a, b, q):
         return min(a[0], b[0]) <= q[0] <= max(a[0], b[0]) and min(a[1], b[1]) <= q[1] <= max(a[1], b[1])
 
+    def boxes_meet(a1, b1, a2, b2):
+        return all(min(a1[d], b1[d]) <= max(a2[d], b2[d]) and min(a2[d], b2[d]) <= max(a1[d], b1[d]) for d in (0, 1))
+
     out = set()
     for i in range(len(segs)):
         ci, ki, a1, b1 = segs[i]
@@ -156,7 +159,7 @@ def _brute_force_crossings(t: Topology) -> set[tuple[int, int, int, int]]:
                     out.add((ci, ki, cj, kj))
                 continue
             o1, o2, o3, o4 = orient(a1, b1, a2), orient(a1, b1, b2), orient(a2, b2, a1), orient(a2, b2, b1)
-            if ((o1 > 0 > o2 or o1 < 0 < o2) and (o3 > 0 > o4 or o3 < 0 < o4)) or \
+            if ((o1 > 0 > o2 or o1 < 0 < o2) and (o3 > 0 > o4 or o3 < 0 < o4) and boxes_meet(a1, b1, a2, b2)) or \
                (o1 == 0 and on(a1, b1, a2)) or (o2 == 0 and on(a1, b1, b2)) or \
                (o3 == 0 and on(a2, b2, a1)) or (o4 == 0 and on(a2, b2, b1)):
                 out.add((ci, ki, cj, kj))
@@ -189,6 +192,19 @@ def test_crossings_match_brute_force_exhaustive(seed: int) -> None:
     t2 = t.with_points(pts)
     got = {(a, ka, b, kb) for a, ka, b, kb, _ in find_crossings(t2)}
     assert got == _brute_force_crossings(t2)
+
+
+def test_collinear_disjoint_segments_do_not_cross() -> None:
+    # Two segments on one line, apart (from the UIUC ames03 topology: a half of one split edge and
+    # a half of the next): the orientations are round-off (1e-21) with opposite signs both ways.
+    a1, b1 = [0.000287175287463121, -0.001609904661518256], [-0.004413176715291988, -0.00048567740452869733]
+    a2, b2 = [-0.013813880720802205, 0.00176277710945042], [-0.018514232723557313, 0.0028870043664399785]
+    seg = np.array([[a1, b1], [a2, b2]])
+    hit = _contacts(seg, np.array([0, 1]), np.array([0, 1]), np.zeros(2, dtype=bool), 1, np.array([[0, 1]]))
+    assert not hit.any()
+    # The same segments moved so that they cross are still found.
+    seg[1] = [[-0.002, -0.002], [-0.002, 0.002]]
+    assert _contacts(seg, np.array([0, 1]), np.array([0, 1]), np.zeros(2, dtype=bool), 1, np.array([[0, 1]])).all()
 
 
 def test_hairpins_are_counted() -> None:

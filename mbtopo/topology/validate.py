@@ -217,7 +217,11 @@ def _contacts(seg: np.ndarray, curve: np.ndarray, k: np.ndarray, closed: np.ndar
     a1, b1, a2, b2 = seg[i, 0], seg[i, 1], seg[j, 0], seg[j, 1]
     o1, o2 = _orient(a1, b1, a2), _orient(a1, b1, b2)
     o3, o4 = _orient(a2, b2, a1), _orient(a2, b2, b1)
-    hit = (np.sign(o1) * np.sign(o2) < 0) & (np.sign(o3) * np.sign(o4) < 0)
+    # Segments that cross share a point, so their bounding boxes overlap. The box test keeps the
+    # round-off of the orientations of nearly collinear, disjoint segments (1e-21 on the halves of
+    # two split edges in line, UIUC ames03) from reading as opposite signs, that is as a crossing.
+    boxes = ((np.minimum(a1, b1) <= np.maximum(a2, b2)) & (np.minimum(a2, b2) <= np.maximum(a1, b1))).all(axis=1)
+    hit = (np.sign(o1) * np.sign(o2) < 0) & (np.sign(o3) * np.sign(o4) < 0) & boxes
     hit |= (o1 == 0) & _on_segment(a1, b1, a2)
     hit |= (o2 == 0) & _on_segment(a1, b1, b2)
     hit |= (o3 == 0) & _on_segment(a2, b2, a1)
