@@ -98,13 +98,15 @@ def triangulate(domain: Domain, verts: Vertices, holes: list[np.ndarray] | None 
     for _ in range(constants.AUTOTOPO_RECOVERY_ROUNDS):
         xy, vl, vs, cons, walls = verts.assemble(domain)
         try:
-            tri = Delaunay(xy).simplices
+            dt = Delaunay(xy)
         except Exception as exc:  # qhull errors
             raise TopologyError(f"automatic topology: Delaunay triangulation failed ({exc})") from exc
+        tri = dt.simplices
         have = _edge_set(tri)
         missing = [(a, b) for a, b in cons if (min(a, b), max(a, b)) not in have]
         if not missing:
             break
+        _refuse_dropped_ends(domain, xy, vl, dt.coplanar, missing)
         new_a, new_b = [], []
         wall_of = {(a, b): li for a, b, li in walls}
         for li in range(len(verts.loop_s)):
@@ -160,6 +162,24 @@ def triangulate(domain: Domain, verts: Vertices, holes: list[np.ndarray] | None 
     tri = np.where((area < 0)[:, None], tri[:, [0, 2, 1]], tri)
     cset = {(min(a, b), max(a, b)) for a, b in cons}
     return xy, vl, vs, tri, cset
+
+
+def _refuse_dropped_ends(domain: Domain, xy: np.ndarray, vl: np.ndarray, coplanar: np.ndarray,
+                         missing: list[tuple[int, int]]) -> None:
+    """A missing edge with an end Qhull left out (too close to another point) is never recovered:
+    splitting it only adds points as close, doubling each round (UIUC rhodesg34r hung)."""
+    dropped = {int(i): int(v) for i, _, v in coplanar}
+    for a, b in missing:
+        for q in (a, b):
+            if q in dropped:
+                v = dropped[q]
+                where = f"loop {domain.loops[vl[q]].name!r}" if vl[q] >= 0 else "a wake or layer line"
+                other = xy[b if q == a else a]
+                raise TopologyError(
+                    f"automatic topology: the point {xy[q].round(9).tolist()} on {where} is "
+                    f"{float(np.hypot(*(xy[q] - xy[v]))):.3g} from the point {xy[v].round(9).tolist()}, too close "
+                    f"for the triangulation (Qhull left it out), so the edge to {other.round(9).tolist()} "
+                    f"cannot be recovered")
 
 
 def _inside_polygons(q: np.ndarray, polys: list[np.ndarray], holes: list[np.ndarray] | None) -> np.ndarray:
