@@ -52,13 +52,22 @@ def run(files: list[Path], out: Path, p: int, timeout: float) -> None:
     with out.open("a") as fh:
         for k, f in enumerate(todo, 1):
             jobs.put(str(f))
-            try:
-                _, status, msg, sec = results.get(timeout=timeout)
-            except queue.Empty:
-                proc.kill()
-                proc.join()
-                status, msg, sec = "fail", f"timeout: no result after {timeout:g} s", timeout
-                proc, jobs, results = _start(p)
+            t0 = time.perf_counter()
+            while True:
+                try:
+                    _, status, msg, sec = results.get(timeout=1.0)
+                    break
+                except queue.Empty:
+                    sec = time.perf_counter() - t0
+                    if proc.is_alive() and sec < timeout:
+                        continue
+                    msg = (f"timeout: no result after {timeout:g} s" if proc.is_alive() else
+                           f"the worker process died (exit code {proc.exitcode})")
+                    status = "fail"
+                    proc.kill()
+                    proc.join()
+                    proc, jobs, results = _start(p)
+                    break
             fh.write(json.dumps({"name": f.name, "status": status, "message": msg, "seconds": round(sec, 3)}) + "\n")
             fh.flush()
             if k % 50 == 0:
