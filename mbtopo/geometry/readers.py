@@ -17,9 +17,10 @@ the lines from the first to the last line of 2 or 3 numbers, and every line betw
 * the lines after them are notes (an author, a URL, a date) if each has a word that is not a
   number; they are ignored. A line of numbers only there is a broken point: an error.
 
-A repeated closing point, and any repeated point, is removed by :class:`Loop`. The counts line is recognised by content, not by the file name:
-two integral numbers of at least 2, followed by a first point that lies at the leading-edge end
-of the file's x range (a Selig file's second point is at the trailing edge).
+A repeated closing point, and any repeated point, is removed by :class:`Loop`. The counts line
+is recognised by content, not by the file name: two integral numbers of at least 2, followed by
+a first point that lies at the leading-edge end of the file's x range (a Selig file's second
+point is at the trailing edge).
 """
 
 from __future__ import annotations
