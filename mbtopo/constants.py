@@ -204,6 +204,14 @@ AUTOTOPO_MAX_SIZE_REL = 0.15
 AUTOTOPO_SHARP_TE_DEG = 315.0
 #: Two triangles are merged into one quad only if every corner of it is within this of 90 deg.
 AUTOTOPO_PAIR_MAX_DEV_DEG = 60.0
+#: Lines of block edges are dissolved (two rows of blocks merged) only if every merged block keeps
+#: its corners within these (degrees): ALGORITHMS.md §4.2 rule 7, the corners the processing
+#: targets of docs/automatic-topology.md can still reach [30, 150] from.
+AUTOTOPO_DISSOLVE_MIN_DEG = 45.0
+AUTOTOPO_DISSOLVE_MAX_DEG = 150.0
+#: ... and if the two block edges that become one side at a removed vertex turn by at most this
+#: (degrees): a larger kink is a corner in disguise.
+AUTOTOPO_DISSOLVE_MAX_KINK_DEG = 30.0
 #: Rounds of boundary recovery (splitting a missing wall or wake edge) before giving up.
 AUTOTOPO_RECOVERY_ROUNDS = 30
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from ... import constants
 from ...errors import MedialAxisError, TopologyError
@@ -12,6 +13,7 @@ from ..build import from_blocks
 from ..model import Topology
 from .boundary import place_on_loop, size_at
 from .olayer import o_layer_rings
+from .dissolve import dissolve_lines
 from .quads import pair_triangles, split_faces
 from .sizing import interior_size, loop_density, medial_tree
 from .steiner import encroaching, quadtree_points
@@ -34,7 +36,7 @@ def _wake_points(w_start: np.ndarray, w_end: np.ndarray, bpts: np.ndarray, bh: n
 
 
 def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = False,
-             min_gap_blocks: int = 1, density: float = 1.0) -> Topology:
+             min_gap_blocks: int = 1, density: float = 1.0, dissolve: bool = True) -> Topology:
     """Automatic, valid, conforming all-quad block topology of ``domain``.
 
     The medial axis gives the local feature size and the gap widths; wall vertices are placed
@@ -57,6 +59,10 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
         At least about this many triangle layers, so about twice as many blocks, across every gap.
     density : float
         Multiplies the number of blocks along walls (1 = default sizing).
+    dissolve : bool
+        Merge rows of blocks across lines of edges through 4-valent vertices while the merged
+        blocks keep good corners (ALGORITHMS.md §4.2 rule 7). Not done when
+        ``min_gap_blocks > 1``: it would merge the layers asked for across the gaps.
 
     Returns
     -------
@@ -157,11 +163,34 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
     if rings:
         faces.extend(_layer_faces(xy, vl, vs, verts, domain))
     vx, blocks = split_faces(domain, xy, vl, vs, faces, walls)
-    topo = from_blocks(domain, vx, blocks, p)
+    curves: dict[tuple[int, int], np.ndarray] = {}
+    if dissolve and min_gap_blocks == 1:  # dissolving would merge the layers asked for across gaps
+        vx, blocks, curves = dissolve_lines(vx, blocks, _protected(domain, xy, vl, vs, vx, cset, walls))
+    topo = from_blocks(domain, vx, blocks, p, interior_points=curves)
     errs = topo.errors()
     if errs:
         raise TopologyError(f"generate: the automatic topology is invalid ({len(errs)} problems; first: {errs[0]})")
     return topo
+
+
+def _protected(domain: Domain, xy: np.ndarray, vl: np.ndarray, vs: np.ndarray, vx: np.ndarray,
+               cset: set[tuple[int, int]], walls: dict[tuple[int, int], int]) -> set[int]:
+    """Vertices of the split layout that dissolving must keep: loop features, wake and layer lines."""
+    keep = set()
+    for li, lp in enumerate(domain.loops):
+        feats = lp.arclength[lp.features]
+        for v in np.flatnonzero(vl == li):
+            if np.any(np.abs(feats - vs[v]) <= 1e-12 * lp.length):
+                keep.add(int(v))
+    lines = [e for e in cset if e not in walls and (e[1], e[0]) not in walls]
+    pts = []
+    for a, b in lines:
+        keep.update((a, b))
+        pts.append(0.5 * (xy[a] + xy[b]))
+    if pts:
+        d, idx = cKDTree(vx).query(np.array(pts))
+        keep.update(int(i) for i, dd in zip(idx, d) if dd <= 1e-12 * domain.diagonal)
+    return keep
 
 
 def _layer_faces(xy: np.ndarray, vl: np.ndarray, vs: np.ndarray, verts: Vertices, domain: Domain) -> list[list[int]]:
