@@ -195,6 +195,8 @@ AUTOTOPO_MAX_TURN = 0.5235987755982988
 #: Growth of the block size per unit distance (boundary and interior): a neighbour is at most
 #: about 1.5 times its neighbour's size, the usual limit for smooth multiblock layouts.
 AUTOTOPO_GRADING = 0.8
+#: Growth of the size field per unit distance from the walls into the domain.
+AUTOTOPO_INTERIOR_GRADING = 0.8
 #: Smallest block size relative to the domain diagonal: a floor against a zero feature size.
 AUTOTOPO_MIN_SIZE_REL = 1e-5
 #: Largest block size relative to the domain diagonal.
@@ -212,6 +214,19 @@ AUTOTOPO_DISSOLVE_MAX_DEG = 150.0
 #: ... and if the two block edges that become one side at a removed vertex turn by at most this
 #: (degrees): a larger kink is a corner in disguise.
 AUTOTOPO_DISSOLVE_MAX_KINK_DEG = 30.0
+#: Pairing the triangles by chords (mbtopo.topology.generate.quads.chord_split): repair steps
+#: after the greedy pass before falling back to the midpoint split of every face, and the seed
+#: of their random choices (fixed: generate is deterministic).
+AUTOTOPO_MATCH_REPAIRS = 500
+AUTOTOPO_MATCH_SEED = 20241214
+#: Rounds of merging unpaired triangles with a neighbouring triangle and pairing again.
+AUTOTOPO_MATCH_MERGE_ROUNDS = 6
+#: A triangle split in three (a chord on each side, 3 blocks and a 3-valent centre) is chosen only
+#: after single chords: its sort key is this plus its number of crossed sides.
+AUTOTOPO_TRIPLE_COST = 1000
+#: The midpoint of a triangle's one crossed side (its fourth corner) is moved this fraction of the
+#: way to the next midpoint of its chord, so that the corner there is not flat (180 deg).
+AUTOTOPO_CHORD_PULL = 0.25
 #: Rounds of boundary recovery (splitting a missing wall or wake edge) before giving up.
 AUTOTOPO_RECOVERY_ROUNDS = 30
 

@@ -14,7 +14,7 @@ from ..model import Topology
 from .boundary import place_on_loop, size_at
 from .olayer import o_layer_rings
 from .dissolve import dissolve_lines
-from .quads import pair_triangles, split_faces
+from .quads import chord_split, pair_triangles, split_faces
 from .sizing import interior_size, loop_density, medial_tree
 from .steiner import encroaching, quadtree_points
 from .triangulate import Vertices, triangulate
@@ -162,15 +162,21 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
     faces = pair_triangles(xy, tri, cset)
     if rings:
         faces.extend(_layer_faces(xy, vl, vs, verts, domain))
-    vx, blocks = split_faces(domain, xy, vl, vs, faces, walls)
-    curves: dict[tuple[int, int], np.ndarray] = {}
-    if dissolve and min_gap_blocks == 1:  # dissolving would merge the layers asked for across gaps
-        vx, blocks, curves = dissolve_lines(vx, blocks, _protected(domain, xy, vl, vs, vx, cset, walls))
-    topo = from_blocks(domain, vx, blocks, p, interior_points=curves)
-    errs = topo.errors()
-    if errs:
-        raise TopologyError(f"generate: the automatic topology is invalid ({len(errs)} problems; first: {errs[0]})")
-    return topo
+    protect = dissolve and min_gap_blocks == 1  # dissolving would merge the layers asked for across gaps
+    errs: list = []
+    for split in (chord_split, split_faces):
+        made = split(domain, xy, vl, vs, faces, walls, cset) if split is chord_split else split(domain, xy, vl, vs, faces, walls)
+        if made is None:
+            continue
+        vx, blocks = made
+        curves: dict[tuple[int, int], np.ndarray] = {}
+        if protect:
+            vx, blocks, curves = dissolve_lines(vx, blocks, _protected(domain, xy, vl, vs, vx, cset, walls))
+        topo = from_blocks(domain, vx, blocks, p, interior_points=curves)
+        errs = topo.errors()
+        if not errs:
+            return topo
+    raise TopologyError(f"generate: the automatic topology is invalid ({len(errs)} problems; first: {errs[0]})")
 
 
 def _protected(domain: Domain, xy: np.ndarray, vl: np.ndarray, vs: np.ndarray, vx: np.ndarray,

@@ -126,5 +126,5 @@ def interior_size(xy: np.ndarray, bpts: np.ndarray, bh: np.ndarray, hmax: float)
     out = np.full(len(q), hmax)
     for k0 in range(0, len(q), 2048):
         d = np.hypot(q[k0:k0 + 2048, None, 0] - bpts[None, :, 0], q[k0:k0 + 2048, None, 1] - bpts[None, :, 1])
-        out[k0:k0 + 2048] = np.minimum(hmax, (bh[None, :] + constants.AUTOTOPO_GRADING * d).min(axis=1))
+        out[k0:k0 + 2048] = np.minimum(hmax, (bh[None, :] + constants.AUTOTOPO_INTERIOR_GRADING * d).min(axis=1))
     return out
