@@ -208,10 +208,15 @@ def _candidates(faces: list[list[int]]) -> tuple[dict[tuple[int, int], list[tupl
     tris = [fi for fi, f in enumerate(faces) if len(f) == 3]
     cands = []
     for t in tris:
+        f = faces[t]
         for k in range(3):
             c = _chord(faces, owner, t, k)
             if c is not None:
                 cands.append((len(c[0]), t, c[1], c[0], k))
+            key = (min(f[k], f[(k + 1) % 3]), max(f[k], f[(k + 1) % 3]))
+            if len(owner[key]) == 1:
+                # last resort: a midpoint on the triangle's own wall side (a flat corner there)
+                cands.append((constants.AUTOTOPO_WALL_CAP_COST, t, None, [key], k))
     return owner, tris, cands
 
 
