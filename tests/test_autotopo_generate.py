@@ -104,9 +104,6 @@ def test_cli_topology(tmp_path: Path) -> None:
     assert r2.returncode != 0 and "already exists" in r2.stderr
 
 
-@pytest.mark.xfail(strict=True, reason="measured: at p = 6 the wall arc sampled at 6 points near the "
-                   "leading edge crosses a straight interior curve (curves 492/495 near (-0.049, 0.081)); "
-                   "the same 342 blocks are valid at p = 3-5, 8, 10, 20. Validity must not depend on p.")
 def test_naca0012_box5_valid_at_every_p():
     dom = Domain.from_files([Path(__file__).parent / "data" / "uiuc_single" / "naca0012.dat"], farfield="box:5")
     for p in (3, 4, 5, 6, 8, 10):
