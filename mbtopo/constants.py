@@ -219,8 +219,9 @@ AUTOTOPO_DISSOLVE_MAX_KINK_DEG = 30.0
 #: of their random choices (fixed: generate is deterministic).
 AUTOTOPO_MATCH_REPAIRS = 500
 AUTOTOPO_MATCH_SEED = 20241214
-#: Rounds of merging unpaired triangles with a neighbouring triangle and pairing again.
-AUTOTOPO_MATCH_MERGE_ROUNDS = 6
+#: Rounds of merging unpaired (or only wall-cap pairable) triangles with a neighbouring triangle
+#: and pairing again, before the fallback to the midpoint split of every face.
+AUTOTOPO_MATCH_MERGE_ROUNDS = 10
 #: A triangle split in three (a chord on each side, 3 blocks and a 3-valent centre) is chosen only
 #: after single chords: its sort key is this plus its number of crossed sides.
 AUTOTOPO_TRIPLE_COST = 1000

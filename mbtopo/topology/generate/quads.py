@@ -138,7 +138,8 @@ def _match(tris: list[int], cands: list[tuple[int, int, int | None, list[tuple[i
 
     Greedy, shortest chords first; then a bounded, seeded repair: an unpaired triangle takes
     the chord of its that conflicts with the fewest chosen ones, those are dropped, and the
-    freed triangles are paired greedily again.
+    freed triangles are paired greedily again. Wall caps are allowed only in the second half
+    of the repair steps.
     """
     cands = sorted(cands, key=lambda z: (z[0], z[1], z[4]))
     
@@ -171,19 +172,24 @@ def _match(tris: list[int], cands: list[tuple[int, int, int | None, list[tuple[i
         for e in sides[ci]:
             side_of.pop(e, None)
 
-    def greedy() -> None:
+    def greedy(caps: bool) -> None:
         for ci in range(len(cands)):
-            if ci not in chosen and free(ci):
+            if ci not in chosen and free(ci) and (caps or cands[ci][0] < constants.AUTOTOPO_WALL_CAP_COST):
                 take(ci)
 
-    greedy()
+    greedy(False)
     rng = np.random.default_rng(constants.AUTOTOPO_MATCH_SEED)
-    for _ in range(constants.AUTOTOPO_MATCH_REPAIRS):
+    for step in range(constants.AUTOTOPO_MATCH_REPAIRS):
+        caps = step >= constants.AUTOTOPO_MATCH_REPAIRS // 2  # wall caps only in the second half
+        if caps:
+            greedy(True)
         open_ = [t for t in tris if t not in tri_of]
         if not open_:
             break
         t = open_[int(rng.integers(len(open_)))]
-        opts = by_tri[t]
+        opts = [ci for ci in by_tri[t] if caps or cands[ci][0] < constants.AUTOTOPO_WALL_CAP_COST]
+        if not opts:
+            continue
         cost = [len({tri_of[u] for u in ends[ci] if u in tri_of} | {side_of[e] for e in sides[ci] if e in side_of})
                 for ci in opts]
         best = [ci for ci, c in zip(opts, cost) if c == min(cost)]
@@ -191,7 +197,7 @@ def _match(tris: list[int], cands: list[tuple[int, int, int | None, list[tuple[i
         for cj in {tri_of[u] for u in ends[ci] if u in tri_of} | {side_of[e] for e in sides[ci] if e in side_of}:
             drop(cj)
         take(ci)
-        greedy()
+        greedy(caps)
     open_ = {t for t in tris if t not in tri_of}
     if open_:
         return open_
@@ -279,6 +285,11 @@ def chord_split(domain: Domain, xy: np.ndarray, vl: np.ndarray, vs: np.ndarray, 
     faces = [list(f) for f in faces]
     for _ in range(constants.AUTOTOPO_MATCH_MERGE_ROUNDS):
         owner, tris, cands = _candidates(faces)
+        # a triangle that only a wall cap could pair is merged with a neighbouring triangle first
+        paired = {t for c in cands if c[0] < constants.AUTOTOPO_WALL_CAP_COST for t in (c[1], c[2])}
+        if _merge_lonely(xy, faces, owner, set(tris) - paired, constraints):
+            faces = [f for f in faces if f]
+            continue
         chosen = _match(tris, _with_triples(cands))
         if not isinstance(chosen, set):
             break
