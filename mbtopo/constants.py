@@ -231,6 +231,11 @@ AUTOTOPO_WALL_CAP_COST = 2000
 #: The midpoint of a triangle's one crossed side (its fourth corner) is moved this fraction of the
 #: way to the next midpoint of its chord, so that the corner there is not flat (180 deg).
 AUTOTOPO_CHORD_PULL = 0.25
+#: Laplacian smoothing of the free vertices of the block layout before dissolving
+#: (mbtopo.topology.generate.smooth): sweeps, and the fraction of the way to the neighbours'
+#: mean moved per sweep (a move that would make a convex block non-convex is undone).
+AUTOTOPO_SMOOTH_ITERATIONS = 20
+AUTOTOPO_SMOOTH_RELAX = 0.5
 #: Rounds of boundary recovery (splitting a missing wall or wake edge) before giving up.
 AUTOTOPO_RECOVERY_ROUNDS = 30
 

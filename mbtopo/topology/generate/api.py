@@ -15,6 +15,7 @@ from .boundary import place_on_loop, size_at
 from .olayer import o_layer_rings
 from .dissolve import dissolve_lines
 from .quads import chord_split, pair_triangles, split_faces
+from .smooth import smooth_vertices
 from .sizing import interior_size, loop_density, medial_tree
 from .steiner import encroaching, quadtree_points
 from .triangulate import Vertices, triangulate
@@ -162,21 +163,36 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
     faces = pair_triangles(xy, tri, cset)
     if rings:
         faces.extend(_layer_faces(xy, vl, vs, verts, domain))
-    protect = dissolve and min_gap_blocks == 1  # dissolving would merge the layers asked for across gaps
+    merge = dissolve and min_gap_blocks == 1  # dissolving would merge the layers asked for across gaps
     errs: list = []
     for split in (chord_split, split_faces):
         made = split(domain, xy, vl, vs, faces, walls, cset) if split is chord_split else split(domain, xy, vl, vs, faces, walls)
         if made is None:
             continue
         vx, blocks = made
-        curves: dict[tuple[int, int], np.ndarray] = {}
-        if protect:
-            vx, blocks, curves = dissolve_lines(vx, blocks, _protected(domain, xy, vl, vs, vx, cset, walls))
-        topo = from_blocks(domain, vx, blocks, p, interior_points=curves)
-        errs = topo.errors()
-        if not errs:
-            return topo
+        keep = _protected(domain, xy, vl, vs, vx, cset, walls)
+        for smoothed in (True, False):
+            vb = vx
+            if smoothed:
+                fixed = np.zeros(len(vx), dtype=bool)
+                fixed[list(keep | _boundary_vertices(blocks))] = True
+                vb = smooth_vertices(vx, blocks, fixed)
+            curves: dict[tuple[int, int], np.ndarray] = {}
+            vd, bd = vb, blocks
+            if merge:
+                vd, bd, curves = dissolve_lines(vb, blocks, keep)
+            topo = from_blocks(domain, vd, bd, p, interior_points=curves)
+            errs = topo.errors()
+            if not errs:
+                return topo
     raise TopologyError(f"generate: the automatic topology is invalid ({len(errs)} problems; first: {errs[0]})")
+
+
+def _boundary_vertices(blocks: np.ndarray) -> set[int]:
+    """Vertices on block sides that only one block has."""
+    e = np.sort(np.vstack([blocks[:, [k, (k + 1) % 4]] for k in range(4)]), axis=1)
+    u, c = np.unique(e, axis=0, return_counts=True)
+    return set(u[c == 1].ravel().tolist())
 
 
 def _protected(domain: Domain, xy: np.ndarray, vl: np.ndarray, vs: np.ndarray, vx: np.ndarray,
