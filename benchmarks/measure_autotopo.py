@@ -1,0 +1,76 @@
+"""Figures of docs/automatic-topology.md: every Must-show case generated and processed.
+
+For each case of ``tests/test_autotopo_generate.py``: ``generate(p)``, then
+``optimise(Weights(), method="lbfgs", slide_boundary=True)`` (the settings of
+``tests/test_autotopo_targets.py``); prints a markdown table (blocks, free-vertex valences,
+corner angles at non-singular vertices before -> after, mean abs(theta - 90) at 4-valent
+vertices, C_t, times) and, with ``--figures``, writes ``docs/figures/autotopo_<case>.png``
+(before | after). Run with ``python benchmarks/measure_autotopo.py`` (never by the tests).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests"))
+
+from autotopo_targets import corner_figures, process  # noqa: E402
+from test_autotopo_generate import CASES  # noqa: E402
+
+from mbtopo.topology import generate  # noqa: E402
+from mbtopo.topology.report import valence_histogram  # noqa: E402
+
+
+def _fmt(f: dict) -> str:
+    return f"{f['min']:.1f} / {f['max']:.1f} / {f['outside']} / {f['mean4']:.1f}"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("-p", type=int, default=6)
+    ap.add_argument("--cases", default=",".join(sorted(CASES)))
+    ap.add_argument("--figures", action="store_true")
+    a = ap.parse_args()
+    print("| case | blocks | free valences | generate | corners before: min / max / outside [30,150] / mean4 "
+          "| after | C_t before -> after | processing |")
+    print("|---|---|---|---|---|---|---|---|")
+    for name in a.cases.split(","):
+        dom = CASES[name]()
+        t0 = time.perf_counter()
+        topo = generate(dom, p=a.p)
+        t1 = time.perf_counter()
+        res = process(topo)
+        t2 = time.perf_counter()
+        f0, f1 = corner_figures(topo), corner_figures(res.topology)
+        val = valence_histogram(topo, "free")
+        print(f"| {name} | {topo.n_blocks} | {val} | {t1 - t0:.2f} s | {_fmt(f0)} | {_fmt(f1)} "
+              f"| {res.initial.total:.3f} -> {res.final.total:.3f} | {t2 - t1:.2f} s ({res.status}) |", flush=True)
+        if a.figures:
+            import matplotlib
+            matplotlib.use("Agg")
+            import matplotlib.pyplot as plt
+
+            from mbtopo import plot
+
+            fig, axs = plt.subplots(1, 2, figsize=(13, 6))
+            for ax, t, title in ((axs[0], topo, "generated"), (axs[1], res.topology, "processed")):
+                plot.topology(t, ax=ax)
+                ax.set_title(f"{name}: {title}, {t.n_blocks} blocks")
+                if dom.elements:
+                    pts = np.vstack([e.points for e in dom.elements])
+                    lo, hi = pts.min(axis=0), pts.max(axis=0)
+                    pad = 0.6 * (hi - lo).max()
+                    ax.set_xlim(lo[0] - pad, hi[0] + pad)
+                    ax.set_ylim(lo[1] - pad, hi[1] + pad)
+            fig.savefig(ROOT / "docs" / "figures" / f"autotopo_{name}.png", dpi=80)
+            plt.close(fig)
+
+
+if __name__ == "__main__":
+    main()
