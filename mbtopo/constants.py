@@ -225,9 +225,6 @@ AUTOTOPO_MATCH_MERGE_ROUNDS = 10
 #: A triangle split in three (a chord on each side, 3 blocks and a 3-valent centre) is chosen only
 #: after single chords: its sort key is this plus its number of crossed sides.
 AUTOTOPO_TRIPLE_COST = 1000
-#: Last resort for a triangle no chord can pair: a midpoint on its own wall side makes it a quad
-#: with a flat (about 180 deg) corner on the wall; sorted after everything else.
-AUTOTOPO_WALL_CAP_COST = 2000
 #: The midpoint of a triangle's one crossed side (its fourth corner) is moved this fraction of the
 #: way to the next midpoint of its chord, so that the corner there is not flat (180 deg).
 AUTOTOPO_CHORD_PULL = 0.25

@@ -65,7 +65,9 @@ def test_wake_reaches_far_field_from_sharp_te() -> None:
 
 def test_no_wake_option_changes_topology() -> None:
     dom = CASES["naca0012"]()
-    assert generate(dom, p=3, wake=False).n_blocks != generate(dom, p=3).n_blocks
+    a, b = generate(dom, p=3, wake=False), generate(dom, p=3)
+    # the block count alone can coincide (174 both ways after the chord pairing): compare the layout
+    assert (a.n_blocks, a.n_curves, a.n_vertices) != (b.n_blocks, b.n_curves, b.n_vertices)
 
 
 def test_min_gap_blocks_adds_blocks() -> None:

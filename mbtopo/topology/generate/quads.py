@@ -138,8 +138,7 @@ def _match(tris: list[int], cands: list[tuple[int, int, int | None, list[tuple[i
 
     Greedy, shortest chords first; then a bounded, seeded repair: an unpaired triangle takes
     the chord of its that conflicts with the fewest chosen ones, those are dropped, and the
-    freed triangles are paired greedily again. Wall caps are allowed only in the second half
-    of the repair steps.
+    freed triangles are paired greedily again.
     """
     cands = sorted(cands, key=lambda z: (z[0], z[1], z[4]))
     
@@ -172,24 +171,19 @@ def _match(tris: list[int], cands: list[tuple[int, int, int | None, list[tuple[i
         for e in sides[ci]:
             side_of.pop(e, None)
 
-    def greedy(caps: bool) -> None:
+    def greedy() -> None:
         for ci in range(len(cands)):
-            if ci not in chosen and free(ci) and (caps or cands[ci][0] < constants.AUTOTOPO_WALL_CAP_COST):
+            if ci not in chosen and free(ci):
                 take(ci)
 
-    greedy(False)
+    greedy()
     rng = np.random.default_rng(constants.AUTOTOPO_MATCH_SEED)
-    for step in range(constants.AUTOTOPO_MATCH_REPAIRS):
-        caps = step >= constants.AUTOTOPO_MATCH_REPAIRS // 2  # wall caps only in the second half
-        if caps:
-            greedy(True)
+    for _ in range(constants.AUTOTOPO_MATCH_REPAIRS):
         open_ = [t for t in tris if t not in tri_of]
         if not open_:
             break
         t = open_[int(rng.integers(len(open_)))]
-        opts = [ci for ci in by_tri[t] if caps or cands[ci][0] < constants.AUTOTOPO_WALL_CAP_COST]
-        if not opts:
-            continue
+        opts = by_tri[t]
         cost = [len({tri_of[u] for u in ends[ci] if u in tri_of} | {side_of[e] for e in sides[ci] if e in side_of})
                 for ci in opts]
         best = [ci for ci, c in zip(opts, cost) if c == min(cost)]
@@ -197,7 +191,7 @@ def _match(tris: list[int], cands: list[tuple[int, int, int | None, list[tuple[i
         for cj in {tri_of[u] for u in ends[ci] if u in tri_of} | {side_of[e] for e in sides[ci] if e in side_of}:
             drop(cj)
         take(ci)
-        greedy(caps)
+        greedy()
     open_ = {t for t in tris if t not in tri_of}
     if open_:
         return open_
@@ -221,8 +215,15 @@ def _candidates(faces: list[list[int]]) -> tuple[dict[tuple[int, int], list[tupl
                 cands.append((len(c[0]), t, c[1], c[0], k))
             key = (min(f[k], f[(k + 1) % 3]), max(f[k], f[(k + 1) % 3]))
             if len(owner[key]) == 1:
-                # last resort: a midpoint on the triangle's own wall side (a flat corner there)
-                cands.append((constants.AUTOTOPO_WALL_CAP_COST, t, None, [key], k))
+                # a midpoint on the triangle's own wall side: only as one side of a split in
+                # three (alone it would leave a flat or reflex corner on the wall)
+                cands.append((-1, t, None, [key], k))
+            elif c is None:
+                u = next(g for g, _ in owner[key] if g != t)
+                if len(faces[u]) == 3:
+                    # onto an adjacent triangle: only as one side of a split in three (the
+                    # midpoint then has 3 edges); that triangle becomes a quad
+                    cands.append((-1, t, u, [key], k))
     return owner, tris, cands
 
 
@@ -256,11 +257,16 @@ def _merge_lonely(xy: np.ndarray, faces: list[list[int]], owner: dict[tuple[int,
 
 
 def _with_triples(cands: list[tuple]) -> list[tuple]:
-    """``cands`` plus, for each triangle with a chord on each side, the three together (split in three)."""
-    out = list(cands)
+    """``cands`` plus, for each triangle with a chord on each side, the three together (split in three).
+
+    A side of a split in three may also be a wall side (its midpoint is then shared by two
+    blocks) or a side onto an adjacent triangle, which becomes a quad (both marked ``-1`` in
+    ``cands``: never chords on their own).
+    """
+    out = [c for c in cands if c[0] >= 0]
     mine: dict[int, dict[int, tuple]] = {}
-    for c in cands:
-        mine.setdefault(c[1], {})[c[4]] = c
+    for c in sorted(cands, key=lambda z: -z[0]):  # a proper chord of a side before its -1 entry
+        mine.setdefault(c[1], {}).setdefault(c[4], c)
     for t, cs in mine.items():
         if len(cs) == 3:
             crossed = [e for c in cs.values() for e in c[3]]
@@ -285,12 +291,13 @@ def chord_split(domain: Domain, xy: np.ndarray, vl: np.ndarray, vs: np.ndarray, 
     faces = [list(f) for f in faces]
     for _ in range(constants.AUTOTOPO_MATCH_MERGE_ROUNDS):
         owner, tris, cands = _candidates(faces)
-        # a triangle that only a wall cap could pair is merged with a neighbouring triangle first
-        paired = {t for c in cands if c[0] < constants.AUTOTOPO_WALL_CAP_COST for t in (c[1], c[2])}
+        # a triangle that nothing could pair is merged with a neighbouring triangle first
+        both = _with_triples(cands)
+        paired = {t for c in both for t in ([c[1]] + (list(c[2]) if isinstance(c[2], tuple) else [c[2]]))}
         if _merge_lonely(xy, faces, owner, set(tris) - paired, constraints):
             faces = [f for f in faces if f]
             continue
-        chosen = _match(tris, _with_triples(cands))
+        chosen = _match(tris, both)
         if not isinstance(chosen, set):
             break
         # an unpaired triangle is merged with a neighbouring triangle (a convex quad) and the
@@ -322,6 +329,10 @@ def chord_split(domain: Domain, xy: np.ndarray, vl: np.ndarray, vs: np.ndarray, 
         if len(marked) != 1 or len(owner[marked[0]]) != 2:
             continue
         q = faces[next(g for g, _ in owner[marked[0]] if g != fi)]
+        if len(q) == 3:  # the triangle beyond is split in three: towards its centre
+            m = mids[marked[0]]
+            pts[m] = pts[m] + constants.AUTOTOPO_CHORD_PULL * (xy[q].mean(axis=0) - pts[m])
+            continue
         i = next(j for j in range(4) if {q[j], q[(j + 1) % 4]} == set(marked[0]))
         far = (min(q[(i + 2) % 4], q[(i + 3) % 4]), max(q[(i + 2) % 4], q[(i + 3) % 4]))
         if far in mids:
