@@ -225,6 +225,9 @@ AUTOTOPO_MATCH_MERGE_ROUNDS = 10
 #: A triangle split in three (a chord on each side, 3 blocks and a 3-valent centre) is chosen only
 #: after single chords: its sort key is this plus its number of crossed sides.
 AUTOTOPO_TRIPLE_COST = 1000
+#: ... and only for a triangle whose smallest angle is at least this (degrees): the centre of a
+#: sliver lies almost on its long side, so two of its three blocks would have flat corners.
+AUTOTOPO_TRIPLE_MIN_DEG = 20.0
 #: The midpoint of a triangle's one crossed side (its fourth corner) is moved this fraction of the
 #: way to the next midpoint of its chord, so that the corner there is not flat (180 deg).
 AUTOTOPO_CHORD_PULL = 0.25

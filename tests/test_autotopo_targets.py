@@ -46,15 +46,15 @@ def test_processed_valid_and_cheaper(name: str) -> None:
 
 
 CORNERS_MISSED = {
-    "30p30n": "17 corners outside [30, 150], min 4.7, max 167.3",
+    "30p30n": "19 corners outside [30, 150], min 4.6, max 167.3",
     "cavity": "1 corner outside, min 26.3",
     "circle_channel": "2 corners outside, min 11.2",
     "naca0012": "1 corner outside, min 29.1",
     "naca0012_circle": "1 corner outside, min 26.8",
-    "nlr7301": "5 corners outside, min 4.9, max 174.8",
+    "nlr7301": "2 corners outside, min 17.1, max 153.0",
     "nozzle": "5 corners outside, min 0.0 (a far-field vertex where 5 blocks meet)",
     "rae2822": "2 corners outside, min 17.0, max 155.3",
-    "williams": "7 corners outside, min 0.0, max 154.7",
+    "williams": "4 corners outside, min 22.6",
 }
 
 
@@ -66,14 +66,14 @@ def test_processed_corners_in_range(name: str) -> None:
 
 
 MEAN_MISSED = {
-    "30p30n": "mean abs(theta - 90) at 4-valent vertices 13.1 deg",
+    "30p30n": "mean abs(theta - 90) at 4-valent vertices 13.6 deg",
     "cavity": "12.1 deg",
     "naca0012": "13.8 deg",
     "naca0012_circle": "13.5 deg",
-    "nlr7301": "14.0 deg",
+    "nlr7301": "12.4 deg",
     "nozzle": "12.9 deg",
     "rae2822": "11.3 deg",
-    "williams": "13.8 deg",
+    "williams": "14.8 deg",
 }
 
 

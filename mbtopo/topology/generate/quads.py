@@ -256,7 +256,7 @@ def _merge_lonely(xy: np.ndarray, faces: list[list[int]], owner: dict[tuple[int,
     return merged
 
 
-def _with_triples(cands: list[tuple]) -> list[tuple]:
+def _with_triples(cands: list[tuple], xy: np.ndarray, faces: list[list[int]]) -> list[tuple]:
     """``cands`` plus, for each triangle with a chord on each side, the three together (split in three).
 
     A side of a split in three may also be a wall side (its midpoint is then shared by two
@@ -268,7 +268,8 @@ def _with_triples(cands: list[tuple]) -> list[tuple]:
     for c in sorted(cands, key=lambda z: -z[0]):  # a proper chord of a side before its -1 entry
         mine.setdefault(c[1], {}).setdefault(c[4], c)
     for t, cs in mine.items():
-        if len(cs) == 3:
+        # a sliver split in three gives flat corners at its side midpoints
+        if len(cs) == 3 and _angles(xy[faces[t]]).min() >= constants.AUTOTOPO_TRIPLE_MIN_DEG:
             crossed = [e for c in cs.values() for e in c[3]]
             far = [c[2] for c in cs.values() if c[2] is not None]
             if len(set(crossed)) == len(crossed) and len(set(far)) == len(far):
@@ -292,7 +293,7 @@ def chord_split(domain: Domain, xy: np.ndarray, vl: np.ndarray, vs: np.ndarray, 
     for _ in range(constants.AUTOTOPO_MATCH_MERGE_ROUNDS):
         owner, tris, cands = _candidates(faces)
         # a triangle that nothing could pair is merged with a neighbouring triangle first
-        both = _with_triples(cands)
+        both = _with_triples(cands, xy, faces)
         paired = {t for c in both for t in ([c[1]] + (list(c[2]) if isinstance(c[2], tuple) else [c[2]]))}
         if _merge_lonely(xy, faces, owner, set(tris) - paired, constraints):
             faces = [f for f in faces if f]
