@@ -28,56 +28,48 @@ def _run(name: str):
     return topo, process(topo)
 
 
-def _params(failing: dict[str, str]) -> list:
+# Measured misses (p = 6): corners outside [30, 150] at non-singular vertices (count, min, max),
+# and the mean abs(theta - 90) at free 4-valent vertices; None = target met.
+MISSED: dict[str, tuple[str | None, str | None]] = {
+    "30p30n": ("19 corners outside [30, 150], min 4.6, max 167.3", "mean abs(theta - 90) at 4-valent vertices 13.6 deg"),
+    "cavity": ("1 corner outside, min 26.3", "12.1 deg"),
+    "circle_channel": ("2 corners outside, min 11.2", None),
+    "naca0012": ("1 corner outside, min 29.1", "13.8 deg"),
+    "naca0012_circle": ("1 corner outside, min 26.8", "13.5 deg"),
+    "nlr7301": ("2 corners outside, min 17.1, max 153.0", "12.4 deg"),
+    "nozzle": ("5 corners outside, min 0.0 (a far-field vertex where 5 blocks meet)", "12.9 deg"),
+    "rae2822": ("2 corners outside, min 17.0, max 155.3", "11.3 deg"),
+    "williams": ("4 corners outside, min 22.6", "14.8 deg"),
+}
+
+
+def _params(target: int | None) -> list:
+    """One parameter per case; strict xfail where ``MISSED[case][target]`` records a miss."""
     out = []
     for name in sorted(CASES):
         marks = [pytest.mark.slow] if name in SLOW else []
-        if name in failing:
-            marks.append(pytest.mark.xfail(strict=True, reason=f"measured at p = {P}: {failing[name]}"))
+        miss = MISSED.get(name, (None, None))[target] if target is not None else None
+        if miss is not None:
+            marks.append(pytest.mark.xfail(strict=True, reason=f"measured at p = {P}: {miss}"))
         out.append(pytest.param(name, marks=marks, id=name))
     return out
 
 
-@pytest.mark.parametrize("name", _params({}))
+@pytest.mark.parametrize("name", _params(None))
 def test_processed_valid_and_cheaper(name: str) -> None:
     topo, res = _run(name)
     assert res.topology.errors() == []
     assert res.final.total < res.initial.total
 
 
-CORNERS_MISSED = {
-    "30p30n": "19 corners outside [30, 150], min 4.6, max 167.3",
-    "cavity": "1 corner outside, min 26.3",
-    "circle_channel": "2 corners outside, min 11.2",
-    "naca0012": "1 corner outside, min 29.1",
-    "naca0012_circle": "1 corner outside, min 26.8",
-    "nlr7301": "2 corners outside, min 17.1, max 153.0",
-    "nozzle": "5 corners outside, min 0.0 (a far-field vertex where 5 blocks meet)",
-    "rae2822": "2 corners outside, min 17.0, max 155.3",
-    "williams": "4 corners outside, min 22.6",
-}
-
-
-@pytest.mark.parametrize("name", _params(CORNERS_MISSED))
+@pytest.mark.parametrize("name", _params(0))
 def test_processed_corners_in_range(name: str) -> None:
     f = corner_figures(_run(name)[1].topology)
     lo, hi = CORNER_RANGE
     assert f["outside"] == 0 and lo <= f["min"] and f["max"] <= hi, f
 
 
-MEAN_MISSED = {
-    "30p30n": "mean abs(theta - 90) at 4-valent vertices 13.6 deg",
-    "cavity": "12.1 deg",
-    "naca0012": "13.8 deg",
-    "naca0012_circle": "13.5 deg",
-    "nlr7301": "12.4 deg",
-    "nozzle": "12.9 deg",
-    "rae2822": "11.3 deg",
-    "williams": "14.8 deg",
-}
-
-
-@pytest.mark.parametrize("name", _params(MEAN_MISSED))
+@pytest.mark.parametrize("name", _params(1))
 def test_processed_mean_deviation_at_4_valent(name: str) -> None:
     f = corner_figures(_run(name)[1].topology)
     assert f["mean4"] < MEAN_DEV_MAX, f
