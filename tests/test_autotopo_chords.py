@@ -1,0 +1,64 @@
+"""Chord pairing, dissolving and smoothing of the automatic topology (quads.chord_split, dissolve, smooth)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from mbtopo.geometry import Domain, Loop, naca
+from mbtopo.topology import generate
+from mbtopo.topology.generate.quads import chord_split
+from mbtopo.topology.report import corner_angles
+
+from autotopo_cases import cavity, circle_in_channel, nozzle
+
+
+def _strip(n: int) -> tuple[Domain, np.ndarray, list[list[int]]]:
+    """A 1 x (n + 2) box: a triangle pair at each end (split by a diagonal), n unit quads between."""
+    w = n + 2
+    box = Loop("box", [[0, 0], [w, 0], [w, 1], [0, 1]], kind="outer")
+    xy = np.array([[x, 0.0] for x in range(w + 1)] + [[x, 1.0] for x in range(w + 1)])
+    top = w + 1
+    faces = [[0, 1, top]] + [[1, top + 1, top]]  # left square as two triangles
+    faces += [[k, k + 1, top + k + 1, top + k] for k in range(1, w - 1)]
+    faces += [[w - 1, w, top + w - 1], [w, top + w, top + w - 1]]  # right square as two triangles
+    return Domain(box), xy, faces
+
+
+def _conforming(blocks: np.ndarray) -> bool:
+    e = np.sort(np.vstack([blocks[:, [k, (k + 1) % 4]] for k in range(4)]), axis=1)
+    _, c = np.unique(e, axis=0, return_counts=True)
+    return bool((c <= 2).all())
+
+
+def test_chord_split_pairs_triangles_through_quads() -> None:
+    dom, xy, faces = _strip(3)
+    # no wall sides given: the chords end at triangles only
+    out = chord_split(dom, xy, np.full(len(xy), -1), np.full(len(xy), np.nan), faces, {})
+    assert out is not None
+    pts, blocks = out
+    assert blocks.shape[1] == 4 and _conforming(blocks)
+    # every triangle is now a quad; every quad is either whole or split in two by one chord
+    assert len(faces) <= len(blocks) <= 2 * len(faces)
+    q = pts[blocks]
+    a = np.roll(q, -1, axis=1) - q
+    b = np.roll(q, 1, axis=1) - q
+    assert ((a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]) > 0).all()  # all CCW and convex
+
+
+@pytest.mark.parametrize("make", [circle_in_channel, cavity, nozzle,
+                                  lambda: Domain.with_farfield([naca("0012", n=60)], "box:5")])
+def test_no_reflex_or_flat_corner_on_a_wall(make) -> None:
+    # a midpoint alone on a triangle's wall side (a "wall cap") gave a 186 deg corner at the
+    # NACA0012 leading edge and a folded 1e-5 grid there; the chord pairing must not make one
+    topo = generate(make(), p=4)
+    ang = corner_angles(topo)
+    fixed = topo.vertex_fixed[topo.blocks]
+    assert ang[fixed].max() < 175.0
+
+
+def test_dissolving_merges_blocks_and_keeps_validity() -> None:
+    dom = circle_in_channel()
+    kept, merged = generate(dom, p=3, dissolve=False), generate(dom, p=3)
+    assert kept.errors() == [] and merged.errors() == []
+    assert merged.n_blocks < kept.n_blocks
