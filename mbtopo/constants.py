@@ -195,6 +195,8 @@ AUTOTOPO_MAX_TURN = 0.5235987755982988
 #: Growth of the block size per unit distance (boundary and interior): a neighbour is at most
 #: about 1.5 times its neighbour's size, the usual limit for smooth multiblock layouts.
 AUTOTOPO_GRADING = 0.8
+#: Growth of the size field per unit distance from the walls into the domain.
+AUTOTOPO_INTERIOR_GRADING = 0.8
 #: Smallest block size relative to the domain diagonal: a floor against a zero feature size.
 AUTOTOPO_MIN_SIZE_REL = 1e-5
 #: Largest block size relative to the domain diagonal.
@@ -204,6 +206,36 @@ AUTOTOPO_MAX_SIZE_REL = 0.15
 AUTOTOPO_SHARP_TE_DEG = 315.0
 #: Two triangles are merged into one quad only if every corner of it is within this of 90 deg.
 AUTOTOPO_PAIR_MAX_DEV_DEG = 60.0
+#: Lines of block edges are dissolved (two rows of blocks merged) only if every merged block keeps
+#: its corners within these (degrees): ALGORITHMS.md §4.2 rule 7, the corners the processing
+#: targets of docs/automatic-topology.md can still reach [30, 150] from.
+AUTOTOPO_DISSOLVE_MIN_DEG = 45.0
+AUTOTOPO_DISSOLVE_MAX_DEG = 150.0
+#: ... and if the two block edges that become one side at a removed vertex turn by at most this
+#: (degrees): a larger kink is a corner in disguise.
+AUTOTOPO_DISSOLVE_MAX_KINK_DEG = 30.0
+#: Pairing the triangles by chords (mbtopo.topology.generate.quads.chord_split): repair steps
+#: after the greedy pass before falling back to the midpoint split of every face, and the seed
+#: of their random choices (fixed: generate is deterministic).
+AUTOTOPO_MATCH_REPAIRS = 500
+AUTOTOPO_MATCH_SEED = 20241214
+#: Rounds of merging unpaired (or only wall-cap pairable) triangles with a neighbouring triangle
+#: and pairing again, before the fallback to the midpoint split of every face.
+AUTOTOPO_MATCH_MERGE_ROUNDS = 10
+#: A triangle split in three (a chord on each side, 3 blocks and a 3-valent centre) is chosen only
+#: after single chords: its sort key is this plus its number of crossed sides.
+AUTOTOPO_TRIPLE_COST = 1000
+#: ... and only for a triangle whose smallest angle is at least this (degrees): the centre of a
+#: sliver lies almost on its long side, so two of its three blocks would have flat corners.
+AUTOTOPO_TRIPLE_MIN_DEG = 20.0
+#: The midpoint of a triangle's one crossed side (its fourth corner) is moved this fraction of the
+#: way to the next midpoint of its chord, so that the corner there is not flat (180 deg).
+AUTOTOPO_CHORD_PULL = 0.25
+#: Laplacian smoothing of the free vertices of the block layout before dissolving
+#: (mbtopo.topology.generate.smooth): sweeps, and the fraction of the way to the neighbours'
+#: mean moved per sweep (a move that would make a convex block non-convex is undone).
+AUTOTOPO_SMOOTH_ITERATIONS = 20
+AUTOTOPO_SMOOTH_RELAX = 0.5
 #: Rounds of boundary recovery (splitting a missing wall or wake edge) before giving up.
 AUTOTOPO_RECOVERY_ROUNDS = 30
 
