@@ -63,7 +63,7 @@ def test_blockmesh_o8_runs_and_cells_match(tmp_path: Path) -> None:
     write_blockmeshdict(topo, tmp_path / "c", cells=5000, wall_spacing=1e-4)
     foam("blockMesh", tmp_path / "c")
     out = foam("checkMesh", tmp_path / "c")
-    n = assign_intervals(topo, max_cells=5000)
+    n = assign_intervals(topo, max_cells=5000, wall_spacing=1e-4)
     assert metric(out, r"cells:\s+(\d+)") == mt.grid.intervals.total_cells(topo, n)
     assert "Cell volumes OK." in out and "Face pyramids OK." in out
     assert "***Boundary openness" not in out and "***Open cells" not in out
@@ -184,10 +184,12 @@ def test_polymesh_round_trip_and_order(tmp_path: Path) -> None:
 
 @needs_foam
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured: blockMeshDict max skewness 6.59 (2 faces) and aspect "
-                   "ratio 4073 (5 cells); polyMesh skewness 5.95, aspect ratio 10316: Failed 2 mesh checks")
+@pytest.mark.xfail(strict=True, reason="measured on the chord-paired topology (697 blocks at p = 10): "
+                   "blockMeshDict 19,730 cells, max aspect ratio 3024 (7 cells) and skewness 4.84 (2 faces): "
+                   "Failed 2 mesh checks; the direct grid raises GridError (block 211 folds at the wall "
+                   "spacing, corner Jacobian -2.9e-12 near (0.909, 0.020))")
 def test_30p30n_automatic_mesh_ok(tmp_path: Path) -> None:
-    """Issue 7 on the automatic 30P-30N topology (2021 blocks at p = 10, not processed)."""
+    """Issue 7 on the automatic 30P-30N topology (not processed)."""
     from mbtopo.demo import bundled_30p30n
     from mbtopo.geometry import Domain, box
     from mbtopo.topology import generate

@@ -95,16 +95,6 @@ def growth_count(length: float, first: float, growth: float) -> int:
     return int(math.ceil(math.log1p(length * (growth - 1.0) / first) / math.log(growth)))
 
 
-def _wall_normal(topo: Topology, c: int) -> bool:
-    if topo.curve_kind(c) != "interior":
-        return False
-    for v in topo.curve_ends(c):
-        li = int(topo.vertex_loop[v])
-        if li >= 0 and topo.domain.loops[li].kind == "element":
-            return True
-    return False
-
-
 def assign_intervals(topo: Topology, *, spacing: float | None = None,
                      max_cells: int | None = None, counts: Mapping[int, int] | None = None,
                      n_min: int = 2, wall_spacing: float | None = None,
@@ -125,10 +115,14 @@ def assign_intervals(topo: Topology, *, spacing: float | None = None,
     n_min : int
         Smallest count of a class without a hard count.
     wall_spacing : float, optional
-        First-cell height on wall-normal lines. A class holding a wall-normal curve then gets
-        at least the :func:`growth_count` that reaches the curve's length from this first cell
-        at ``max_growth``. If the budget cannot afford these minima they are dropped (the
-        plain length-based counts are used).
+        First-cell height on wall-normal lines. A class holding a curve with a wall-spaced end
+        on a wall-normal line) then gets at least the :func:`growth_count` that reaches the
+        curve's length from this first cell at ``max_growth`` (from both walls to the middle
+        when it joins two). If the budget cannot afford these minima they are
+        dropped (the plain length-based counts are used), except that a curve wall-spaced at
+        both ends (:func:`mbtopo.grid.spacing.wall_locked_ends`, which also counts wall curves
+        at flat block corners) always gets at least 3 cells: with 2, its two end cells would have to make up
+        the whole length.
     max_growth : float
         Largest cell-to-cell growth ratio on wall-normal lines for the minimum above.
 
@@ -163,20 +157,30 @@ def assign_intervals(topo: Topology, *, spacing: float | None = None,
     np.maximum.at(lmax, classes, lengths)
 
     gmin = np.zeros(nk, dtype=np.int64)
+    fmin = np.full(nk, int(n_min), dtype=np.int64)
     if wall_spacing is not None:
         if not (math.isfinite(wall_spacing) and wall_spacing > 0):
             raise TopologyError(f"wall_spacing must be a positive length, got {wall_spacing!r}")
         if not max_growth > 1.0:
             raise TopologyError(f"max_growth must be above 1, got {max_growth!r}")
-        for c in range(topo.n_curves):
-            if _wall_normal(topo, c):
-                k = int(classes[c])
-                gmin[k] = max(gmin[k], growth_count(float(lengths[c]), wall_spacing, max_growth))
+        from .spacing import wall_locked_ends
+
+        for c, ends in enumerate(wall_locked_ends(topo)):
+            k, length = int(classes[c]), float(lengths[c])
+            if ends.all():  # 3 cells at the very least: 2 end cells cannot make up the length
+                fmin[k] = max(fmin[k], 3)
+            if topo.curve_kind(c) != "interior" or not ends.any():
+                continue  # growth minima on wall-normal lines only (wall curves follow the wall)
+            if ends.all():  # grows from both walls to the middle
+                g = 2 * growth_count(0.5 * length, wall_spacing, max_growth)
+            else:
+                g = growth_count(length, wall_spacing, max_growth)
+            gmin[k] = max(gmin[k], g)
     use_growth = [True]
 
     def at(h: float) -> np.ndarray:
         with np.errstate(over="ignore"):
-            kc = np.maximum(n_min, np.ceil(lmax / h - 1e-9)).astype(np.int64)
+            kc = np.maximum(fmin, np.ceil(lmax / h - 1e-9)).astype(np.int64)
         if use_growth[0]:
             kc = np.maximum(kc, gmin)
         for k, (n, _) in hard.items():

@@ -37,7 +37,7 @@ from .intervals import curve_lengths
 if TYPE_CHECKING:
     from ..topology import Topology
 
-__all__ = ["continuations", "curve_distributions"]
+__all__ = ["continuations", "curve_distributions", "wall_locked_ends"]
 
 #: Largest end interval, as a multiple of the uniform interval 1/n, an end may be given (a
 #: wall spacing coarser than the uniform cell of its curve is reduced to that cell).
@@ -71,6 +71,63 @@ def continuations(topo: Topology) -> dict[tuple[int, int], tuple[int, int]]:
 def _is_wall_vertex(topo: Topology, v: int) -> bool:
     li = int(topo.vertex_loop[v])
     return li >= 0 and topo.domain.loops[li].kind == "element"
+
+
+def _into(cont: dict[tuple[int, int], tuple[int, int]]) -> dict[tuple[int, int], list[tuple[int, int]]]:
+    """The curve ends that continue into each curve end."""
+    into: dict[tuple[int, int], list[tuple[int, int]]] = {}
+    for src, dst in cont.items():
+        into.setdefault(dst, []).append(src)
+    return into
+
+
+def wall_locked_ends(topo: Topology, cont: dict[tuple[int, int], tuple[int, int]] | None = None) -> np.ndarray:
+    """``(n_curves, 2)`` mask of the curve ends that take the wall spacing (rules 1 and 1b).
+
+    Interval assignment uses it too: a curve with such ends needs enough cells to grow away
+    from them (:func:`mbtopo.grid.intervals.assign_intervals`).
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import o8_naca0012
+    >>> t = o8_naca0012(p=5)
+    >>> m = wall_locked_ends(t)
+    >>> m.shape == (t.n_curves, 2), bool(m.any())
+    (True, True)
+    """
+    cont = continuations(topo) if cont is None else cont
+    into = _into(cont)
+    nc = topo.n_curves
+    locked = np.zeros((nc, 2), dtype=bool)
+    for c in range(nc):
+        interior = topo.curve_kind(c) == "interior"
+        for e, v in enumerate(topo.curve_ends(c)):
+            continues_wall = any(topo.curve_kind(c2) == "exterior" for c2, _ in into.get((c, e), []))
+            if interior and _is_wall_vertex(topo, v) and not continues_wall:
+                locked[c, e] = True
+    # Rule 1b: a wall curve at a flat block corner (>= GRID_FLAT_CORNER_DEG) whose other side is
+    # a wall-normal line also takes the wall spacing (matched sides of the corner cell).
+    from ..topology.report import corner_angles
+
+    ang = corner_angles(topo)
+    for b in range(topo.n_blocks):
+        sides = topo.block_sides(b)
+        for s in range(4):
+            if ang[b, s] < constants.GRID_FLAT_CORNER_DEG:
+                continue
+            v = int(topo.blocks[b][s])
+            if not _is_wall_vertex(topo, v):
+                continue
+            pair = [sides[s][0], sides[s - 1][0]]
+            for c, c2 in (pair, pair[::-1]):
+                if topo.curve_kind(c) != "exterior" or topo.curve_kind(c2) != "interior":
+                    continue
+                if not locked[c2, topo.curve_ends(c2).index(v)]:
+                    continue
+                for e, ve in enumerate(topo.curve_ends(c)):
+                    if ve == v:
+                        locked[c, e] = True
+    return locked
 
 
 def curve_distributions(topo: Topology, counts: np.ndarray, wall_spacing: float | None, *,
@@ -111,45 +168,11 @@ def curve_distributions(topo: Topology, counts: np.ndarray, wall_spacing: float 
         raise GridError(f"wall_spacing must be a positive length, got {wall_spacing!r}")
     lengths = curve_lengths(topo)
     nc = topo.n_curves
-    target = np.full((nc, 2), np.nan)  # absolute end spacing, nan = free
-    locked = np.zeros((nc, 2), dtype=bool)
     cont = continuations(topo)
-    into: dict[tuple[int, int], list[tuple[int, int]]] = {}
-    for src, dst in cont.items():
-        into.setdefault(dst, []).append(src)
+    into = _into(cont)
     partners = {k: [cont[k]] if k in cont else into[k] for k in set(cont) | set(into)}
-    for c in range(nc):
-        interior = topo.curve_kind(c) == "interior"
-        for e, v in enumerate(topo.curve_ends(c)):
-            continues_wall = any(topo.curve_kind(c2) == "exterior" for c2, _ in into.get((c, e), []))
-            if interior and wall_spacing is not None and _is_wall_vertex(topo, v) and not continues_wall:
-                target[c, e] = wall_spacing
-                locked[c, e] = True
-    # Rule 1b: a wall curve at a flat block corner (>= GRID_FLAT_CORNER_DEG) whose other side is
-    # a wall-normal line also takes the wall spacing (matched sides of the corner cell).
-    if wall_spacing is not None:
-        from ..topology.report import corner_angles
-
-        ang = corner_angles(topo)
-        for b in range(topo.n_blocks):
-            sides = topo.block_sides(b)
-            for s in range(4):
-                if ang[b, s] < constants.GRID_FLAT_CORNER_DEG:
-                    continue
-                v = int(topo.blocks[b][s])
-                if not _is_wall_vertex(topo, v):
-                    continue
-                pair = [sides[s][0], sides[s - 1][0]]
-                for c, c2 in (pair, pair[::-1]):
-                    if topo.curve_kind(c) != "exterior" or topo.curve_kind(c2) != "interior":
-                        continue
-                    e2 = topo.curve_ends(c2).index(v)
-                    if not locked[c2, e2]:
-                        continue
-                    for e, ve in enumerate(topo.curve_ends(c)):
-                        if ve == v:
-                            target[c, e] = wall_spacing
-                            locked[c, e] = True
+    locked = wall_locked_ends(topo, cont) if wall_spacing is not None else np.zeros((nc, 2), dtype=bool)
+    target = np.where(locked, wall_spacing if wall_spacing is not None else np.nan, np.nan)
     # Rule 3: exterior ends without a continuation.
     for c in range(nc):
         lp = topo.curve_loop(c)

@@ -82,7 +82,8 @@ def blockmeshdict_text(topology: Topology, *, cells: int | None = None, spacing:
     _check_blockmesh_edges(topo)
     if spacing is None and cells is None:
         cells = 20_000
-    n = assign_intervals(topo, spacing=spacing, max_cells=cells, counts=counts, n_min=n_min)
+    n = assign_intervals(topo, spacing=spacing, max_cells=cells, counts=counts, n_min=n_min,
+                         wall_spacing=wall_spacing)
     dists = curve_distributions(topo, n, wall_spacing)
     grades = [grading_sections(d) for d in dists]
     if thickness is None:
@@ -161,7 +162,8 @@ def write_blockmeshdict(topology: Topology, case_dir: str | os.PathLike[str], *,
     Every curve with inner points becomes a ``polyLine`` on both z planes: exterior curves
     carry every vertex of the original geometry loop between their ends, interior curves
     their processed polyline. Cell counts come from
-    :func:`mbtopo.grid.intervals.assign_intervals`; each block edge gets a blockMesh
+    :func:`mbtopo.grid.intervals.assign_intervals` with the same ``wall_spacing`` (so
+    wall-normal lines get the growth minima the grid stage gives them); each block edge gets a blockMesh
     multi-grading (:func:`mbtopo.io.grading.grading_sections`) built from the same curve
     distributions as :func:`mbtopo.grid.generate`, so the first cell on a wall-normal edge is
     ``wall_spacing``. Patches: one ``wall`` per element loop, the far field as ``patch``,
