@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .graph import Chains, MedialGraph, Pruned, RawPieces, chain_polyline
+from .graph import Chains, MedialGraph, Pruned, RawPieces, chain_samples, ranges
 
 __all__ = ["finalize", "hole_loops", "inside_point"]
 
@@ -15,44 +15,31 @@ def finalize(rp: RawPieces, ch: Chains, *, normal_xy: np.ndarray, normal_vertex:
              pruned: Pruned | None = None) -> MedialGraph:
     """Renumber the chain end nodes and pack everything into flat arrays."""
     used = sorted({u for pair in ch.nodes for u in pair} | set(keep_nodes))
-    new = {u: i for i, u in enumerate(used)}
     old = np.array(used, dtype=np.int64)
-    chain_nodes = np.array([[new[a], new[b]] for a, b in ch.nodes], dtype=np.int64).reshape(-1, 2)
+    new = np.zeros(len(rp.node_radius), np.int64)
+    new[old] = np.arange(len(old))
+    chain_nodes = new[np.array(ch.nodes, dtype=np.int64).reshape(-1, 2)]
     degree = np.bincount(chain_nodes.ravel(), minlength=len(used)).astype(np.int64)
-    xs, rs, kinds, sites = [], [], [], []
-    offs, poffs = [0], [0]
-    for seq in ch.pieces:
-        x, r = chain_polyline(rp, seq)
-        xs.append(x)
-        rs.append(r)
-        offs.append(offs[-1] + len(r))
-        js = [j for j, _ in seq]
-        kinds.append(rp.piece_kind[js])
-        sites.append(rp.piece_sites[js])
-        poffs.append(poffs[-1] + len(js))
-    sample_xy = np.vstack(xs) if xs else np.zeros((0, 2))
-    sample_radius = np.concatenate(rs) if rs else np.zeros(0)
+    idx, offs = chain_samples(rp, ch.pieces)
+    js = np.array([j for seq in ch.pieces for j, _ in seq], dtype=np.int64)
+    poffs = np.zeros(len(ch.pieces) + 1, np.int64)
+    np.cumsum([len(seq) for seq in ch.pieces], out=poffs[1:])
     # Touching points of the kept nodes.
-    t_xy, t_site, t_off = [], [], [0]
-    for u in used:
-        a, b = rp.touch_offsets[u], rp.touch_offsets[u + 1]
-        t_xy.append(rp.touch_xy[a:b])
-        t_site.append(rp.touch_site[a:b])
-        t_off.append(t_off[-1] + b - a)
+    t_take, t_off = ranges(rp.touch_offsets[old], rp.touch_offsets[old + 1] - rp.touch_offsets[old])
     g = MedialGraph(
-        node_xy=rp.node_xy[old] if len(old) else np.zeros((0, 2)),
-        node_radius=rp.node_radius[old] if len(old) else np.zeros(0),
+        node_xy=rp.node_xy[old],
+        node_radius=rp.node_radius[old],
         node_degree=degree,
-        touch_offsets=np.array(t_off, dtype=np.int64),
-        touch_xy=np.vstack(t_xy) if t_xy else np.zeros((0, 2)),
-        touch_site=np.concatenate(t_site).astype(np.int64) if t_site else np.zeros(0, np.int64),
+        touch_offsets=t_off,
+        touch_xy=rp.touch_xy[t_take],
+        touch_site=rp.touch_site[t_take].astype(np.int64),
         chain_nodes=chain_nodes,
-        chain_offsets=np.array(offs, dtype=np.int64),
-        sample_xy=sample_xy,
-        sample_radius=sample_radius,
-        chain_piece_offsets=np.array(poffs, dtype=np.int64),
-        piece_kind=np.concatenate(kinds).astype(np.int8) if kinds else np.zeros(0, np.int8),
-        piece_sites=np.vstack(sites).astype(np.int64) if sites else np.zeros((0, 2), np.int64),
+        chain_offsets=offs,
+        sample_xy=rp.sample_xy[idx],
+        sample_radius=rp.sample_radius[idx],
+        chain_piece_offsets=poffs,
+        piece_kind=rp.piece_kind[js].astype(np.int8),
+        piece_sites=rp.piece_sites[js].astype(np.int64),
         normal_xy=normal_xy, normal_vertex=normal_vertex, normal_segment=normal_segment,
         loops=(), loop_offsets=loop_offsets, loop_names=loop_names,
         pruned=pruned if pruned is not None else Pruned.empty(),
@@ -92,28 +79,34 @@ def hole_loops(g: MedialGraph, holes: list[np.ndarray], tol: float) -> tuple[np.
     nc = g.n_chains
     if nc == 0:
         return tuple(np.zeros(0, np.int64) for _ in holes)
-    # Darts: 2c (chain c forward), 2c + 1 (backward). Outgoing angle at the tail.
-    tail = np.empty(2 * nc, np.int64)
-    ang = np.empty(2 * nc)
-    for c in range(nc):
-        x, _ = g.chain(c)
-        for d, pts in ((2 * c, x), (2 * c + 1, x[::-1])):
-            tail[d] = g.chain_nodes[c, 0 if d % 2 == 0 else 1]
-            step = np.hypot(*(pts - pts[0]).T)
-            far = np.flatnonzero(step > tol)
-            q = pts[far[0]] if far.size else pts[-1]
-            ang[d] = np.arctan2(q[1] - pts[0, 1], q[0] - pts[0, 0])
-    out_at: dict[int, np.ndarray] = {}
-    for u in np.unique(tail):
-        ds = np.flatnonzero(tail == u)
-        out_at[int(u)] = ds[np.argsort(ang[ds])]  # counter-clockwise order
-    nxt = np.empty(2 * nc, np.int64)
-    for d in range(2 * nc):
-        twin = d ^ 1
-        ring = out_at[int(tail[twin])]
-        pos = int(np.flatnonzero(ring == twin)[0])
-        nxt[d] = ring[(pos - 1) % len(ring)]  # first clockwise from the way back
-    seen = np.zeros(2 * nc, bool)
+    # Darts: 2c (chain c forward), 2c + 1 (backward). Outgoing angle at the tail: towards the
+    # first sample farther than tol from the tail (the chain's far end if none is).
+    off = g.chain_offsets
+    k = np.arange(len(g.sample_xy))
+    chain = np.repeat(np.arange(nc), np.diff(off))
+    head = [off[:-1], off[1:] - 1]  # first sample of the forward and the backward dart
+    q = np.empty((2, nc), np.int64)
+    for b in (0, 1):
+        start = g.sample_xy[head[b]]
+        far = np.hypot(*(g.sample_xy - start[chain]).T) > tol
+        if b == 0:
+            q[0] = np.minimum.reduceat(np.where(far, k, off[1:][chain] - 1), off[:-1])
+        else:
+            q[1] = np.maximum.reduceat(np.where(far, k, off[:-1][chain]), off[:-1])
+    tail = g.chain_nodes.ravel()  # dart 2c starts at chain_nodes[c, 0], 2c + 1 at [c, 1]
+    src = np.stack(head, axis=1).ravel()
+    dst = q.T.ravel()
+    ang = np.arctan2(g.sample_xy[dst, 1] - g.sample_xy[src, 1], g.sample_xy[dst, 0] - g.sample_xy[src, 0])
+    ring = np.lexsort((ang, tail))  # darts grouped by tail node, counter-clockwise in each group
+    rank = np.empty(2 * nc, np.int64)
+    rank[ring] = np.arange(2 * nc)
+    group_start = np.searchsorted(tail[ring], tail, side="left")
+    group_len = np.searchsorted(tail[ring], tail, side="right") - group_start
+    twin = np.arange(2 * nc) ^ 1
+    # First clockwise from the way back.
+    nxt = ring[group_start[twin] + (rank[twin] - group_start[twin] - 1) % group_len[twin]].tolist()
+    polys = [g.chain(c)[0] for c in range(nc)]
+    seen = [False] * (2 * nc)
     faces: list[tuple[list[int], np.ndarray, float]] = []
     for d0 in range(2 * nc):
         if seen[d0]:
@@ -123,7 +116,7 @@ def hole_loops(g: MedialGraph, holes: list[np.ndarray], tol: float) -> tuple[np.
             seen[d] = True
             cyc.append(d)
             d = nxt[d]
-        pts = np.vstack([g.chain(d // 2)[0] if d % 2 == 0 else g.chain(d // 2)[0][::-1] for d in cyc])
+        pts = np.vstack([polys[d // 2] if d % 2 == 0 else polys[d // 2][::-1] for d in cyc])
         x, y = pts[:, 0], pts[:, 1]
         area = 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
         faces.append((cyc, pts, area))

@@ -202,6 +202,22 @@ class MedialGraph:
 
 
 # --- assembly ---------------------------------------------------------------------------------
+def ranges(starts: np.ndarray, lengths: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Indices of the concatenated ranges ``starts[i]:starts[i] + lengths[i]``, and their offsets.
+
+    Examples
+    --------
+    >>> idx, off = ranges(np.array([5, 0]), np.array([2, 3]))
+    >>> idx.tolist(), off.tolist()
+    ([5, 6, 0, 1, 2], [0, 2, 5])
+    """
+    lengths = np.asarray(lengths, dtype=np.int64)
+    off = np.zeros(len(lengths) + 1, np.int64)
+    np.cumsum(lengths, out=off[1:])
+    idx = np.arange(off[-1], dtype=np.int64) + np.repeat(np.asarray(starts, dtype=np.int64) - off[:-1], lengths)
+    return idx, off
+
+
 def merge_vertices(raw: dict[str, np.ndarray], tol: float) -> RawPieces:
     """Merge raw Voronoi vertices closer than ``tol`` and drop the pieces that collapse."""
     vxy = raw["vertex_xy"]
@@ -240,9 +256,7 @@ def merge_vertices(raw: dict[str, np.ndarray], tol: float) -> RawPieces:
     live = pn[:, 0] != pn[:, 1]
     off = raw["edge_offsets"]
     idx = np.flatnonzero(live)
-    lengths = off[idx + 1] - off[idx]
-    new_off = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
-    take = np.concatenate([np.arange(off[j], off[j + 1]) for j in idx]) if len(idx) else np.zeros(0, np.int64)
+    take, new_off = ranges(off[idx], off[idx + 1] - off[idx])
     return RawPieces(node_xy, node_radius, touch_offsets, t_xy, t_site, pn[idx], raw["edge_sites"][idx],
                      raw["edge_kind"][idx].astype(np.int8), new_off, raw["sample_xy"][take],
                      raw["sample_radius"][take])
@@ -262,11 +276,12 @@ def contract(rp: RawPieces, alive: np.ndarray, keep_nodes: AbstractSet[int] = fr
 
     ``keep_nodes`` are nodes kept even when no live piece reaches them (degree 0).
     """
+    live = np.flatnonzero(alive)
+    ends = dict(zip(live.tolist(), rp.piece_nodes[live].tolist()))
     inc: dict[int, list[tuple[int, int]]] = {}
-    for j in np.flatnonzero(alive):
-        u, v = int(rp.piece_nodes[j, 0]), int(rp.piece_nodes[j, 1])
-        inc.setdefault(u, []).append((int(j), 0))
-        inc.setdefault(v, []).append((int(j), 1))
+    for j, (u, v) in ends.items():
+        inc.setdefault(u, []).append((j, 0))
+        inc.setdefault(v, []).append((j, 1))
     degree = {u: len(e) for u, e in inc.items()}
     for u in keep_nodes:
         degree.setdefault(u, 0)
@@ -279,7 +294,7 @@ def contract(rp: RawPieces, alive: np.ndarray, keep_nodes: AbstractSet[int] = fr
         while True:
             used.add(j)
             seq.append((j, end == 1))
-            v = int(rp.piece_nodes[j, 1 - end])
+            v = ends[j][1 - end]
             if degree[v] != 2 or v == start:
                 break
             nxt = [(k, e) for k, e in inc[v] if k not in used]
@@ -289,29 +304,42 @@ def contract(rp: RawPieces, alive: np.ndarray, keep_nodes: AbstractSet[int] = fr
         nodes.append((start, v))
         pieces.append(seq)
 
-    for u in sorted(inc):
+    order = sorted(inc)
+    for u in order:
         if degree[u] == 2:
             continue
         for j, end in inc[u]:
             if j not in used:
                 walk(u, j, end)
-    for u in sorted(inc):  # closed loops made only of degree-2 nodes
+    for u in order:  # closed loops made only of degree-2 nodes
         for j, end in inc[u]:
             if j not in used:
                 walk(u, j, end)
     return Chains(nodes, pieces, degree)
 
 
+def chain_samples(rp: RawPieces, seqs: list[list[tuple[int, bool]]]) -> tuple[np.ndarray, np.ndarray]:
+    """Sample indices of the chains ``seqs`` (into ``rp.sample_xy``), joint samples not repeated.
+
+    Returns the concatenated indices and the offsets of each chain in them.
+    """
+    flat = [p for seq in seqs for p in seq]
+    js = np.array([j for j, _ in flat], dtype=np.int64)
+    rev = np.array([r for _, r in flat], dtype=bool)
+    first = np.zeros(len(flat), bool)  # first piece of its chain: keeps its first sample
+    first[np.cumsum([0] + [len(seq) for seq in seqs[:-1]])[: len(seqs)]] = True
+    a, b = rp.piece_offsets[js], rp.piece_offsets[js + 1]
+    skip = (~first).astype(np.int64)
+    # A reversed piece is read from b - 1 down to a; a piece after the first drops its first sample.
+    t, poff = ranges(np.zeros(len(js), np.int64), b - a - skip)  # position within the kept samples
+    piece = np.repeat(np.arange(len(js)), b - a - skip)
+    t += skip[piece]
+    idx = np.where(rev[piece], b[piece] - 1 - t, a[piece] + t)
+    off = poff[np.cumsum([0] + [len(seq) for seq in seqs])]
+    return idx, off
+
+
 def chain_polyline(rp: RawPieces, seq: list[tuple[int, bool]]) -> tuple[np.ndarray, np.ndarray]:
     """Concatenated samples of a chain's pieces, joint samples not repeated."""
-    xs, rs = [], []
-    for k, (j, rev) in enumerate(seq):
-        a, b = rp.piece_offsets[j], rp.piece_offsets[j + 1]
-        x, r = rp.sample_xy[a:b], rp.sample_radius[a:b]
-        if rev:
-            x, r = x[::-1], r[::-1]
-        if k:
-            x, r = x[1:], r[1:]
-        xs.append(x)
-        rs.append(r)
-    return np.vstack(xs), np.concatenate(rs)
+    idx, _ = chain_samples(rp, [seq])
+    return rp.sample_xy[idx], rp.sample_radius[idx]

@@ -22,7 +22,7 @@ import numpy as np
 
 from .. import constants
 from ..errors import MedialAxisError
-from .graph import Chains, Pruned, RawPieces, chain_polyline, contract
+from .graph import Chains, Pruned, RawPieces, chain_samples, contract
 
 __all__ = ["PruneOptions", "Boundary", "prune_pieces"]
 
@@ -94,13 +94,18 @@ class Boundary:
         return a + t[:, None] * d
 
 
-def _leaf_vertex(rp: RawPieces, u: int, n: int, tol: float) -> int:
-    """Boundary point at node ``u`` (a leaf of radius ~0), or -1."""
-    if rp.node_radius[u] > tol:
-        return -1
-    sites = rp.touch_site[rp.touch_offsets[u]:rp.touch_offsets[u + 1]]
-    pts = sites[sites < n]
-    return int(pts[0]) if pts.size else -1
+def _leaf_vertices(rp: RawPieces, n: int, tol: float) -> list[int]:
+    """For every node, the boundary point at it (a leaf of radius ~0: its first point site), or -1."""
+    m = len(rp.node_radius)
+    node = np.repeat(np.arange(m), np.diff(rp.touch_offsets))
+    is_pt = rp.touch_site < n
+    out = np.full(m, -1, np.int64)
+    # Touching points are in site order per node: the first point site of a node is its smallest.
+    first = np.minimum.reduceat(np.where(is_pt, rp.touch_site, n), rp.touch_offsets[:-1]) if len(node) else out
+    has = np.zeros(m, bool)
+    has[node[is_pt]] = True
+    out[has & (rp.node_radius <= tol)] = first[has & (rp.node_radius <= tol)]
+    return out.tolist()
 
 
 def _separation(rp: RawPieces, seq: list[tuple[int, bool]], bd: Boundary) -> float:
@@ -131,12 +136,14 @@ def prune_pieces(rp: RawPieces, bd: Boundary, opts: PruneOptions, tol: float,
         The removed chains, with their rule and boundary vertex.
     """
     n = len(bd.pts)
+    leaf_vertex = _leaf_vertices(rp, n, tol)
+    angle = bd.angle_deg.tolist()
     alive = np.ones(len(rp.piece_kind), bool)
     keep: set[int] = set()
     rules: list[str] = []
     verts: list[int] = []
-    angles: list[float] = []
-    polys: list[tuple[np.ndarray, np.ndarray]] = []
+    seqs: list[list[tuple[int, bool]]] = []  # pruned chains
+    flip: list[bool] = []  # chain walked towards its leaf: its polyline is reversed (leaf first)
     lam = None if opts.lambda_rel is None else float(opts.lambda_rel) * diagonal
     while True:
         ch = contract(rp, alive, keep)
@@ -147,11 +154,11 @@ def prune_pieces(rp: RawPieces, bd: Boundary, opts: PruneOptions, tol: float,
             for leaf in (a, b):
                 if ch.degree[leaf] != 1:
                     continue
-                k = _leaf_vertex(rp, leaf, n, tol)
-                if k < 0 or bd.angle_deg[k] >= 180.0:
+                k = leaf_vertex[leaf]
+                if k < 0 or angle[k] >= 180.0:
                     continue
                 rule = ""
-                if bd.angle_deg[k] >= opts.min_angle_deg:
+                if angle[k] >= opts.min_angle_deg:
                     rule = "angle"
                 elif lam is not None and _separation(rp, ch.pieces[c], bd) < lam:
                     rule = "lambda"
@@ -159,11 +166,8 @@ def prune_pieces(rp: RawPieces, bd: Boundary, opts: PruneOptions, tol: float,
                     hit.append(c)
                     rules.append(rule)
                     verts.append(k)
-                    angles.append(float(bd.angle_deg[k]))
-                    x, r = chain_polyline(rp, ch.pieces[c])
-                    if leaf == b:
-                        x, r = x[::-1], r[::-1]
-                    polys.append((x, r))
+                    seqs.append(ch.pieces[c])
+                    flip.append(leaf == b)
                     break
         if not hit:
             break
@@ -174,13 +178,15 @@ def prune_pieces(rp: RawPieces, bd: Boundary, opts: PruneOptions, tol: float,
             ends.update(ch.nodes[c])
         live_nodes = set(rp.piece_nodes[alive].ravel().tolist())
         for u in ends:
-            if u not in live_nodes and _leaf_vertex(rp, u, n, tol) < 0:
+            if u not in live_nodes and leaf_vertex[u] < 0:
                 keep.add(u)
-    offs = np.concatenate([[0], np.cumsum([len(r) for _, r in polys])]).astype(np.int64)
+    idx, offs = chain_samples(rp, seqs)
+    for i in np.flatnonzero(flip):
+        idx[offs[i]:offs[i + 1]] = idx[offs[i]:offs[i + 1]][::-1]
+    boundary_vertex = np.array(verts, dtype=np.int64)
     pruned = Pruned(
-        rule=np.array(rules, dtype="<U6"), boundary_vertex=np.array(verts, dtype=np.int64),
-        angle_deg=np.array(angles), sample_offsets=offs,
-        sample_xy=np.vstack([x for x, _ in polys]) if polys else np.zeros((0, 2)),
-        sample_radius=np.concatenate([r for _, r in polys]) if polys else np.zeros(0),
+        rule=np.array(rules, dtype="<U6"), boundary_vertex=boundary_vertex,
+        angle_deg=bd.angle_deg[boundary_vertex], sample_offsets=offs,
+        sample_xy=rp.sample_xy[idx], sample_radius=rp.sample_radius[idx],
     )
     return alive, keep, ch, pruned
