@@ -4,8 +4,9 @@ Measures, in one run, on NACA sections in a [-2, 3] x [-2, 2] box from 200 to 20
   - CGAL's segment Delaunay graph alone (``_core.sdg_summary``),
   - the whole ``medial_axis(domain)`` (extraction, merging, contraction, pruning),
   - Boost.Polygon's segment Voronoi diagram through pyvoronoi (construction only, no filtering),
-with the scaling exponent fitted to each (time ~ n^k, least squares in log-log); and 30P-30N
-in a box (box:5) end to end. Medians of repeats. Run ``python benchmarks/bench_medial.py``
+with the scaling exponent fitted to each (time ~ n^k, least squares in log-log); and the target
+case, 30P-30N (raw files) in box:20 from files to pruned graph, with its split into reading, CGAL
+and assembly. Medians of repeats, wall clock and CPU time. Run ``python benchmarks/bench_medial.py``
 (``--write-docs`` replaces the section in docs/benchmarks.md); never run by the tests.
 """
 
@@ -21,14 +22,16 @@ from pathlib import Path
 import numpy as np
 
 from _common import load_average, machine, write_section
-from mbtopo import _core
+from mbtopo import _core, constants
 from mbtopo.geometry import Domain, Loop, naca
-from mbtopo.medial import flatten, medial_axis
+from mbtopo.medial import PruneOptions, flatten, medial_axis
+from mbtopo.medial.extract import graph_from_raw
 
 ROOT = Path(__file__).resolve().parents[1]
 SECTION = "## Medial axis"
 DATA = ROOT / "tests" / "data" / "30p30n"
 SIZES = (200, 500, 1000, 2000, 5000, 10000, 20000)
+TARGET_REPEATS = 51
 
 
 def median_time(f: Callable[[], object], repeats: int) -> float:
@@ -65,6 +68,51 @@ def pyvoronoi_time(dom: Domain, repeats: int) -> float | None:
         pv.Construct()
 
     return median_time(run, repeats)
+
+
+def median_times(f: Callable[[], object], repeats: int) -> tuple[float, float]:
+    """Median wall-clock and median CPU time (``time.process_time``) of ``f()``, after a warm-up."""
+    f()
+    wall, cpu = [], []
+    for _ in range(repeats):
+        c, t = time.process_time(), time.perf_counter()
+        f()
+        wall.append(time.perf_counter() - t)
+        cpu.append(time.process_time() - c)
+    return statistics.median(wall), statistics.median(cpu)
+
+
+def target_case(repeats: int = TARGET_REPEATS) -> list[str]:
+    """The issue's target: 30P-30N raw files in box:20, files to pruned MedialGraph, and its split."""
+    files = [DATA / f"30P-30N-{e}-raw.dat" for e in ("Slat", "Main", "Flap")]
+    dom = Domain.from_files(files, farfield="box:20")
+    xy, off = flatten(dom)
+    samples = constants.MEDIAL_SAMPLES_PER_EDGE
+    raw = _core.medial_axis_raw(xy, off, samples, 0.0)
+    opts, tol = PruneOptions(), constants.MEDIAL_MERGE_REL * dom.diagonal
+    parts = {
+        "files -> pruned graph (end to end)": lambda: medial_axis(Domain.from_files(files, farfield="box:20")),
+        "reading: files -> Domain (parse, clean, features, far field, validate)":
+            lambda: Domain.from_files(files, farfield="box:20"),
+        "CGAL: _core.medial_axis_raw (SDG, edge selection, sampling)":
+            lambda: _core.medial_axis_raw(xy, off, samples, 0.0),
+        "assembly: raw -> pruned graph (merge, prune, contract, loops)":
+            lambda: graph_from_raw(dom, raw, opts, tol),
+    }
+    rows = []
+    for name, f in parts.items():
+        w, c = median_times(f, repeats)
+        rows.append(f"| {name} | {w * 1e3:.1f} | {c * 1e3:.1f} |")
+        print(rows[-1], flush=True)
+    t_pv = pyvoronoi_time(dom, repeats)
+    pv = f"{t_pv * 1e3:.1f} ms" if t_pv is not None else "n/a (pyvoronoi not installed)"
+    g = medial_axis(dom)
+    return [f"30P-30N (tests/data, raw files) in box:20, {len(xy)} segments, files to pruned `MedialGraph` "
+            f"(`medial_axis(Domain.from_files(files, \"box:20\"))`); medians of {repeats} repeats after a "
+            "warm-up, wall clock and CPU time (`time.process_time`) of the process, in ms:", "",
+            "| step | wall | CPU |", "|---|---:|---:|", *rows, "",
+            f"{g.n_chains} chains, {len(g.branch_points)} branch points, {len(g.pruned)} pruned. "
+            f"pyvoronoi on the same input (construction only): {pv} wall. Target: under 50 ms end to end.", ""]
 
 
 def exponent(n: list[int], t: list[float]) -> float:
@@ -104,20 +152,9 @@ def run(sizes: tuple[int, ...], codes: tuple[str, ...]) -> str:
             fit += f", pyvoronoi k = {exponent(ns, tp):.2f}"
         lines += ["", fit + ".", ""]
         print(fit, flush=True)
-    files = [DATA / f"30P-30N-{e}-Normalized.dat" for e in ("Slat", "Main", "Flap")]
-    dom = Domain.from_files(files, farfield="box:5")
-    xy, off = flatten(dom)
-    t_files = median_time(lambda: medial_axis(Domain.from_files(files, farfield="box:5")), 7)
-    t_ma = median_time(lambda: medial_axis(dom), 7)
-    t_sdg = median_time(lambda: _core.sdg_summary(xy, off), 7)
-    g = medial_axis(dom)
-    lines += [f"30P-30N (tests/data, normalised) in box:5, {len(xy)} segments: sdg {t_sdg * 1e3:.1f} ms, "
-              f"medial_axis {t_ma * 1e3:.1f} ms, files to medial axis (read, far field, validate, medial axis) "
-              f"{t_files * 1e3:.1f} ms; {g.n_chains} chains, {len(g.branch_points)} branch points, "
-              f"{len(g.pruned)} pruned. Target: medial_axis under 50 ms.", ""]
+    lines += target_case()
     lines += [f"Load average (1/5/15 min) at start {start_load}, at end {load_average()}: other jobs share this machine, "
               "so the figures are upper bounds.", ""]
-    print(lines[-4], flush=True)
     return "\n".join(lines)
 
 
@@ -125,7 +162,13 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--write-docs", action="store_true", help="replace the section in docs/benchmarks.md")
     ap.add_argument("--quick", action="store_true", help="sizes up to 2,000 only")
+    ap.add_argument("--target", action="store_true", help="only the 30P-30N target case (not with --write-docs)")
     args = ap.parse_args(argv)
+    if args.target:
+        if args.write_docs:
+            ap.error("--target measures one case; --write-docs needs the whole run")
+        print("\n".join(target_case()))
+        return 0
     sizes = tuple(s for s in SIZES if s <= 2000) if args.quick else SIZES
     section = run(sizes, ("4412", "0012"))
     if args.write_docs:

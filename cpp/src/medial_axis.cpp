@@ -6,6 +6,7 @@
 // explained in docs/medial-axis.md; they are numbered R1-R4 below.
 #include "mbtopo/medial_axis.hpp"
 
+#include <CGAL/Gmpzf.h>
 #include <CGAL/Segment_Delaunay_graph_2.h>
 #include <CGAL/Segment_Delaunay_graph_filtered_traits_2.h>
 #include <CGAL/Simple_cartesian.h>
@@ -26,7 +27,15 @@ namespace mbtopo {
 namespace {
 
 using K = CGAL::Simple_cartesian<double>;
-using Gt = CGAL::Segment_Delaunay_graph_filtered_traits_without_intersections_2<K, CGAL::Field_with_sqrt_tag>;
+// Predicates are filtered: interval arithmetic first, exact arithmetic when the interval cannot
+// decide (degenerate, e.g. co-circular, configurations). The exact kernel evaluates with ring
+// operations only (Integral_domain_without_division_tag, which CGAL also picks for its default
+// Gmpq kernel), so any exact ring number type gives the same predicate values; Gmpzf (a GMP
+// float: integer mantissa and exponent, no gcd normalisation) is about twice as fast as Gmpq
+// on those fallbacks (docs/medial-axis.md, "Speed").
+using EK = CGAL::Simple_cartesian<CGAL::Gmpzf>;
+using Gt = CGAL::Segment_Delaunay_graph_filtered_traits_without_intersections_2<
+    K, CGAL::Field_with_sqrt_tag, EK, CGAL::Integral_domain_without_division_tag>;
 using SDG = CGAL::Segment_Delaunay_graph_2<Gt>;
 using Point = Gt::Point_2;
 using Site = Gt::Site_2;

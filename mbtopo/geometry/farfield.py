@@ -60,17 +60,22 @@ def _diameter(H: np.ndarray) -> float:
         d = H[:, None, :] - H[None, :, :]
         return float(np.sqrt(np.max(np.einsum("ijk,ijk->ij", d, d))))
 
-    def area2(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> float:
-        return abs(float((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])))
+    P = H.tolist()
 
-    best, j = 0.0, 1
+    def area2(a: list[float], b: list[float], c: list[float]) -> float:
+        return abs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]))
+
+    j = 1
+    anti = np.empty(h, np.int64)  # the antipodal vertex of every edge
     for i in range(h):
-        a, b = H[i], H[(i + 1) % h]
+        a, b = P[i], P[(i + 1) % h]
         # Advance to the vertex farthest from edge a-b (the antipodal vertex).
-        while area2(a, b, H[(j + 1) % h]) > area2(a, b, H[j]):
+        while area2(a, b, P[(j + 1) % h]) > area2(a, b, P[j]):
             j = (j + 1) % h
-        best = max(best, float(np.hypot(*(H[j] - a))), float(np.hypot(*(H[j] - b))))
-    return best
+        anti[i] = j
+    ends = np.concatenate([np.arange(h), (np.arange(h) + 1) % h])
+    d = H[np.concatenate([anti, anti])] - H[ends]
+    return float(np.max(np.hypot(d[:, 0], d[:, 1])))
 
 
 def _centre(elements: Sequence[Loop]) -> np.ndarray:

@@ -7,6 +7,8 @@ full-resolution geometry; later stages sample it, they never replace it.
 
 from __future__ import annotations
 
+import heapq
+import math
 from collections.abc import Iterable, Sequence
 from typing import Literal
 
@@ -27,6 +29,47 @@ def _turning_angles(pts: np.ndarray) -> np.ndarray:
     cross = d_in[:, 0] * d_out[:, 1] - d_in[:, 1] * d_out[:, 0]
     dot = np.einsum("ij,ij->i", d_in, d_out)
     return np.arctan2(cross, dot)
+
+
+def _drop_collinear(pts: np.ndarray, feat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Remove exactly collinear vertices (never features), repeatedly, while 3 or more remain.
+
+    Always the first straight vertex goes, then the angles are those of the shortened loop.
+    Only the two neighbours of a removed vertex change angle, so they are re-tested (a heap
+    of candidates, each re-checked when it comes out) instead of recomputing every angle.
+    """
+    n = len(pts)
+    if n < 3:
+        return pts, feat
+    straight = (np.abs(_turning_angles(pts)) < constants.COLLINEAR_ANGLE) & ~feat
+    if not straight.any():
+        return pts, feat
+    xy = pts.tolist()
+    fixed = feat.tolist()
+    prv = [(k - 1) % n for k in range(n)]
+    nxt = [(k + 1) % n for k in range(n)]
+    alive = [True] * n
+
+    def is_straight(k: int) -> bool:  # the arithmetic of _turning_angles, on the live neighbours
+        (ax, ay), (bx, by), (cx, cy) = xy[prv[k]], xy[k], xy[nxt[k]]
+        ix, iy, ox, oy = bx - ax, by - ay, cx - bx, cy - by
+        return not fixed[k] and abs(math.atan2(ix * oy - iy * ox, ix * ox + iy * oy)) < constants.COLLINEAR_ANGLE
+
+    heap = np.flatnonzero(straight).tolist()  # sorted, so already a heap
+    count = n
+    while heap and count >= 3:
+        k = heapq.heappop(heap)
+        if not alive[k] or not is_straight(k):
+            continue
+        alive[k] = False
+        count -= 1
+        a, b = prv[k], nxt[k]
+        nxt[a], prv[b] = b, a
+        for m in (a, b):
+            if count >= 3 and is_straight(m):
+                heapq.heappush(heap, m)
+    keep = np.array(alive)
+    return pts[keep], feat[keep]
 
 
 def _signed_area(pts: np.ndarray) -> float:
@@ -122,25 +165,20 @@ class Loop:
         tol = constants.DUPLICATE_POINT_REL * diag
         # Drop repeated points, including the repeated closing point.
         keep = np.ones(len(pts), dtype=bool)
-        last = 0
-        for k in range(1, len(pts)):
-            if np.hypot(*(pts[k] - pts[last])) <= tol:
-                keep[k] = False
-                feat[last] |= feat[k]
-            else:
-                last = k
+        last = len(pts) - 1
+        if not (np.hypot(*np.diff(pts, axis=0).T) > tol).all():  # else every point is kept
+            last = 0
+            for k in range(1, len(pts)):
+                if np.hypot(*(pts[k] - pts[last])) <= tol:
+                    keep[k] = False
+                    feat[last] |= feat[k]
+                else:
+                    last = k
         if keep.sum() >= 2 and np.hypot(*(pts[last] - pts[0])) <= tol:
             keep[last] = False
             feat[0] |= feat[last]
         pts, feat = pts[keep], feat[keep]
-        # Drop exactly collinear vertices (never features), repeatedly.
-        while len(pts) >= 3:
-            turn = _turning_angles(pts)
-            straight = (np.abs(turn) < constants.COLLINEAR_ANGLE) & ~feat
-            if not straight.any():
-                break
-            k = int(np.flatnonzero(straight)[0])
-            pts, feat = np.delete(pts, k, axis=0), np.delete(feat, k)
+        pts, feat = _drop_collinear(pts, feat)
         if len(pts) < 3:
             raise InvalidGeometryError(f"{where}loop {name!r}: fewer than 3 distinct, non-collinear points")
         if abs(_signed_area(pts)) <= (tol * diag):
@@ -213,8 +251,11 @@ class Loop:
         p = self._pts
         if len(p) > 4000:  # keep it cheap: the extreme points lie on the hull of the bbox extremes
             p = p[:: max(1, len(p) // 4000)]
-        d = p[:, None, :] - p[None, :, :]
-        return float(np.sqrt(np.max(np.einsum("ijk,ijk->ij", d, d))))
+        dx, dy = p[:, None, 0] - p[None, :, 0], p[:, None, 1] - p[None, :, 1]
+        dx *= dx
+        dy *= dy
+        dx += dy
+        return float(np.sqrt(dx.max()))
 
     def segments(self) -> np.ndarray:
         """(n, 2, 2) array of the loop's segments, each from vertex k to vertex k+1."""

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
@@ -33,7 +34,9 @@ __all__ = ["AirfoilFile", "parse_airfoil", "read_airfoil"]
 
 FileFormat = Literal["selig", "lednicer", "plain"]
 
-_TEXT_CONTROL_OK = frozenset("\t\n\r\f\v")
+# Control characters other than \t \n \v \f \r (0x09-0x0d), and the replacement character of
+# undecodable bytes.
+_TEXT_BAD = re.compile("[\x00-\x08\x0e-\x1f\ufffd]")
 
 
 @dataclass(frozen=True)
@@ -76,11 +79,12 @@ def _read_text(path: Path) -> str:
     if nul >= 0:
         raise InvalidGeometryError(f"{path}: binary file (NUL byte at offset {nul}), not an aerofoil coordinate file")
     text = data.decode("utf-8", errors="replace")
-    for k, ch in enumerate(text):
-        if (ord(ch) < 32 and ch not in _TEXT_CONTROL_OK) or ch == "\ufffd":
-            line = text.count("\n", 0, k) + 1
-            raise InvalidGeometryError(
-                f"{path}:{line}: binary or non-UTF-8 content (character {ch!r}), not an aerofoil coordinate file")
+    bad = _TEXT_BAD.search(text)
+    if bad:
+        k, ch = bad.start(), bad.group()
+        line = text.count("\n", 0, k) + 1
+        raise InvalidGeometryError(
+            f"{path}:{line}: binary or non-UTF-8 content (character {ch!r}), not an aerofoil coordinate file")
     return text
 
 

@@ -11,7 +11,7 @@ from .assemble import finalize
 from .graph import MedialGraph, Pruned, contract, merge_vertices
 from .prune import Boundary, PruneOptions, prune_pieces
 
-__all__ = ["medial_axis", "flatten"]
+__all__ = ["medial_axis", "flatten", "graph_from_raw"]
 
 
 def flatten(domain: Domain) -> tuple[np.ndarray, np.ndarray]:
@@ -90,8 +90,7 @@ def medial_axis(domain: Domain, prune: bool | PruneOptions = True, *,
     if isinstance(samples_per_edge, bool) or not isinstance(samples_per_edge, (int, np.integer)) \
             or samples_per_edge < 2:
         raise MedialAxisError(f"samples_per_edge must be an integer >= 2, got {samples_per_edge!r}")
-    diag = domain.diagonal
-    tol = constants.MEDIAL_MERGE_REL * diag if merge_tol is None else float(merge_tol)
+    tol = constants.MEDIAL_MERGE_REL * domain.diagonal if merge_tol is None else float(merge_tol)
     if not tol >= 0.0:
         raise MedialAxisError(f"merge_tol must be >= 0, got {merge_tol!r}")
 
@@ -100,9 +99,22 @@ def medial_axis(domain: Domain, prune: bool | PruneOptions = True, *,
         raise MedialAxisError(f"sample_tol must be >= 0 or None, got {sample_tol!r}")
     xy, off = flatten(domain)
     raw = _core.medial_axis_raw(xy, off, int(samples_per_edge), stol)
+    return graph_from_raw(domain, raw, opts, tol)
+
+
+def graph_from_raw(domain: Domain, raw: dict[str, np.ndarray], opts: PruneOptions | None,
+                   tol: float) -> MedialGraph:
+    """The MedialGraph of ``domain`` from the raw output of ``_core.medial_axis_raw``.
+
+    Merges vertices closer than ``tol``, prunes with ``opts`` (None: no pruning), contracts the
+    chains and finds the loops round the holes. :func:`medial_axis` is this after CGAL; it is
+    separate so that the benchmark can time the two apart.
+    """
     if not raw["valid"]:
         raise MedialAxisError("CGAL built an invalid segment Delaunay graph (is_valid() is false); "
                               "check that the loops do not intersect")
+    xy, off = flatten(domain)
+    diag = domain.diagonal
     rp = merge_vertices(raw, tol)
     bd = Boundary.from_loops(xy, off)
     if opts is None:

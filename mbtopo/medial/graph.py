@@ -338,8 +338,3 @@ def chain_samples(rp: RawPieces, seqs: list[list[tuple[int, bool]]]) -> tuple[np
     off = poff[np.cumsum([0] + [len(seq) for seq in seqs])]
     return idx, off
 
-
-def chain_polyline(rp: RawPieces, seq: list[tuple[int, bool]]) -> tuple[np.ndarray, np.ndarray]:
-    """Concatenated samples of a chain's pieces, joint samples not repeated."""
-    idx, _ = chain_samples(rp, [seq])
-    return rp.sample_xy[idx], rp.sample_radius[idx]
