@@ -8,6 +8,7 @@
 #include "bindings.hpp"
 #include "mbtopo/errors.hpp"
 #include "mbtopo/medial_axis.hpp"
+#include "mbtopo/medial_graph.hpp"
 
 namespace py = pybind11;
 
@@ -15,6 +16,7 @@ namespace mbtopo {
 
 using Points = py::array_t<double, py::array::c_style | py::array::forcecast>;
 using Index = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>;
+using Mask = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>;
 
 namespace {
 
@@ -91,6 +93,33 @@ void bind_medial(py::module_& m) {
       py::arg("xy"), py::arg("offsets"), py::arg("samples_per_edge"), py::arg("sample_tol") = 0.0,
       "Raw medial axis of closed loops (domain on the left): Voronoi vertices, kept edges with\n"
       "samples, reflex normals, as a dict of numpy arrays. Use mbtopo.medial.medial_axis.");
+  m.def(
+      "contract_chains",
+      [](const Index& piece_nodes, const Mask& alive, std::size_t n_nodes) {
+        if (piece_nodes.ndim() != 2 || piece_nodes.shape(1) != 2)
+          throw ContractError("contract_chains: piece_nodes must be (p, 2)");
+        if (alive.ndim() != 1 || alive.shape(0) != piece_nodes.shape(0))
+          throw ContractError("contract_chains: alive must be (p,), one flag per piece");
+        const std::int64_t* pn = piece_nodes.data();
+        const std::uint8_t* al = alive.data();
+        const auto np_ = static_cast<std::size_t>(piece_nodes.shape(0));
+        MedialChains c;
+        {
+          py::gil_scoped_release release;
+          c = contract_chains(pn, al, np_, n_nodes);
+        }
+        const auto nc = static_cast<py::ssize_t>(c.piece_offsets.size() - 1);
+        const auto nj = static_cast<py::ssize_t>(c.pieces.size());
+        py::dict d;
+        d["nodes"] = as_array(c.nodes, {nc, 2});
+        d["piece_offsets"] = as_array(c.piece_offsets, {nc + 1});
+        d["pieces"] = as_array(c.pieces, {nj});
+        d["reversed"] = as_array(c.reversed, {nj});
+        d["degree"] = as_array(c.degree, {static_cast<py::ssize_t>(n_nodes)});
+        return d;
+      },
+      py::arg("piece_nodes"), py::arg("alive"), py::arg("n_nodes"),
+      "Contract the live pieces of a medial graph into chains between nodes of degree other than 2.");
 }
 
 }  // namespace mbtopo

@@ -14,16 +14,13 @@ def finalize(rp: RawPieces, ch: Chains, *, normal_xy: np.ndarray, normal_vertex:
              loop_names: tuple[str, ...], keep_nodes: set[int], tol: float,
              pruned: Pruned | None = None) -> MedialGraph:
     """Renumber the chain end nodes and pack everything into flat arrays."""
-    used = sorted({u for pair in ch.nodes for u in pair} | set(keep_nodes))
-    old = np.array(used, dtype=np.int64)
+    old = np.union1d(ch.nodes.ravel(), np.array(sorted(keep_nodes), dtype=np.int64)).astype(np.int64)
     new = np.zeros(len(rp.node_radius), np.int64)
     new[old] = np.arange(len(old))
-    chain_nodes = new[np.array(ch.nodes, dtype=np.int64).reshape(-1, 2)]
-    degree = np.bincount(chain_nodes.ravel(), minlength=len(used)).astype(np.int64)
-    idx, offs = chain_samples(rp, ch.pieces)
-    js = np.array([j for seq in ch.pieces for j, _ in seq], dtype=np.int64)
-    poffs = np.zeros(len(ch.pieces) + 1, np.int64)
-    np.cumsum([len(seq) for seq in ch.pieces], out=poffs[1:])
+    chain_nodes = new[ch.nodes]
+    degree = np.bincount(chain_nodes.ravel(), minlength=len(old)).astype(np.int64)
+    idx, offs = chain_samples(rp, ch.pieces, ch.reversed, ch.piece_offsets)
+    js, poffs = ch.pieces, ch.piece_offsets
     # Touching points of the kept nodes.
     t_take, t_off = ranges(rp.touch_offsets[old], rp.touch_offsets[old + 1] - rp.touch_offsets[old])
     g = MedialGraph(

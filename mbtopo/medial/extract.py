@@ -120,7 +120,7 @@ def graph_from_raw(domain: Domain, raw: dict[str, np.ndarray], opts: PruneOption
     if opts is None:
         alive = np.ones(len(rp.piece_kind), bool)
         keep: set[int] = set()
-        chains = contract(rp, alive, keep)
+        chains = contract(rp, alive)
         pruned = Pruned.empty()
     else:
         alive, keep, chains, pruned = prune_pieces(rp, bd, opts, tol, diag)

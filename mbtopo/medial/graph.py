@@ -7,13 +7,14 @@ output by merging coincident Voronoi vertices and contracting degree-2 runs.
 
 from __future__ import annotations
 
-from collections.abc import Set as AbstractSet
 from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
+
+from .. import _core
 
 __all__ = ["MedialGraph", "Pruned", "RawPieces"]
 
@@ -262,79 +263,52 @@ def merge_vertices(raw: dict[str, np.ndarray], tol: float) -> RawPieces:
                      raw["sample_radius"][take])
 
 
-@dataclass
+@dataclass(frozen=True)
 class Chains:
-    """Chains of a subset of pieces (internal): node ids refer to RawPieces nodes."""
+    """Chains of a subset of pieces (internal): node ids refer to RawPieces nodes.
 
-    nodes: list[tuple[int, int]]
-    pieces: list[list[tuple[int, bool]]]  # (piece, reversed) in walking order
-    degree: dict[int, int]
-
-
-def contract(rp: RawPieces, alive: np.ndarray, keep_nodes: AbstractSet[int] = frozenset()) -> Chains:
-    """Walk the live pieces into chains between nodes of degree other than 2.
-
-    ``keep_nodes`` are nodes kept even when no live piece reaches them (degree 0).
+    Chain ``c`` is pieces ``pieces[piece_offsets[c]:piece_offsets[c + 1]]`` in walking order
+    from ``nodes[c, 0]`` to ``nodes[c, 1]``; ``reversed`` marks a piece walked from its end node.
     """
-    live = np.flatnonzero(alive)
-    ends = dict(zip(live.tolist(), rp.piece_nodes[live].tolist()))
-    inc: dict[int, list[tuple[int, int]]] = {}
-    for j, (u, v) in ends.items():
-        inc.setdefault(u, []).append((j, 0))
-        inc.setdefault(v, []).append((j, 1))
-    degree = {u: len(e) for u, e in inc.items()}
-    for u in keep_nodes:
-        degree.setdefault(u, 0)
-    used: set[int] = set()
-    nodes: list[tuple[int, int]] = []
-    pieces: list[list[tuple[int, bool]]] = []
 
-    def walk(start: int, j: int, end: int) -> None:
-        seq: list[tuple[int, bool]] = []
-        while True:
-            used.add(j)
-            seq.append((j, end == 1))
-            v = ends[j][1 - end]
-            if degree[v] != 2 or v == start:
-                break
-            nxt = [(k, e) for k, e in inc[v] if k not in used]
-            if not nxt:
-                break
-            j, end = nxt[0]
-        nodes.append((start, v))
-        pieces.append(seq)
+    nodes: np.ndarray
+    piece_offsets: np.ndarray
+    pieces: np.ndarray
+    reversed: np.ndarray
+    degree: np.ndarray  # live piece ends at every node
 
-    order = sorted(inc)
-    for u in order:
-        if degree[u] == 2:
-            continue
-        for j, end in inc[u]:
-            if j not in used:
-                walk(u, j, end)
-    for u in order:  # closed loops made only of degree-2 nodes
-        for j, end in inc[u]:
-            if j not in used:
-                walk(u, j, end)
-    return Chains(nodes, pieces, degree)
+    def select(self, cs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Pieces, reversed flags and piece counts of the chains ``cs``, concatenated."""
+        cs = np.asarray(cs, dtype=np.int64)
+        lengths = self.piece_offsets[cs + 1] - self.piece_offsets[cs]
+        take, _ = ranges(self.piece_offsets[cs], lengths)
+        return self.pieces[take], self.reversed[take], lengths
 
 
-def chain_samples(rp: RawPieces, seqs: list[list[tuple[int, bool]]]) -> tuple[np.ndarray, np.ndarray]:
-    """Sample indices of the chains ``seqs`` (into ``rp.sample_xy``), joint samples not repeated.
+def contract(rp: RawPieces, alive: np.ndarray) -> Chains:
+    """Walk the live pieces into chains between nodes of degree other than 2 (in C++).
 
-    Returns the concatenated indices and the offsets of each chain in them.
+    The rules are those of ``mbtopo/medial_graph.hpp``; :mod:`mbtopo.medial._reference` keeps the
+    same walk in Python, as the reference the tests compare against.
     """
-    flat = [p for seq in seqs for p in seq]
-    js = np.array([j for j, _ in flat], dtype=np.int64)
-    rev = np.array([r for _, r in flat], dtype=bool)
-    first = np.zeros(len(flat), bool)  # first piece of its chain: keeps its first sample
-    first[np.cumsum([0] + [len(seq) for seq in seqs[:-1]])[: len(seqs)]] = True
-    a, b = rp.piece_offsets[js], rp.piece_offsets[js + 1]
-    skip = (~first).astype(np.int64)
-    # A reversed piece is read from b - 1 down to a; a piece after the first drops its first sample.
-    t, poff = ranges(np.zeros(len(js), np.int64), b - a - skip)  # position within the kept samples
-    piece = np.repeat(np.arange(len(js)), b - a - skip)
+    c = _core.contract_chains(rp.piece_nodes, np.ascontiguousarray(alive, dtype=np.uint8), len(rp.node_radius))
+    return Chains(c["nodes"], c["piece_offsets"], c["pieces"], c["reversed"].astype(bool), c["degree"])
+
+
+def chain_samples(rp: RawPieces, pieces: np.ndarray, rev: np.ndarray,
+                  offsets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Sample indices (into ``rp.sample_xy``) of chains given as concatenated pieces.
+
+    Chain ``c`` is ``pieces[offsets[c]:offsets[c + 1]]``, ``rev`` marking pieces walked backwards;
+    joint samples are not repeated. Returns the concatenated indices and each chain's offsets.
+    """
+    a, b = rp.piece_offsets[pieces], rp.piece_offsets[pieces + 1]
+    skip = np.ones(len(pieces), np.int64)  # a piece after the first drops its first sample
+    skip[offsets[:-1][offsets[:-1] < offsets[1:]]] = 0
+    t, poff = ranges(np.zeros(len(pieces), np.int64), b - a - skip)  # position within the kept samples
+    piece = np.repeat(np.arange(len(pieces)), b - a - skip)
     t += skip[piece]
+    # A reversed piece is read from b - 1 down to a.
     idx = np.where(rev[piece], b[piece] - 1 - t, a[piece] + t)
-    off = poff[np.cumsum([0] + [len(seq) for seq in seqs])]
-    return idx, off
+    return idx, poff[offsets]
 

@@ -108,10 +108,10 @@ def _leaf_vertices(rp: RawPieces, n: int, tol: float) -> list[int]:
     return out.tolist()
 
 
-def _separation(rp: RawPieces, seq: list[tuple[int, bool]], bd: Boundary) -> float:
-    """Largest distance between the two touching points over a chain's samples."""
+def _separation(rp: RawPieces, pieces: np.ndarray, bd: Boundary) -> float:
+    """Largest distance between the two touching points over the samples of a chain's pieces."""
     worst = 0.0
-    for j, _ in seq:
+    for j in pieces.tolist():
         a, b = rp.piece_offsets[j], rp.piece_offsets[j + 1]
         x = rp.sample_xy[a:b]
         p, q = rp.piece_sites[j]
@@ -142,45 +142,46 @@ def prune_pieces(rp: RawPieces, bd: Boundary, opts: PruneOptions, tol: float,
     keep: set[int] = set()
     rules: list[str] = []
     verts: list[int] = []
-    seqs: list[list[tuple[int, bool]]] = []  # pruned chains
+    taken: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []  # pruned chains of each round
     flip: list[bool] = []  # chain walked towards its leaf: its polyline is reversed (leaf first)
     lam = None if opts.lambda_rel is None else float(opts.lambda_rel) * diagonal
     while True:
-        ch = contract(rp, alive, keep)
+        ch = contract(rp, alive)
+        deg = ch.degree
+        leafy = deg[ch.nodes] == 1
         hit: list[int] = []
-        for c, (a, b) in enumerate(ch.nodes):
-            if ch.degree[a] == 1 and ch.degree[b] == 1:
-                continue  # a whole component: keep
-            for leaf in (a, b):
-                if ch.degree[leaf] != 1:
-                    continue
-                k = leaf_vertex[leaf]
-                if k < 0 or angle[k] >= 180.0:
-                    continue
-                rule = ""
-                if angle[k] >= opts.min_angle_deg:
-                    rule = "angle"
-                elif lam is not None and _separation(rp, ch.pieces[c], bd) < lam:
-                    rule = "lambda"
-                if rule:
-                    hit.append(c)
-                    rules.append(rule)
-                    verts.append(k)
-                    seqs.append(ch.pieces[c])
-                    flip.append(leaf == b)
-                    break
+        # Chains with exactly one leaf end (both leaves: a whole component, kept).
+        for c in np.flatnonzero(leafy[:, 0] != leafy[:, 1]).tolist():
+            a, b = ch.nodes[c].tolist()
+            leaf = a if leafy[c, 0] else b
+            k = leaf_vertex[leaf]
+            if k < 0 or angle[k] >= 180.0:
+                continue
+            rule = ""
+            if angle[k] >= opts.min_angle_deg:
+                rule = "angle"
+            elif lam is not None and _separation(rp, ch.pieces[ch.piece_offsets[c]:ch.piece_offsets[c + 1]], bd) < lam:
+                rule = "lambda"
+            if rule:
+                hit.append(c)
+                rules.append(rule)
+                verts.append(k)
+                flip.append(leaf == b)
         if not hit:
             break
-        ends: set[int] = set()
-        for c in hit:
-            for j, _ in ch.pieces[c]:
-                alive[j] = False
-            ends.update(ch.nodes[c])
+        taken.append(ch.select(np.array(hit, dtype=np.int64)))
+        alive[taken[-1][0]] = False
+        ends = set(ch.nodes[hit].ravel().tolist())
         live_nodes = set(rp.piece_nodes[alive].ravel().tolist())
         for u in ends:
             if u not in live_nodes and leaf_vertex[u] < 0:
                 keep.add(u)
-    idx, offs = chain_samples(rp, seqs)
+    pieces = np.concatenate([t[0] for t in taken]) if taken else np.zeros(0, np.int64)
+    rev = np.concatenate([t[1] for t in taken]) if taken else np.zeros(0, bool)
+    offsets = np.zeros(len(verts) + 1, np.int64)
+    if taken:
+        np.cumsum(np.concatenate([t[2] for t in taken]), out=offsets[1:])
+    idx, offs = chain_samples(rp, pieces, rev, offsets)
     for i in np.flatnonzero(flip):
         idx[offs[i]:offs[i + 1]] = idx[offs[i]:offs[i + 1]][::-1]
     boundary_vertex = np.array(verts, dtype=np.int64)
