@@ -115,7 +115,8 @@ def hole_loops(g: MedialGraph, holes: list[np.ndarray], tol: float) -> tuple[np.
             d = nxt[d]
         pts = np.vstack([polys[d // 2] if d % 2 == 0 else polys[d // 2][::-1] for d in cyc])
         x, y = pts[:, 0], pts[:, 1]
-        area = 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+        # Elementwise, not np.dot: BLAS threads on strided views cost up to 20 ms on a busy machine.
+        area = 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
         faces.append((cyc, pts, area))
     result = []
     for hole in holes:
