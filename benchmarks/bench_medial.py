@@ -112,7 +112,8 @@ def target_case(repeats: int = TARGET_REPEATS) -> list[str]:
             "warm-up, wall clock and CPU time (`time.process_time`) of the process, in ms:", "",
             "| step | wall | CPU |", "|---|---:|---:|", *rows, "",
             f"{g.n_chains} chains, {len(g.branch_points)} branch points, {len(g.pruned)} pruned. "
-            f"pyvoronoi on the same input (construction only): {pv} wall. Target: under 50 ms end to end.", ""]
+            f"pyvoronoi on the same input (construction only): {pv} wall. Target: under 50 ms end to end "
+            "(the before/after comparison with main is in docs/medial-axis.md, \"Speed\").", ""]
 
 
 def exponent(n: list[int], t: list[float]) -> float:
@@ -123,7 +124,7 @@ def run(sizes: tuple[int, ...], codes: tuple[str, ...]) -> str:
     start_load = load_average()
     lines = [SECTION, "",
              f"Command: `python benchmarks/bench_medial.py --write-docs`. Machine: {machine()}.",
-             "Medians of 3-7 repeats (fewer for the large cases) after one warm-up run. Time in ms.",
+             "Medians of 3-7 repeats (fewer for the large cases) after one warm-up run. Time in ms, wall clock.",
              "`sdg` is CGAL's segment Delaunay graph alone, `medial_axis` the whole public call (SDG,",
              "extraction with closed-form parabolas, vertex polishing, merging, contraction, pruning),",
              "`pyvoronoi` Boost.Polygon's segment Voronoi construction on the same input (snapped to",
