@@ -7,13 +7,14 @@ output by merging coincident Voronoi vertices and contracting degree-2 runs.
 
 from __future__ import annotations
 
-from collections.abc import Set as AbstractSet
 from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
+
+from .. import _core
 
 __all__ = ["MedialGraph", "Pruned", "RawPieces"]
 
@@ -202,6 +203,22 @@ class MedialGraph:
 
 
 # --- assembly ---------------------------------------------------------------------------------
+def ranges(starts: np.ndarray, lengths: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Indices of the concatenated ranges ``starts[i]:starts[i] + lengths[i]``, and their offsets.
+
+    Examples
+    --------
+    >>> idx, off = ranges(np.array([5, 0]), np.array([2, 3]))
+    >>> idx.tolist(), off.tolist()
+    ([5, 6, 0, 1, 2], [0, 2, 5])
+    """
+    lengths = np.asarray(lengths, dtype=np.int64)
+    off = np.zeros(len(lengths) + 1, np.int64)
+    np.cumsum(lengths, out=off[1:])
+    idx = np.arange(off[-1], dtype=np.int64) + np.repeat(np.asarray(starts, dtype=np.int64) - off[:-1], lengths)
+    return idx, off
+
+
 def merge_vertices(raw: dict[str, np.ndarray], tol: float) -> RawPieces:
     """Merge raw Voronoi vertices closer than ``tol`` and drop the pieces that collapse."""
     vxy = raw["vertex_xy"]
@@ -240,78 +257,58 @@ def merge_vertices(raw: dict[str, np.ndarray], tol: float) -> RawPieces:
     live = pn[:, 0] != pn[:, 1]
     off = raw["edge_offsets"]
     idx = np.flatnonzero(live)
-    lengths = off[idx + 1] - off[idx]
-    new_off = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
-    take = np.concatenate([np.arange(off[j], off[j + 1]) for j in idx]) if len(idx) else np.zeros(0, np.int64)
+    take, new_off = ranges(off[idx], off[idx + 1] - off[idx])
     return RawPieces(node_xy, node_radius, touch_offsets, t_xy, t_site, pn[idx], raw["edge_sites"][idx],
                      raw["edge_kind"][idx].astype(np.int8), new_off, raw["sample_xy"][take],
                      raw["sample_radius"][take])
 
 
-@dataclass
+@dataclass(frozen=True)
 class Chains:
-    """Chains of a subset of pieces (internal): node ids refer to RawPieces nodes."""
+    """Chains of a subset of pieces (internal): node ids refer to RawPieces nodes.
 
-    nodes: list[tuple[int, int]]
-    pieces: list[list[tuple[int, bool]]]  # (piece, reversed) in walking order
-    degree: dict[int, int]
-
-
-def contract(rp: RawPieces, alive: np.ndarray, keep_nodes: AbstractSet[int] = frozenset()) -> Chains:
-    """Walk the live pieces into chains between nodes of degree other than 2.
-
-    ``keep_nodes`` are nodes kept even when no live piece reaches them (degree 0).
+    Chain ``c`` is pieces ``pieces[piece_offsets[c]:piece_offsets[c + 1]]`` in walking order
+    from ``nodes[c, 0]`` to ``nodes[c, 1]``; ``reversed`` marks a piece walked from its end node.
     """
-    inc: dict[int, list[tuple[int, int]]] = {}
-    for j in np.flatnonzero(alive):
-        u, v = int(rp.piece_nodes[j, 0]), int(rp.piece_nodes[j, 1])
-        inc.setdefault(u, []).append((int(j), 0))
-        inc.setdefault(v, []).append((int(j), 1))
-    degree = {u: len(e) for u, e in inc.items()}
-    for u in keep_nodes:
-        degree.setdefault(u, 0)
-    used: set[int] = set()
-    nodes: list[tuple[int, int]] = []
-    pieces: list[list[tuple[int, bool]]] = []
 
-    def walk(start: int, j: int, end: int) -> None:
-        seq: list[tuple[int, bool]] = []
-        while True:
-            used.add(j)
-            seq.append((j, end == 1))
-            v = int(rp.piece_nodes[j, 1 - end])
-            if degree[v] != 2 or v == start:
-                break
-            nxt = [(k, e) for k, e in inc[v] if k not in used]
-            if not nxt:
-                break
-            j, end = nxt[0]
-        nodes.append((start, v))
-        pieces.append(seq)
+    nodes: np.ndarray
+    piece_offsets: np.ndarray
+    pieces: np.ndarray
+    reversed: np.ndarray
+    degree: np.ndarray  # live piece ends at every node
 
-    for u in sorted(inc):
-        if degree[u] == 2:
-            continue
-        for j, end in inc[u]:
-            if j not in used:
-                walk(u, j, end)
-    for u in sorted(inc):  # closed loops made only of degree-2 nodes
-        for j, end in inc[u]:
-            if j not in used:
-                walk(u, j, end)
-    return Chains(nodes, pieces, degree)
+    def select(self, cs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Pieces, reversed flags and piece counts of the chains ``cs``, concatenated."""
+        cs = np.asarray(cs, dtype=np.int64)
+        lengths = self.piece_offsets[cs + 1] - self.piece_offsets[cs]
+        take, _ = ranges(self.piece_offsets[cs], lengths)
+        return self.pieces[take], self.reversed[take], lengths
 
 
-def chain_polyline(rp: RawPieces, seq: list[tuple[int, bool]]) -> tuple[np.ndarray, np.ndarray]:
-    """Concatenated samples of a chain's pieces, joint samples not repeated."""
-    xs, rs = [], []
-    for k, (j, rev) in enumerate(seq):
-        a, b = rp.piece_offsets[j], rp.piece_offsets[j + 1]
-        x, r = rp.sample_xy[a:b], rp.sample_radius[a:b]
-        if rev:
-            x, r = x[::-1], r[::-1]
-        if k:
-            x, r = x[1:], r[1:]
-        xs.append(x)
-        rs.append(r)
-    return np.vstack(xs), np.concatenate(rs)
+def contract(rp: RawPieces, alive: np.ndarray) -> Chains:
+    """Walk the live pieces into chains between nodes of degree other than 2 (in C++).
+
+    The rules are those of ``mbtopo/medial_graph.hpp``; :mod:`mbtopo.medial._reference` keeps the
+    same walk in Python, as the reference the tests compare against.
+    """
+    c = _core.contract_chains(rp.piece_nodes, np.ascontiguousarray(alive, dtype=np.uint8), len(rp.node_radius))
+    return Chains(c["nodes"], c["piece_offsets"], c["pieces"], c["reversed"].astype(bool), c["degree"])
+
+
+def chain_samples(rp: RawPieces, pieces: np.ndarray, rev: np.ndarray,
+                  offsets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Sample indices (into ``rp.sample_xy``) of chains given as concatenated pieces.
+
+    Chain ``c`` is ``pieces[offsets[c]:offsets[c + 1]]``, ``rev`` marking pieces walked backwards;
+    joint samples are not repeated. Returns the concatenated indices and each chain's offsets.
+    """
+    a, b = rp.piece_offsets[pieces], rp.piece_offsets[pieces + 1]
+    skip = np.ones(len(pieces), np.int64)  # a piece after the first drops its first sample
+    skip[offsets[:-1][offsets[:-1] < offsets[1:]]] = 0
+    t, poff = ranges(np.zeros(len(pieces), np.int64), b - a - skip)  # position within the kept samples
+    piece = np.repeat(np.arange(len(pieces)), b - a - skip)
+    t += skip[piece]
+    # A reversed piece is read from b - 1 down to a.
+    idx = np.where(rev[piece], b[piece] - 1 - t, a[piece] + t)
+    return idx, poff[offsets]
+
