@@ -185,7 +185,7 @@ def from_blocks(domain: Domain, vertices: Any, blocks: Any, p: int,
             w = vids[(k + 1) % len(vids)]
             if w != v and vs[w] == vs[v]:
                 raise TopologyError(f"vertices {v} and {w} coincide on loop {domain.loops[li].name!r} "
-                                    f"(arclength {vs[v]!r})")
+                                    f"(arclength {float(vs[v]):.9g})")
             nxt[v] = w
 
     explicit: dict[tuple[int, int], tuple[int, Any]] = {}
