@@ -1,5 +1,6 @@
 """Every optimiser returns a valid topology with no crossings and no hairpins on the gallery's
-hand-made topologies and on an automatic one (issue: processing on real aerofoil topologies)."""
+hand-made topologies and on every automatic one of the issue-5 cases (issue: processing on real
+aerofoil topologies). The small automatic cases run by default, the rest with ``-m slow``."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ import pytest
 import mbtopo as mt
 from mbtopo.gallery import shapes
 from mbtopo.process import Weights, optimise
+from test_autotopo_generate import CASES as AUTO_CASES
 
 DATA = Path(__file__).parent / "data"
 
@@ -22,6 +24,10 @@ BUILDERS = {
     "auto_naca0012": lambda: mt.topology.generate(
         mt.geometry.Domain.from_files([DATA / "uiuc_single" / "naca0012.dat"], farfield="box:5"), p=8),
 }
+
+
+#: Automatic topologies (tests/test_autotopo_generate.py CASES, p = 6) that run by default.
+AUTO_FAST = {"cavity", "circle_channel", "nozzle"}
 
 
 @pytest.fixture(scope="module", params=sorted(BUILDERS))
@@ -38,3 +44,14 @@ def test_no_crossings_no_hairpins(topo, method):
     assert (r.diagnostics["crossings"], r.diagnostics["hairpins"]) == (0, 0), (name, method)
     # never worse; 1e-12 relative is the round-off of evaluating an unchanged shape again
     assert r.final.total <= r.initial.total * (1 + 1e-12)
+
+
+@pytest.fixture(scope="module", params=[pytest.param(n, marks=[] if n in AUTO_FAST else [pytest.mark.slow], id=n)
+                                        for n in sorted(AUTO_CASES)])
+def auto_topo(request):
+    return request.param, mt.topology.generate(AUTO_CASES[request.param](), p=6)
+
+
+@pytest.mark.parametrize("method", ["lbfgs", "random", "anneal"])
+def test_automatic_no_crossings_no_hairpins(auto_topo, method):
+    test_no_crossings_no_hairpins(auto_topo, method)

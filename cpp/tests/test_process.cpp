@@ -93,8 +93,25 @@ static mbtopo::TopologyArrays patch(int64_t n, int64_t p) {
   return t;
 }
 
+// segments_cross: the contacts the Python check (find_crossings) rejects, and the joints it allows.
+static void test_segments_cross() {
+  using mbtopo::segments_cross;
+  const double o[2] = {0, 0}, e[2] = {2, 0}, m[2] = {1, 0}, up[2] = {1, 1}, dn[2] = {1, -1};
+  const double f[2] = {3, 0}, g[2] = {0.5, 0}, far[2] = {5, 5}, q[2] = {2, 1};
+  CHECK(segments_cross(o, e, up, dn));    // proper crossing
+  CHECK(segments_cross(o, e, m, up));     // an end point on the other segment (a touch)
+  CHECK(segments_cross(up, m, o, e));     // the same, either order
+  CHECK(segments_cross(o, e, e, g));      // shared end, folded back along the line: overlap
+  CHECK(segments_cross(o, e, o, e));      // the same segment twice
+  CHECK(!segments_cross(o, e, e, f));     // shared end, continuing straight on: a joint
+  CHECK(!segments_cross(o, e, e, q));     // shared end at an angle: a joint
+  CHECK(!segments_cross(o, e, up, far));  // apart
+  CHECK(!segments_cross(o, m, e, f));     // collinear, disjoint
+}
+
 int main() {
   mbtopo::CostWeights w{1e-2, 1.0, 1e-2, false};
+  test_segments_cross();
   {
     mbtopo::CostModel m(two_blocks(10, 0.0));
     std::vector<double> a, b;

@@ -9,7 +9,7 @@
 namespace mbtopo {
 
 struct Diagnostics {
-  int64_t crossings = 0;          // pairs of curve segments that cross properly
+  int64_t crossings = 0;          // pairs of curve segments that meet where they should not (segments_cross)
   int64_t hairpins = 0;           // consecutive segments of one curve with a negative dot product
   double min_block_area = 0.0;    // smallest signed block area (CCW positive)
   double min_subquad_area = 0.0;  // smallest signed area of the ruled sub-quads of any block
@@ -28,18 +28,36 @@ inline const double* side_point(const CostModel& m, const double* x, int64_t b, 
 // side `pair`+2 of block b, for t in [tlo, thi] (clipped to 0..p-2); +inf for a strip that
 // is not checked (CostModel::strip_checked).
 double strip_min_area(const CostModel& m, const double* x, int64_t b, int pair, int64_t tlo, int64_t thi);
-// Strict (proper) crossing of segments ab and cd; segments sharing an end point never cross.
+// Whether segments ab and cd meet where they should not: a proper crossing, an end point of one
+// lying on the other (a touch, orientation exactly 0), or, for two segments sharing an end
+// point, an overlap along a line (the other two ends on one ray from the shared one). Sharing
+// an end point is otherwise the legitimate joint of consecutive segments or of curves at a
+// vertex. The same contacts as the Python check (mbtopo.topology.validate.find_crossings), so
+// an optimiser can never return a topology that check rejects.
 inline bool segments_cross(const double* a, const double* b, const double* c, const double* d) {
   if (std::max(a[0], b[0]) < std::min(c[0], d[0]) || std::max(c[0], d[0]) < std::min(a[0], b[0]) ||
       std::max(a[1], b[1]) < std::min(c[1], d[1]) || std::max(c[1], d[1]) < std::min(a[1], b[1]))
     return false;
   auto same = [](const double* u, const double* v) { return u[0] == v[0] && u[1] == v[1]; };
-  if (same(a, c) || same(a, d) || same(b, c) || same(b, d)) return false;
   auto orient = [](const double* u, const double* v, const double* w) {
     return (v[0] - u[0]) * (w[1] - u[1]) - (v[1] - u[1]) * (w[0] - u[0]);
   };
+  const double* shared = same(a, c) || same(a, d) ? a : (same(b, c) || same(b, d) ? b : nullptr);
+  if (shared != nullptr) {
+    const double* u = shared == a ? b : a;
+    const double* v = same(shared, c) ? d : c;
+    const double du[2] = {u[0] - shared[0], u[1] - shared[1]}, dv[2] = {v[0] - shared[0], v[1] - shared[1]};
+    return du[0] * dv[1] - du[1] * dv[0] == 0.0 && du[0] * dv[0] + du[1] * dv[1] > 0.0;
+  }
   double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
-  return ((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0));
+  if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0))) return true;
+  // a touch: a collinear end point inside the other segment's box is on it
+  auto within = [](const double* u, const double* v, const double* q) {
+    return std::min(u[0], v[0]) <= q[0] && q[0] <= std::max(u[0], v[0]) && std::min(u[1], v[1]) <= q[1] &&
+           q[1] <= std::max(u[1], v[1]);
+  };
+  return (o1 == 0.0 && within(a, b, c)) || (o2 == 0.0 && within(a, b, d)) || (o3 == 0.0 && within(c, d, a)) ||
+         (o4 == 0.0 && within(c, d, b));
 }
 // Whole-topology diagnostics (segment crossings via a uniform grid hash).
 Diagnostics diagnose(const CostModel& m, const double* x);
