@@ -33,7 +33,7 @@ class CaseFileError(MbtopoError, ValueError):
 
 
 _SCHEMA: dict[str, dict[str, tuple[type | tuple[type, ...], Any]]] = {
-    "geometry": {"elements": (list, []), "names": (list, None), "farfield": (str, "box:20")},
+    "geometry": {"elements": (list, []), "names": (list, None), "farfield": (str, "box:20"), "deploy": (dict, {})},
     "topology": {"source": (str, None), "p": (int, None), "builder_args": (dict, {})},
     "process": {"enabled": (bool, True), "method": (str, "lbfgs"), "kv": ((int, float), 0.001),
                 "ks": ((int, float), 1.0), "ke": ((int, float), 0.001), "trials_per_curve": (int, 15_000),
@@ -143,6 +143,7 @@ def _check_values(spec: dict[str, Any], f: Path) -> None:
             raise CaseFileError(f"{f}: topology.source = {src!r} is not a known builder ({', '.join(_builders())})")
     elif src != "auto":
         t["source"] = base / src
+    _check_deploy(g, f)
     if src == "auto" and not g["elements"]:
         raise CaseFileError(f"{f}: topology.source = \"auto\" needs geometry.elements")
     if t["p"] is not None and t["p"] < 2:
@@ -163,8 +164,54 @@ def _check_values(spec: dict[str, Any], f: Path) -> None:
             raise CaseFileError(f"{f}: export.formats has {fmt!r}; known formats: {', '.join(FORMATS)}")
 
 
-def _topology(spec: dict[str, Any]) -> Any:
-    from .geometry import Domain, parse_farfield
+_DEPLOY_KEYS = {"relative_to": str, "kind": str, "deflection_deg": (int, float), "gap": (int, float),
+                "overlap": (int, float)}
+
+
+def _check_deploy(g: dict[str, Any], f: Path) -> None:
+    if g["names"] is not None and len(g["names"]) != len(g["elements"]):
+        raise CaseFileError(f"{f}: geometry.names has {len(g['names'])} names for {len(g['elements'])} elements")
+    names = g["names"] if g["names"] is not None else [Path(e).stem for e in g["elements"]]
+    g["deploy"] = {n: dict(d) if isinstance(d, dict) else d for n, d in g["deploy"].items()}
+    for name, d in g["deploy"].items():
+        where = f"{f}: geometry.deploy.{name}"
+        if name not in names:
+            raise CaseFileError(f"{where}: no element named {name!r} (elements: {', '.join(map(str, names))})")
+        if not isinstance(d, dict):
+            raise CaseFileError(f"{where} must be a table (relative_to, kind, deflection_deg, gap, overlap)")
+        for k, v in d.items():
+            if k not in _DEPLOY_KEYS:
+                raise CaseFileError(f"{where}: unknown key {k} (known: {', '.join(_DEPLOY_KEYS)})")
+            if isinstance(v, bool) or not isinstance(v, _DEPLOY_KEYS[k]):
+                raise CaseFileError(f"{where}.{k} = {v!r} has the wrong type")
+        missing = [k for k in _DEPLOY_KEYS if k != "kind" and k not in d]
+        if missing:
+            raise CaseFileError(f"{where}: missing {', '.join(missing)}")
+        d.setdefault("kind", "flap")
+        if d["kind"] not in ("flap", "slat"):
+            raise CaseFileError(f"{where}.kind = {d['kind']!r} must be \"flap\" or \"slat\"")
+        if d["relative_to"] not in names or d["relative_to"] == name:
+            raise CaseFileError(f"{where}.relative_to = {d['relative_to']!r} must name another element")
+        if d["relative_to"] in g["deploy"]:
+            raise CaseFileError(f"{where}.relative_to = {d['relative_to']!r} is itself deployed; deploy relative "
+                                f"to a fixed element")
+
+
+def domain(spec: dict[str, Any]) -> Any:
+    """The domain of a checked case: the elements read, deployed (``geometry.deploy``), in the far field."""
+    from .geometry import Domain, deploy, parse_farfield, read_airfoil
+
+    g = spec["geometry"]
+    names = g["names"] if g["names"] is not None else [Path(e).stem for e in g["elements"]]
+    loops = {n: read_airfoil(e, n) for n, e in zip(names, g["elements"])}
+    for n, d in g["deploy"].items():
+        loops[n] = deploy(loops[n], loops[d["relative_to"]], float(d["deflection_deg"]), float(d["gap"]),
+                          float(d["overlap"]), kind=d["kind"], name=n)
+    return Domain.with_farfield([loops[n] for n in names], parse_farfield(g["farfield"]))
+
+
+def _topology(spec: dict[str, Any], reuse: Any = None) -> tuple[Any, str, str]:
+    """(topology, source, why): source is "reused", "generated", "fallback" (auto) or "given"."""
     from .topology import load
 
     t, g = spec["topology"], spec["geometry"]
@@ -172,15 +219,17 @@ def _topology(spec: dict[str, Any]) -> Any:
     kwargs = dict(t["builder_args"])
     if t["p"] is not None:
         kwargs["p"] = t["p"]
+    if reuse is not None and src != "auto":
+        raise CaseFileError(f"{spec['file']}: reusing a topology needs topology.source = \"auto\", not {src!r}")
     if isinstance(src, Path):
-        return load(src)
+        return load(src), "given", ""
     if src == "auto":
-        from .topology import generate
+        from .topology.reuse import reuse_or_generate
 
-        dom = Domain.from_files(g["elements"], farfield=parse_farfield(g["farfield"]), names=g["names"])
-        return generate(dom, **kwargs)
+        parent = load(reuse) if isinstance(reuse, (str, os.PathLike)) else reuse
+        return reuse_or_generate(parent, domain(spec), **kwargs)
     try:
-        return _builders()[src](**kwargs)
+        return _builders()[src](**kwargs), "given", ""
     except TypeError as exc:
         raise CaseFileError(f"{spec['file']}: topology.builder_args do not fit {src}: {exc}") from exc
 
@@ -192,8 +241,15 @@ def _bar(total: int, desc: str, enabled: bool) -> Any:
 
 
 def run_case(spec: dict[str, Any] | str | os.PathLike[str], out: str | os.PathLike[str], *,
-             progress: bool = True, echo: Callable[..., Any] = print) -> dict[str, Any]:
+             progress: bool = True, echo: Callable[..., Any] = print, reuse: Any = None) -> dict[str, Any]:
     """Run a case (a file or a :func:`load_case` result) into folder ``out``; return its summary.
+
+    ``reuse`` (a Topology or a topology file, for ``topology.source = "auto"``) is mapped onto
+    the case's domain (:func:`mbtopo.topology.reuse.map_topology`) and processed instead of a
+    new topology; if the mapping is not valid a new one is generated. The summary's
+    ``topology_source`` says which: ``reused``, ``fallback`` (with ``reuse_error``),
+    ``generated`` (auto, nothing to reuse) or ``given``; ``timing`` holds the seconds of the
+    stages (``topology``, ``process``, ``grid``, ``total``).
 
     Writes ``domain.png``, ``topology.json``/``.png``, ``processed.json``/``.png`` (the overlay),
     ``grid.npz``, one export per format and ``summary.json``; prints a summary table.
@@ -217,12 +273,16 @@ def run_case(spec: dict[str, Any] | str | os.PathLike[str], out: str | os.PathLi
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    topo = _topology(spec).validate()
+    topo, topo_source, why = _topology(spec, reuse)
+    topo = topo.validate()
+    timing = {"topology": time.perf_counter() - t0}
     plot.save(plot.domain(topo.domain), folder / "domain.png")
     topo.save(folder / "topology.json")
     plot.save(plot.topology(topo, show_angles=True), folder / "topology.png")
-    summary: dict[str, Any] = {"case": str(spec["file"]), "n_blocks": topo.n_blocks, "p": topo.p}
+    summary: dict[str, Any] = {"case": str(spec["file"]), "n_blocks": topo.n_blocks, "p": topo.p,
+                               "topology_source": topo_source, "reuse_error": why}
     pr = spec["process"]
+    t1 = time.perf_counter()
     if pr["enabled"]:
         w = Weights(kv=float(pr["kv"]), ks=float(pr["ks"]), ke=float(pr["ke"]), expansion=pr["expansion"])
         n_int = int(topo.kernel_arrays()["curve_interior"].sum())
@@ -238,15 +298,17 @@ def run_case(spec: dict[str, Any] | str | os.PathLike[str], out: str | os.PathLi
         topo1 = res.topology
         summary.update(before={"total": res.initial.total, "cv": res.initial.cv, "cs": res.initial.cs, "ce": res.initial.ce},
                        after={"total": res.final.total, "cv": res.final.cv, "cs": res.final.cs, "ce": res.final.ce},
-                       status=res.status)
+                       status=res.status, process_iterations=res.trials)
         echo(res.table())
     else:
         topo1 = topo
+    timing["process"] = time.perf_counter() - t1
     topo1.save(folder / "processed.json")
     plot.save(plot.overlay(topo, topo1), folder / "processed.png")
     exports: dict[str, str] = {}
     gr = spec["grid"]
     grid = None
+    t2 = time.perf_counter()
     if gr["enabled"]:
         with _bar(1, "grid", progress) as bar:
             grid = generate(topo1, wall_spacing=float(gr["wall_spacing"]), max_cells=gr["max_cells"], smooth=gr["smooth"])
@@ -255,6 +317,7 @@ def run_case(spec: dict[str, Any] | str | os.PathLike[str], out: str | os.PathLi
         q = quality(grid)
         summary.update(n_cells=int(q["n_cells"]), min_jacobian=q["min_jacobian"],
                        max_non_orthogonality_deg=q["max_non_orthogonality_deg"])
+    timing["grid"] = time.perf_counter() - t2
     for fmt in spec["export"]["formats"]:
         if fmt == "blockmesh":
             exports[fmt] = os.path.relpath(str(io.write_blockmeshdict(topo1, folder / "blockmesh", cells=gr["max_cells"],
@@ -271,6 +334,7 @@ def run_case(spec: dict[str, Any] | str | os.PathLike[str], out: str | os.PathLi
         exports[fmt] = os.path.relpath(str(writers[fmt]()), folder)
     summary["exports"] = exports
     summary["seconds"] = time.perf_counter() - t0
+    summary["timing"] = {**timing, "total": summary["seconds"]}
     atomic_write_text(folder / "summary.json", json.dumps(summary, indent=2, default=str) + "\n")
     rows = [("blocks", summary["n_blocks"]), ("p", summary["p"])]
     if "after" in summary:

@@ -20,12 +20,20 @@ from typing import Any
 
 from .._atomic import atomic_write_bytes, atomic_write_text
 from ..errors import MbtopoError
-from .sweep import Case, Sweep, SweepError
+from .sweep import Case, Sweep, SweepError, reuse_plan
 
-__all__ = ["run_sweep", "SweepSummary", "results_rows", "TIMING_COLUMNS"]
+__all__ = ["run_sweep", "SweepSummary", "results_rows", "TIMING_COLUMNS", "is_timing"]
 
 #: Columns that hold timings (they differ between runs of the same case).
 TIMING_COLUMNS = ("seconds",)
+
+#: Prefix of the runners' timing columns (the pipeline's ``timing.topology`` and so on).
+TIMING_PREFIX = "timing."
+
+
+def is_timing(column: str) -> bool:
+    """True for a column that holds a timing (``seconds``, ``timing.*``): the rest is reproducible."""
+    return column in TIMING_COLUMNS or column.startswith(TIMING_PREFIX)
 
 #: Row columns the batch itself owns; a runner's figures of the same name get a "result." prefix.
 _RESERVED = {"case_id", "status", "error", "seconds"}
@@ -73,19 +81,25 @@ def _flatten(prefix: str, obj: Any, out: dict[str, Any]) -> None:
         out[prefix] = str(obj)
 
 
-def run_one(runner: str, case: Case, folder: str) -> dict[str, Any]:
+def run_one(runner: str, case: Case, folder: str, parent: str | None = None, reuse: bool = False) -> dict[str, Any]:
     """Run one case in ``folder`` and write its row to ``folder/row.json`` (atomically).
 
+    With ``reuse`` the runner gets ``parent`` (the folder of the case to start from, or None)
+    and the row records the parent's case id as ``topology_parent``.
     Never raises for a failing case: the error goes into the row (status ``"error"``).
     """
     out = Path(folder)
     out.mkdir(parents=True, exist_ok=True)
     row: dict[str, Any] = {"case_id": case.id, "status": "ok", "error": ""}
     _flatten("param", case.params, row)
+    if reuse:
+        row["topology_parent"] = Path(parent).name if parent else ""
     t0 = time.perf_counter()
     try:
         fn = _resolve(runner)
-        kwargs = {"source": case.source} if "source" in inspect.signature(fn).parameters else {}
+        kwargs: dict[str, Any] = {"source": case.source} if "source" in inspect.signature(fn).parameters else {}
+        if reuse:
+            kwargs["parent"] = Path(parent) if parent else None
         metrics = fn(dict(case.case), out, **kwargs)
         flat: dict[str, Any] = {}
         _flatten("", dict(metrics or {}), flat)
@@ -120,14 +134,14 @@ def results_rows(cases: list[Case], out: Path) -> list[dict[str, Any]]:
 
 def _columns(rows: list[dict[str, Any]]) -> list[str]:
     first = ["case_id", "status", "error"]
-    params, rest = [], []
+    params, rest, timing = [], [], []
     for r in rows:
         for k in r:
             if k in first or k in TIMING_COLUMNS:
                 continue
-            (params if k.startswith("param.") else rest).append(k)
+            (timing if is_timing(k) else params if k.startswith("param.") else rest).append(k)
     uniq = lambda ks: list(dict.fromkeys(ks))  # noqa: E731 - keep first-seen order
-    return first + uniq(params) + sorted(set(rest)) + list(TIMING_COLUMNS)
+    return first + uniq(params) + sorted(set(rest)) + sorted(set(timing)) + list(TIMING_COLUMNS)
 
 
 def _write_results(cases: list[Case], out: Path) -> tuple[Path, Path | None, list[dict[str, Any]]]:
@@ -166,39 +180,93 @@ def _record_death(case: Case, folder: Path, why: str) -> None:
     atomic_write_text(folder / "row.json", json.dumps(row, sort_keys=True, allow_nan=True) + "\n")
 
 
-def _run_local(todo: list[Case], runner: str, out: Path, workers: int, done: Callable[[Case], None]) -> None:
+class _Plan:
+    """Which cases may start: all at once, or (topology reuse) each after its parent has finished."""
+
+    def __init__(self, todo: list[Case], out: Path, parents: dict[str, str | None] | None) -> None:
+        self.out = out
+        self.parents = parents
+        self.waiting = list(todo)  # in run order
+        ids = {c.id for c in todo}
+        self.unfinished = set(ids)
+
+    def args(self, c: Case) -> tuple[str, str | None, bool]:
+        """(case folder, parent folder, reuse) for :func:`run_one`."""
+        if self.parents is None:
+            return str(self.out / "cases" / c.id), None, False
+        par = self.parents.get(c.id)
+        return str(self.out / "cases" / c.id), (str(self.out / "cases" / par) if par else None), True
+
+    def ready(self) -> list[Case]:
+        """Cases that may start now (each returned once)."""
+        if self.parents is None:
+            go, self.waiting = self.waiting, []
+            return go
+        go = [c for c in self.waiting if self.parents.get(c.id) not in self.unfinished]
+        self.waiting = [c for c in self.waiting if c not in go]
+        return go
+
+    def finish(self, c: Case) -> None:
+        self.unfinished.discard(c.id)
+
+    def retry(self, cases: list[Case]) -> None:
+        """Put cases that were running when their worker died back at the front."""
+        self.waiting = list(cases) + self.waiting
+
+
+def _run_local(plan: _Plan, runner: str, workers: int, done: Callable[[Case], None]) -> None:
     deaths: dict[str, int] = {}
-    pending = list(todo)
     ctx = multiprocessing.get_context("spawn")
-    while pending:
+    while plan.unfinished:
         with cf.ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-            futs = {pool.submit(run_one, runner, c, str(out / "cases" / c.id)): c for c in pending}
-            pending = []
+            futs: dict[cf.Future, Case] = {}
+
+            def submit() -> None:
+                for c in plan.ready():
+                    futs[pool.submit(run_one, runner, c, *plan.args(c))] = c
+
+            submit()
             try:
-                for f in cf.as_completed(futs):
-                    c = futs[f]
-                    try:
+                while futs:
+                    finished, _ = cf.wait(list(futs), return_when=cf.FIRST_COMPLETED)
+                    broken = []
+                    for f in finished:
+                        c = futs.pop(f)
+                        if isinstance(f.exception(), cf.process.BrokenProcessPool):
+                            broken.append(c)
+                            continue
                         f.result()
-                    except cf.process.BrokenProcessPool:
-                        # A worker died; every unfinished case is resubmitted on a new pool. The
-                        # case that was running when it died is counted, so a case that always
-                        # kills its worker is recorded as failed instead of looping.
-                        pending = [d for d in futs.values() if not _read_row(out / "cases" / d.id)]
-                        for d in pending:
+                        plan.finish(c)
+                        done(c)
+                    if broken:
+                        # A worker died; every case still running is resubmitted on a new pool. Each
+                        # is counted, so a case that always kills its worker is recorded as failed
+                        # instead of looping.
+                        lost = broken + [c for f, c in futs.items() if not (f.done() and f.exception() is None)]
+                        for f, c in list(futs.items()):
+                            if f.done() and f.exception() is None:
+                                plan.finish(c)
+                                done(c)
+                        futs.clear()
+                        again = []
+                        for d in lost:
                             deaths[d.id] = deaths.get(d.id, 0) + 1
-                        for d in [d for d in pending if deaths[d.id] > MAX_WORKER_DEATHS]:
-                            _record_death(d, out / "cases" / d.id,
-                                          f"worker process died {deaths[d.id]} times while running this case")
-                            done(d)
-                        pending = [d for d in pending if deaths[d.id] <= MAX_WORKER_DEATHS]
+                            if deaths[d.id] > MAX_WORKER_DEATHS:
+                                _record_death(d, plan.out / "cases" / d.id,
+                                              f"worker process died {deaths[d.id]} times while running this case")
+                                plan.finish(d)
+                                done(d)
+                            else:
+                                again.append(d)
+                        plan.retry(again)
                         break
-                    done(c)
+                    submit()
             except BaseException:
                 pool.shutdown(wait=False, cancel_futures=True)
                 raise
 
 
-def _run_dask(todo: list[Case], runner: str, out: Path, scheduler: Any, done: Callable[[Case], None]) -> None:
+def _run_dask(plan: _Plan, runner: str, scheduler: Any, done: Callable[[Case], None]) -> None:
     try:
         from distributed import Client, as_completed
     except ImportError as exc:
@@ -206,22 +274,47 @@ def _run_dask(todo: list[Case], runner: str, out: Path, scheduler: Any, done: Ca
     own = not hasattr(scheduler, "submit")
     client = Client(scheduler) if own else scheduler
     try:
-        futs = {client.submit(run_one, runner, c, str(out / "cases" / c.id), pure=False, key=f"mbtopo-case-{c.id}"): c
-                for c in todo}
+        futs: dict[Any, Case] = {}
+
+        def submit() -> list[Any]:
+            new = []
+            for c in plan.ready():
+                f = client.submit(run_one, runner, c, *plan.args(c), pure=False, key=f"mbtopo-case-{c.id}")
+                futs[f] = c
+                new.append(f)
+            return new
+
+        queue = as_completed(submit())
         try:
-            for f in as_completed(list(futs)):
-                c = futs[f]
+            for f in queue:
+                c = futs.pop(f)
                 try:
                     f.result()
                 except Exception as exc:  # KilledWorker and the like: the case could not run
-                    _record_death(c, out / "cases" / c.id, f"{type(exc).__name__}: {exc}")
+                    _record_death(c, plan.out / "cases" / c.id, f"{type(exc).__name__}: {exc}")
+                plan.finish(c)
                 done(c)
+                for g in submit():
+                    queue.add(g)
         except BaseException:
             client.cancel(list(futs))
             raise
     finally:
         if own:
             client.close()
+
+
+def _check_reuse(sweep: Sweep, fn: Callable[..., Any], cases: list[Case]) -> None:
+    if "parent" not in inspect.signature(fn).parameters:
+        raise SweepError(f"reuse_topology = true needs a runner with a 'parent' argument; {sweep.runner} has none")
+    if sweep.runner == Sweep.runner:
+        from ..pipeline import case_from_dict
+
+        for c in cases:
+            spec = case_from_dict(c.case, c.source or (Path.cwd() / "sweep"))
+            if spec["topology"]["source"] != "auto":
+                raise SweepError(f"reuse_topology = true needs topology.source = \"auto\" in every case; case "
+                                 f"{c.id} ({c.params}) has {str(spec['topology']['source'])!r}")
 
 
 def run_sweep(sweep: Sweep, out: str | os.PathLike[str], *, workers: int = 1, scheduler: Any = None,
@@ -259,8 +352,13 @@ def run_sweep(sweep: Sweep, out: str | os.PathLike[str], *, workers: int = 1, sc
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
     cases = sweep.cases()
-    _resolve(sweep.runner)  # fail now, not in every worker, if the runner is not importable
-    todo = [c for c in cases if not _finished(c, folder)]
+    fn = _resolve(sweep.runner)  # fail now, not in every worker, if the runner is not importable
+    parents = None
+    run_order = cases
+    if sweep.reuse_topology:
+        _check_reuse(sweep, fn, cases)
+        run_order, parents = reuse_plan(cases)
+    todo = [c for c in run_order if not _finished(c, folder)]
     skipped = len(cases) - len(todo)
     count = [skipped]
 
@@ -270,15 +368,16 @@ def run_sweep(sweep: Sweep, out: str | os.PathLike[str], *, workers: int = 1, sc
         if progress is not None:
             progress(count[0], len(cases), _read_row(folder / "cases" / c.id) or {})
 
+    plan = _Plan(todo, folder, parents)
     try:
         if scheduler is not None:
-            _run_dask(todo, sweep.runner, folder, scheduler, done)
+            _run_dask(plan, sweep.runner, scheduler, done)
         elif workers <= 1:
-            for c in todo:
-                run_one(sweep.runner, c, str(folder / "cases" / c.id))
+            for c in todo:  # run order: parents first
+                run_one(sweep.runner, c, *plan.args(c))
                 done(c)
         else:
-            _run_local(todo, sweep.runner, folder, workers, done)
+            _run_local(plan, sweep.runner, workers, done)
     finally:
         csv_path, pq, rows = _write_results(cases, folder)
     ok = sum(r.get("status") == "ok" for r in rows)

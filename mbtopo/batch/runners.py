@@ -37,14 +37,21 @@ def shape_case(case: dict[str, Any], folder: Path) -> dict[str, Any]:
             "bulge": bulge, "crossings": res.diagnostics["crossings"], "status_optimiser": res.status}
 
 
-def pipeline_case(case: dict[str, Any], folder: Path, source: str = "") -> dict[str, Any]:
+def pipeline_case(case: dict[str, Any], folder: Path, source: str = "", parent: Path | None = None) -> dict[str, Any]:
     """Run the pipeline on one case dict (the tables of a case file) into ``folder``.
 
     Relative paths in the case are resolved against the folder of ``source`` (the sweep
-    file). Returns the pipeline's summary, less what is not a figure.
+    file). With ``parent`` (the folder of a finished case, in a sweep with topology reuse) the
+    parent's ``processed.json`` is mapped onto this case's domain and processed instead of a
+    new topology (:func:`mbtopo.pipeline.run_case`, ``reuse``); a parent that left no processed
+    topology means a new one. Returns the pipeline's summary, less what is not a figure; its
+    stage timings become ``timing.*`` columns.
     """
     from ..pipeline import case_from_dict, run_case
 
     spec = case_from_dict(case, source or (Path.cwd() / "sweep"))
-    summary = run_case(spec, folder, progress=False, echo=lambda *a, **k: None)
-    return {k: v for k, v in summary.items() if k not in ("case", "exports", "files")}
+    reuse = None
+    if parent is not None and (Path(parent) / "processed.json").is_file():
+        reuse = Path(parent) / "processed.json"
+    summary = run_case(spec, folder, progress=False, echo=lambda *a, **k: None, reuse=reuse)
+    return {k: v for k, v in summary.items() if k not in ("case", "exports", "files", "seconds")}

@@ -14,7 +14,7 @@ from typing import Any
 
 from ..errors import MbtopoError
 
-__all__ = ["Case", "Sweep", "case_id", "load_sweep", "set_dotted"]
+__all__ = ["Case", "Sweep", "case_id", "load_sweep", "reuse_plan", "set_dotted"]
 
 
 class SweepError(MbtopoError, ValueError):
@@ -90,6 +90,9 @@ class Sweep:
         (:func:`mbtopo.batch.runners.pipeline_case`).
     source : str
         The sweep file: relative paths in the cases are resolved against its folder.
+    reuse_topology : bool
+        Start each case from the processed topology of a neighbour (its parent in
+        :func:`reuse_plan`) instead of a new one; the runner must take a ``parent`` argument.
     """
 
     base: dict[str, Any] = field(default_factory=dict)
@@ -98,6 +101,7 @@ class Sweep:
     files: list[str] = field(default_factory=list)
     runner: str = "mbtopo.batch.runners:pipeline_case"
     source: str = ""
+    reuse_topology: bool = False
 
     def cases(self) -> list[Case]:
         """The expanded cases, in a fixed order, without duplicates."""
@@ -146,7 +150,7 @@ def _read_toml(path: Path) -> dict[str, Any]:
         raise SweepError(f"{path}: not a text file") from exc
 
 
-_SWEEP_KEYS = {"base", "base_file", "grid", "cases", "files", "runner"}
+_SWEEP_KEYS = {"base", "base_file", "grid", "cases", "files", "runner", "reuse_topology"}
 
 
 def load_sweep(path: str | os.PathLike[str]) -> Sweep:
@@ -188,6 +192,72 @@ def load_sweep(path: str | os.PathLike[str]) -> Sweep:
     files = sw.get("files", [])
     if not isinstance(files, Sequence) or isinstance(files, str):
         raise SweepError(f"{p}: files must be a list of case file names")
+    reuse = sw.get("reuse_topology", False)
+    if not isinstance(reuse, bool):
+        raise SweepError(f"{p}: reuse_topology = {reuse!r} must be true or false")
     src = str(p.parent / sw["base_file"]) if "base_file" in sw else str(p)
     return Sweep(base=base, grid=dict(grid), overrides=list(cases), files=[str(p.parent / f) for f in files],
-                 runner=str(sw.get("runner", Sweep.runner)), source=src)
+                 runner=str(sw.get("runner", Sweep.runner)), source=src, reuse_topology=reuse)
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _distances(cases: Sequence[Case]) -> list[list[float]]:
+    """Pairwise distances of the cases' parameter vectors.
+
+    A numeric parameter counts as its difference over the range of its values in the sweep; any
+    other (or a parameter one case lacks) as 0 when equal, 1 when not.
+    """
+    keys = sorted({k for c in cases for k in c.params})
+    spans = {}
+    for k in keys:
+        vals = [c.params[k] for c in cases if k in c.params]
+        if len(vals) == len(cases) and all(_is_number(v) for v in vals):
+            spans[k] = (max(vals) - min(vals)) or 1.0
+    n = len(cases)
+    d = [[0.0] * n for _ in range(n)]
+    for i in range(n):
+        for j in range(i + 1, n):
+            a, b = cases[i].params, cases[j].params
+            s = 0.0
+            for k in keys:
+                if k in spans:
+                    s += ((a[k] - b[k]) / spans[k]) ** 2
+                else:
+                    s += 0.0 if (k in a and k in b and a[k] == b[k]) else 1.0
+            d[i][j] = d[j][i] = s ** 0.5
+    return d
+
+
+def reuse_plan(cases: Sequence[Case]) -> tuple[list[Case], dict[str, str | None]]:
+    """The order to run ``cases`` in and each case's parent (case id, ``None`` for the root).
+
+    The plan depends only on the cases, never on workers or timing, so a sweep with topology
+    reuse gives the same rows however it runs. The root is the medoid (the case with the least
+    summed distance to the others, see :func:`_distances`); the others follow in order of
+    distance from it, and each one's parent is the nearest case before it in that order (ties:
+    sweep order). Every parent runs before its children, and a grid sweep gets a tree of
+    neighbours one grid step apart whose branches run in parallel.
+
+    Examples
+    --------
+    >>> s = Sweep(grid={"x": [0.0, 1.0, 2.0, 3.0]})
+    >>> order, parent = reuse_plan(s.cases())
+    >>> [c.params["x"] for c in order], [parent[c.id] and next(
+    ...     d.params["x"] for d in order if d.id == parent[c.id]) for c in order]
+    ([1.0, 0.0, 2.0, 3.0], [None, 1.0, 1.0, 2.0])
+    """
+    cases = list(cases)
+    if not cases:
+        return [], {}
+    d = _distances(cases)
+    root = min(range(len(cases)), key=lambda i: (sum(d[i]), i))
+    order = sorted(range(len(cases)), key=lambda i: (d[root][i], i))
+    parent: dict[str, str | None] = {cases[root].id: None}
+    for pos in range(1, len(order)):
+        i = order[pos]
+        j = min(order[:pos], key=lambda k: d[i][k])  # min keeps the first of equals: the earliest
+        parent[cases[i].id] = cases[j].id
+    return [cases[i] for i in order], parent
