@@ -1,0 +1,160 @@
+"""Topology reuse: the mapping onto a changed domain, its fallback, and sweeps that reuse."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mbtopo.batch import Sweep, run_sweep
+from mbtopo.batch.run import is_timing
+from mbtopo.batch.sweep import SweepError, reuse_plan
+from mbtopo.errors import TopologyError
+from mbtopo.geometry import Domain, deploy, naca
+from mbtopo.process import optimise
+from mbtopo.topology import generate
+from mbtopo.topology.reuse import map_topology, reuse_or_generate
+
+P = 4
+
+
+def _elements() -> tuple:
+    return naca("2412", 20, name="main"), naca("0012", 10, chord=0.3, name="flap")
+
+
+def _domain(deflection: float = 20.0, gap: float = 0.03) -> Domain:
+    main, flap = _elements()
+    return Domain.with_farfield([main, deploy(flap, main, deflection, gap, 0.02, name="flap")], "box:2")
+
+
+@pytest.fixture(scope="module")
+def processed():
+    return optimise(generate(_domain(), p=P, density=0.5)).topology
+
+
+def test_mapping_is_exact_for_a_rigid_motion_of_the_whole_domain(processed):
+    d0 = processed.domain
+    angle, about, offset = 7.0, (0.3, -0.1), (1.5, -2.0)
+    move = dict(angle_deg=angle, about=about, offset=offset)
+    d1 = Domain(d0.outer.transformed(**move), [e.transformed(**move) for e in d0.elements])
+    mapped = map_topology(processed, d1)
+    c, s = np.cos(np.radians(angle)), np.sin(np.radians(angle))
+    rot = np.array([[c, -s], [s, c]])
+
+    def moved(x):
+        return (x - about) @ rot.T + about + offset
+
+    tol = 1e-12 * d0.diagonal
+    assert np.abs(mapped.vertices - moved(processed.vertices)).max() < tol
+    assert np.abs(mapped.curve_points - moved(processed.curve_points)).max() < tol
+    on = processed.vertex_fixed
+    assert np.abs(mapped.vertex_s[on] - processed.vertex_s[on]).max() < tol
+    assert np.array_equal(mapped.blocks, processed.blocks)
+    assert mapped.errors() == []
+
+
+def test_reused_topology_is_valid_and_processes_to_a_cost_no_worse_than_scratch(processed):
+    # C_t is a sum over blocks and the two structures differ (443 and 427 blocks), so the cost is
+    # compared per block. Measured (p = 4): reused 1.84e-3, scratch 1.80e-3 per block (+2.3 %),
+    # in 93 L-BFGS iterations against 585; the criterion allows 5 %.
+    d1 = _domain(20.5, 0.031)
+    reused = optimise(map_topology(processed, d1))
+    scratch = optimise(generate(d1, p=P, density=0.5))
+    assert reused.topology.errors() == [] and reused.diagnostics["crossings"] == 0
+    per_block = [r.final.total / r.topology.n_blocks for r in (reused, scratch)]
+    assert per_block[0] <= 1.05 * per_block[1]
+    assert reused.initial.total < scratch.initial.total  # it starts near a minimum
+    assert reused.trials < scratch.trials
+
+
+def test_large_change_falls_back_to_a_new_topology(processed):
+    d1 = _domain(45.0, 0.1)
+    with pytest.raises(TopologyError, match="not valid on the new domain"):
+        map_topology(processed, d1)
+    topo, source, why = reuse_or_generate(processed, d1, p=P, density=0.5)
+    assert source == "fallback" and "not valid on the new domain" in why
+    assert topo.errors() == []
+    assert reuse_or_generate(None, d1, p=P, density=0.5)[1] == "generated"
+
+
+def test_loops_that_do_not_correspond_are_refused(processed):
+    main, _ = _elements()
+    with pytest.raises(TopologyError, match="its domain has 3 loops, the new one 2"):
+        map_topology(processed, Domain.with_farfield([main], "box:2"))
+
+
+def test_reuse_plan_is_a_tree_of_neighbours_with_parents_first():
+    s = Sweep(grid={"a": [0.0, 1.0, 2.0, 3.0, 4.0], "b": ["x", "y"]})
+    order, parent = reuse_plan(s.cases())
+    pos = {c.id: k for k, c in enumerate(order)}
+    by_id = {c.id: c for c in order}
+    assert [c.params for c in order][0] == {"a": 2.0, "b": "x"}  # the medoid
+    assert sum(p is None for p in parent.values()) == 1
+    for c in order[1:]:
+        par = by_id[parent[c.id]]
+        assert pos[par.id] < pos[c.id]
+        step = abs(par.params["a"] - c.params["a"]) + (par.params["b"] != c.params["b"])
+        assert step == 1  # one grid step
+
+
+def _write_case(folder: Path) -> None:
+    main, flap = _elements()
+    for lp in (main, flap):
+        (folder / f"{lp.name}.dat").write_text("\n".join(f"{x:.17g} {y:.17g}" for x, y in lp.points) + "\n")
+    (folder / "base.toml").write_text(
+        '[geometry]\nelements = ["main.dat", "flap.dat"]\nfarfield = "box:2"\n'
+        '[geometry.deploy.flap]\nrelative_to = "main"\ndeflection_deg = 20.0\ngap = 0.03\noverlap = 0.02\n'
+        f'[topology]\nsource = "auto"\np = {P}\nbuilder_args = {{ density = 0.5 }}\n[grid]\nenabled = false\n')
+
+
+def _rows(path: Path) -> list[dict[str, str]]:
+    with open(path, newline="") as fh:
+        return [{k: v for k, v in r.items() if not is_timing(k)} for r in csv.DictReader(fh)]
+
+
+def _reuse_sweep(folder: Path, deflections: list[float]) -> Sweep:
+    from mbtopo.batch import load_sweep
+
+    _write_case(folder)
+    (folder / "sweep.toml").write_text(
+        '[sweep]\nbase_file = "base.toml"\nreuse_topology = true\n'
+        f'[sweep.grid]\n"geometry.deploy.flap.deflection_deg" = {deflections}\n'
+        '"geometry.deploy.flap.gap" = [0.03, 0.031]\n')
+    return load_sweep(folder / "sweep.toml")
+
+
+def test_reuse_sweep_rows_do_not_depend_on_the_worker_count_and_resume(tmp_path):
+    sweep = _reuse_sweep(tmp_path, [19.5, 20.0, 20.5])
+    serial = run_sweep(sweep, tmp_path / "serial")
+    rows = _rows(serial.results_csv)
+    assert [r["status"] for r in rows] == ["ok"] * 6, [r["error"] for r in rows]
+    sources = sorted(r["topology_source"] for r in rows)
+    assert sources.count("generated") == 1 and "reused" in sources
+    ids = {r["case_id"] for r in rows}
+    assert all(r["topology_parent"] in ids for r in rows if r["topology_source"] != "generated")
+    assert _rows(run_sweep(sweep, tmp_path / "pool", workers=2).results_csv) == rows
+    again = run_sweep(sweep, tmp_path / "serial")
+    assert (again.n_skipped, again.n_ok) == (6, 6)
+
+
+def test_reuse_sweep_records_the_fallback(tmp_path):
+    rows = _rows(run_sweep(_reuse_sweep(tmp_path, [20.0, 45.0]), tmp_path / "out").results_csv)
+    assert all(r["status"] == "ok" for r in rows), [r["error"] for r in rows]
+    by = {(float(r["param.geometry.deploy.flap.deflection_deg"]), float(r["param.geometry.deploy.flap.gap"])):
+          r for r in rows}
+    assert by[(20.0, 0.03)]["topology_source"] == "generated"  # the root (ties: the first case)
+    fell = [r for r in rows if r["topology_source"] == "fallback"]
+    assert fell and all("not valid on the new domain" in r["reuse_error"] for r in fell)
+    assert all(float(k[0]) == 45.0 for k, r in by.items() if r["topology_source"] == "fallback")
+
+
+def test_reuse_needs_the_automatic_topology(tmp_path):
+    s = Sweep(base={"topology": {"source": "example:two_block_shape", "p": 6}}, grid={"process.kv": [0.0, 0.1]},
+              reuse_topology=True, source=str(tmp_path / "sweep.toml"))
+    with pytest.raises(SweepError, match='reuse_topology = true needs topology.source = "auto"'):
+        run_sweep(s, tmp_path / "out")
+    s = Sweep(base={"p": 6}, grid={"amp": [0.1, 0.2]}, runner="mbtopo.batch.runners:shape_case", reuse_topology=True)
+    with pytest.raises(SweepError, match="needs a runner with a 'parent' argument"):
+        run_sweep(s, tmp_path / "out2")
