@@ -40,7 +40,7 @@ _SCHEMA: dict[str, dict[str, tuple[type | tuple[type, ...], Any]]] = {
                 "seed": (int, 0), "expansion": (str, "paper")},
     "grid": {"enabled": (bool, True), "max_cells": (int, 20_000), "wall_spacing": ((int, float), 1e-5),
              "smooth": (bool, True)},
-    "export": {"formats": (list, [])},
+    "export": {"formats": (list, []), "plots": (bool, True)},
 }
 _REQUIRED_TABLES = ("topology",)
 
@@ -276,9 +276,12 @@ def run_case(spec: dict[str, Any] | str | os.PathLike[str], out: str | os.PathLi
     topo, topo_source, why = _topology(spec, reuse)
     topo = topo.validate()
     timing = {"topology": time.perf_counter() - t0}
-    plot.save(plot.domain(topo.domain), folder / "domain.png")
+    plots = spec["export"]["plots"]
+    if plots:
+        plot.save(plot.domain(topo.domain), folder / "domain.png")
     topo.save(folder / "topology.json")
-    plot.save(plot.topology(topo, show_angles=True), folder / "topology.png")
+    if plots:
+        plot.save(plot.topology(topo, show_angles=True), folder / "topology.png")
     summary: dict[str, Any] = {"case": str(spec["file"]), "n_blocks": topo.n_blocks, "p": topo.p,
                                "topology_source": topo_source, "reuse_error": why}
     pr = spec["process"]
@@ -304,7 +307,8 @@ def run_case(spec: dict[str, Any] | str | os.PathLike[str], out: str | os.PathLi
         topo1 = topo
     timing["process"] = time.perf_counter() - t1
     topo1.save(folder / "processed.json")
-    plot.save(plot.overlay(topo, topo1), folder / "processed.png")
+    if plots:
+        plot.save(plot.overlay(topo, topo1), folder / "processed.png")
     exports: dict[str, str] = {}
     gr = spec["grid"]
     grid = None

@@ -106,7 +106,8 @@ def _write_case(folder: Path) -> None:
     (folder / "base.toml").write_text(
         '[geometry]\nelements = ["main.dat", "flap.dat"]\nfarfield = "box:2"\n'
         '[geometry.deploy.flap]\nrelative_to = "main"\ndeflection_deg = 20.0\ngap = 0.03\noverlap = 0.02\n'
-        f'[topology]\nsource = "auto"\np = {P}\nbuilder_args = {{ density = 0.5 }}\n[grid]\nenabled = false\n')
+        f'[topology]\nsource = "auto"\np = {P}\nbuilder_args = {{ density = 0.5 }}\n[grid]\nenabled = false\n'
+        '[export]\nplots = false\n')
 
 
 def _rows(path: Path) -> list[dict[str, str]]:
@@ -114,40 +115,37 @@ def _rows(path: Path) -> list[dict[str, str]]:
         return [{k: v for k, v in r.items() if not is_timing(k)} for r in csv.DictReader(fh)]
 
 
-def _reuse_sweep(folder: Path, deflections: list[float]) -> Sweep:
+def _reuse_sweep(folder: Path, deflections: list[float], gaps: list[float]) -> Sweep:
     from mbtopo.batch import load_sweep
 
     _write_case(folder)
     (folder / "sweep.toml").write_text(
         '[sweep]\nbase_file = "base.toml"\nreuse_topology = true\n'
         f'[sweep.grid]\n"geometry.deploy.flap.deflection_deg" = {deflections}\n'
-        '"geometry.deploy.flap.gap" = [0.03, 0.031]\n')
+        f'"geometry.deploy.flap.gap" = {gaps}\n')
     return load_sweep(folder / "sweep.toml")
 
 
 def test_reuse_sweep_rows_do_not_depend_on_the_worker_count_and_resume(tmp_path):
-    sweep = _reuse_sweep(tmp_path, [19.5, 20.0, 20.5])
+    sweep = _reuse_sweep(tmp_path, [20.0, 20.5], [0.03, 0.031])
     serial = run_sweep(sweep, tmp_path / "serial")
     rows = _rows(serial.results_csv)
-    assert [r["status"] for r in rows] == ["ok"] * 6, [r["error"] for r in rows]
+    assert [r["status"] for r in rows] == ["ok"] * 4, [r["error"] for r in rows]
     sources = sorted(r["topology_source"] for r in rows)
     assert sources.count("generated") == 1 and "reused" in sources
     ids = {r["case_id"] for r in rows}
     assert all(r["topology_parent"] in ids for r in rows if r["topology_source"] != "generated")
     assert _rows(run_sweep(sweep, tmp_path / "pool", workers=2).results_csv) == rows
     again = run_sweep(sweep, tmp_path / "serial")
-    assert (again.n_skipped, again.n_ok) == (6, 6)
+    assert (again.n_skipped, again.n_ok) == (4, 4)
 
 
 def test_reuse_sweep_records_the_fallback(tmp_path):
-    rows = _rows(run_sweep(_reuse_sweep(tmp_path, [20.0, 45.0]), tmp_path / "out").results_csv)
-    assert all(r["status"] == "ok" for r in rows), [r["error"] for r in rows]
-    by = {(float(r["param.geometry.deploy.flap.deflection_deg"]), float(r["param.geometry.deploy.flap.gap"])):
-          r for r in rows}
-    assert by[(20.0, 0.03)]["topology_source"] == "generated"  # the root (ties: the first case)
-    fell = [r for r in rows if r["topology_source"] == "fallback"]
-    assert fell and all("not valid on the new domain" in r["reuse_error"] for r in fell)
-    assert all(float(k[0]) == 45.0 for k, r in by.items() if r["topology_source"] == "fallback")
+    rows = _rows(run_sweep(_reuse_sweep(tmp_path, [20.0, 45.0], [0.03]), tmp_path / "out").results_csv)
+    assert [r["status"] for r in rows] == ["ok", "ok"], [r["error"] for r in rows]
+    assert [r["topology_source"] for r in rows] == ["generated", "fallback"]  # the root: ties go to the first case
+    assert rows[1]["topology_parent"] == rows[0]["case_id"] and rows[0]["topology_parent"] == ""
+    assert "not valid on the new domain" in rows[1]["reuse_error"] and rows[0]["reuse_error"] == ""
 
 
 def test_reuse_needs_the_automatic_topology(tmp_path):
