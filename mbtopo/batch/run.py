@@ -84,8 +84,9 @@ def _flatten(prefix: str, obj: Any, out: dict[str, Any]) -> None:
 def run_one(runner: str, case: Case, folder: str, parent: str | None = None, reuse: bool = False) -> dict[str, Any]:
     """Run one case in ``folder`` and write its row to ``folder/row.json`` (atomically).
 
-    With ``reuse`` the runner gets ``parent`` (the folder of the case to start from, or None)
-    and the row records the parent's case id as ``topology_parent``.
+    With ``reuse`` the runner gets ``parent`` (the folder of the case to start from, or None
+    when there is none or it failed) and the row records the planned parent's case id as
+    ``topology_parent``.
     Never raises for a failing case: the error goes into the row (status ``"error"``).
     """
     out = Path(folder)
@@ -98,8 +99,9 @@ def run_one(runner: str, case: Case, folder: str, parent: str | None = None, reu
     try:
         fn = _resolve(runner)
         kwargs: dict[str, Any] = {"source": case.source} if "source" in inspect.signature(fn).parameters else {}
-        if reuse:
-            kwargs["parent"] = Path(parent) if parent else None
+        if reuse:  # a parent that failed (maybe leaving files of an earlier run) is no parent
+            ok = parent is not None and (_read_row(Path(parent)) or {}).get("status") == "ok"
+            kwargs["parent"] = Path(parent) if ok else None
         metrics = fn(dict(case.case), out, **kwargs)
         flat: dict[str, Any] = {}
         _flatten("", dict(metrics or {}), flat)
