@@ -99,7 +99,7 @@ def test_reuse_plan_is_a_tree_of_neighbours_with_parents_first():
         assert step == 1  # one grid step
 
 
-def _write_case(folder: Path) -> None:
+def _write_case(folder: Path, process: str) -> None:
     main, flap = _elements()
     for lp in (main, flap):
         (folder / f"{lp.name}.dat").write_text("\n".join(f"{x:.17g} {y:.17g}" for x, y in lp.points) + "\n")
@@ -107,7 +107,7 @@ def _write_case(folder: Path) -> None:
         '[geometry]\nelements = ["main.dat", "flap.dat"]\nfarfield = "box:2"\n'
         '[geometry.deploy.flap]\nrelative_to = "main"\ndeflection_deg = 20.0\ngap = 0.03\noverlap = 0.02\n'
         f'[topology]\nsource = "auto"\np = {P}\nbuilder_args = {{ density = 0.5 }}\n[grid]\nenabled = false\n'
-        '[export]\nplots = false\n')
+        f'[process]\n{process}\n[export]\nplots = false\n')
 
 
 def _rows(path: Path) -> list[dict[str, str]]:
@@ -115,10 +115,10 @@ def _rows(path: Path) -> list[dict[str, str]]:
         return [{k: v for k, v in r.items() if not is_timing(k)} for r in csv.DictReader(fh)]
 
 
-def _reuse_sweep(folder: Path, deflections: list[float], gaps: list[float]) -> Sweep:
+def _reuse_sweep(folder: Path, deflections: list[float], gaps: list[float], process: str = "") -> Sweep:
     from mbtopo.batch import load_sweep
 
-    _write_case(folder)
+    _write_case(folder, process)
     (folder / "sweep.toml").write_text(
         '[sweep]\nbase_file = "base.toml"\nreuse_topology = true\n'
         f'[sweep.grid]\n"geometry.deploy.flap.deflection_deg" = {deflections}\n'
@@ -127,7 +127,8 @@ def _reuse_sweep(folder: Path, deflections: list[float], gaps: list[float]) -> S
 
 
 def test_reuse_sweep_rows_do_not_depend_on_the_worker_count_and_resume(tmp_path):
-    sweep = _reuse_sweep(tmp_path, [20.0, 20.5], [0.03, 0.031])
+    # a short random search instead of L-BFGS: seconds, not minutes, and as deterministic (seeded)
+    sweep = _reuse_sweep(tmp_path, [20.0, 20.5], [0.03, 0.031], 'method = "random"\ntrials_per_curve = 20')
     serial = run_sweep(sweep, tmp_path / "serial")
     rows = _rows(serial.results_csv)
     assert [r["status"] for r in rows] == ["ok"] * 4, [r["error"] for r in rows]
@@ -136,11 +137,16 @@ def test_reuse_sweep_rows_do_not_depend_on_the_worker_count_and_resume(tmp_path)
     ids = {r["case_id"] for r in rows}
     assert all(r["topology_parent"] in ids for r in rows if r["topology_source"] != "generated")
     assert _rows(run_sweep(sweep, tmp_path / "pool", workers=2).results_csv) == rows
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0") as cl:
+        with distributed.Client(cl) as client:
+            assert _rows(run_sweep(sweep, tmp_path / "dask", scheduler=client).results_csv) == rows
     again = run_sweep(sweep, tmp_path / "serial")
     assert (again.n_skipped, again.n_ok) == (4, 4)
 
 
 def test_reuse_sweep_records_the_fallback(tmp_path):
+    # L-BFGS (the default): a topology processed this far no longer maps onto a 25 deg larger deflection
     rows = _rows(run_sweep(_reuse_sweep(tmp_path, [20.0, 45.0], [0.03]), tmp_path / "out").results_csv)
     assert [r["status"] for r in rows] == ["ok", "ok"], [r["error"] for r in rows]
     assert [r["topology_source"] for r in rows] == ["generated", "fallback"]  # the root: ties go to the first case
