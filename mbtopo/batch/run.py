@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import concurrent.futures as cf
+import contextlib
 import csv
 import importlib
 import inspect
@@ -11,9 +12,11 @@ import json
 import math
 import multiprocessing
 import os
+import signal
+import threading
 import time
 import traceback
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -180,6 +183,31 @@ def _record_death(case: Case, folder: Path, why: str) -> None:
     row = {"case_id": case.id, "status": "error", "error": why, "seconds": float("nan")}
     _flatten("param", case.params, row)
     atomic_write_text(folder / "row.json", json.dumps(row, sort_keys=True, allow_nan=True) + "\n")
+
+
+@contextlib.contextmanager
+def _noting_sigint() -> Iterator[list[int]]:
+    """Record every SIGINT (then handle it as before) while the serial loop runs in this process."""
+    seen: list[int] = []
+    if threading.current_thread() is not threading.main_thread():
+        yield seen
+        return
+    prev = signal.getsignal(signal.SIGINT)
+
+    def note(signum: int, frame: Any) -> None:
+        if prev is signal.SIG_IGN:
+            return
+        seen.append(signum)
+        if callable(prev):
+            prev(signum, frame)
+        else:
+            raise KeyboardInterrupt
+
+    signal.signal(signal.SIGINT, note)
+    try:
+        yield seen
+    finally:
+        signal.signal(signal.SIGINT, prev)
 
 
 class _Plan:
@@ -375,9 +403,12 @@ def run_sweep(sweep: Sweep, out: str | os.PathLike[str], *, workers: int = 1, sc
         if scheduler is not None:
             _run_dask(plan, sweep.runner, scheduler, done)
         elif workers <= 1:
-            for c in todo:  # run order: parents first
-                run_one(sweep.runner, c, *plan.args(c))
-                done(c)
+            with _noting_sigint() as seen:
+                for c in todo:  # run order: parents first
+                    run_one(sweep.runner, c, *plan.args(c))
+                    done(c)
+                    if seen:  # the optimiser turns Ctrl-C into an "interrupted" result; stop here too
+                        raise KeyboardInterrupt
         else:
             _run_local(plan, sweep.runner, workers, done)
     finally:
