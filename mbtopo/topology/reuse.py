@@ -11,10 +11,11 @@ existing topology onto the new domain, keeping its structure:
    and :func:`mbtopo.geometry.place` make) it keeps its segment and its fraction along that
    segment, otherwise its fraction of the perimeter. Exterior curves are re-sampled on the new
    loop between their mapped ends, as :func:`mbtopo.topology.from_blocks` samples them.
-2. **Interior points.** Each loop's best rigid motion (least squares over its exterior curve
-   points, old to new) is fitted; a free vertex or interior curve point ``x`` goes to a blend
-   of those motions applied to ``x`` plus the residual displacements, both weighted by inverse
-   distance to the exterior curve points (``length / d**IDW_POWER``). At a wall point the
+2. **Interior points.** Points along every loop (its vertices and ``_SOURCES_PER_LOOP`` equally
+   spaced ones) are mapped as in 1; each loop's best rigid motion (least squares over them, old
+   to new) is fitted; a free vertex or interior curve point ``x`` goes to a blend of those
+   motions applied to ``x`` plus the residual displacements, both weighted by inverse distance
+   to those points (``spacing / d**IDW_POWER``). At a wall point the
    blend is that point's own mapping, and a rigid motion of the whole domain is reproduced
    exactly (up to rounding).
 3. **Checks.** The result must pass :meth:`Topology.errors` and the optimiser's start checks
