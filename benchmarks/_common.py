@@ -5,6 +5,9 @@ from __future__ import annotations
 import os
 import platform
 import re
+import statistics
+import time
+from collections.abc import Callable
 from pathlib import Path
 
 from mbtopo._atomic import atomic_write_text
@@ -46,3 +49,21 @@ def write_section(heading: str, text: str) -> None:
     body = text.rstrip("\n") + "\n"
     new = pat.sub(lambda _m: body + "\n", old) if pat.search(old) else old.rstrip("\n") + "\n\n" + body
     atomic_write_text(DOC, new)
+
+
+def median_cpu_wall(fn: Callable[[], object], repeats: int, warmup: bool = False) -> tuple[float, float]:
+    """Median CPU time of this process (``time.process_time``) and median wall time of ``repeats`` calls.
+
+    The kernels timed here are single-threaded, so CPU time is the time on one core: the figure to
+    quote on a shared machine, where wall time also counts other processes. ``warmup`` makes one
+    untimed call first.
+    """
+    if warmup:
+        fn()
+    cpu, wall = [], []
+    for _ in range(repeats):
+        c0, w0 = time.process_time(), time.perf_counter()
+        fn()
+        cpu.append(time.process_time() - c0)
+        wall.append(time.perf_counter() - w0)
+    return statistics.median(cpu), statistics.median(wall)

@@ -13,12 +13,11 @@ from __future__ import annotations
 import argparse
 import os
 import platform
-import statistics
 import time
 
 import numpy as np
 
-from _common import cpu_model
+from _common import cpu_model, median_cpu_wall
 from mbtopo import _core
 from mbtopo.constants import CONTROL_CLIP
 from mbtopo.grid._reference import numpy_jacobi_sweep
@@ -54,21 +53,6 @@ def mesh(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     return x.reshape(-1, 2), cells, fixed, t_tfi
 
 
-def median_time(fn, repeat: int) -> tuple[float, float]:  # type: ignore[no-untyped-def]
-    """Median CPU time of this process and median wall time of ``repeat`` calls.
-
-    All kernels timed here are single-threaded, so CPU time is the time on one core; it is
-    the figure to quote on a shared machine, where wall time also counts other processes.
-    """
-    cpu, wall = [], []
-    for _ in range(repeat):
-        c0, w0 = time.process_time(), time.perf_counter()
-        fn()
-        cpu.append(time.process_time() - c0)
-        wall.append(time.perf_counter() - w0)
-    return statistics.median(cpu), statistics.median(wall)
-
-
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--n", type=int, default=1001, help="nodes per block side (default 1001)")
@@ -78,7 +62,7 @@ def main() -> None:
     n = a.n
     xy, cells, fixed, _ = mesh(n)
     b, r, t, l = block_edges(n)
-    t_tfi = median_time(lambda: tfi(b, r, t, l), a.repeat)
+    t_tfi = median_cpu_wall(lambda: tfi(b, r, t, l), a.repeat)
     st = _core.build_stencil(cells, len(xy), fixed)
     phi, psi = _core.control_functions(xy, st, CONTROL_CLIP)
     m = len(st.free_nodes)
@@ -89,11 +73,11 @@ def main() -> None:
     xy0[st.free_nodes] += 0.1 * h * rng.standard_normal((m, 2))
     rows = []
     for guard in (True, False):
-        t = median_time(lambda: _core.smooth(xy0, st, phi, psi, None, a.sweeps, 1.0, 0.0, guard), a.repeat)
+        t = median_cpu_wall(lambda: _core.smooth(xy0, st, phi, psi, None, a.sweeps, 1.0, 0.0, guard), a.repeat)
         rows.append((f"C++ Gauss-Seidel, guard {'on ' if guard else 'off'}", m * a.sweeps, t))
-    rows.append(("C++ Jacobi sweep", m, median_time(lambda: _core.jacobi_sweep(xy0, st, phi, psi, 1.0), a.repeat)))
+    rows.append(("C++ Jacobi sweep", m, median_cpu_wall(lambda: _core.jacobi_sweep(xy0, st, phi, psi, 1.0), a.repeat)))
     free, nbr = st.free_nodes, st.nbr
-    t_np = median_time(lambda: numpy_jacobi_sweep(xy0, free, nbr, phi, psi, 1.0), a.repeat)
+    t_np = median_cpu_wall(lambda: numpy_jacobi_sweep(xy0, free, nbr, phi, psi, 1.0), a.repeat)
     rows.append(("numpy Jacobi sweep (baseline)", m, t_np))
     try:
         load = os.getloadavg()[0]

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from _common import load_average, machine, write_section
+from _common import load_average, machine, median_cpu_wall, write_section
 from mbtopo import _core, constants
 from mbtopo.geometry import Domain, Loop, naca
 from mbtopo.medial import PruneOptions, flatten, medial_axis
@@ -70,18 +70,6 @@ def pyvoronoi_time(dom: Domain, repeats: int) -> float | None:
     return median_time(run, repeats)
 
 
-def median_times(f: Callable[[], object], repeats: int) -> tuple[float, float]:
-    """Median wall-clock and median CPU time (``time.process_time``) of ``f()``, after a warm-up."""
-    f()
-    wall, cpu = [], []
-    for _ in range(repeats):
-        c, t = time.process_time(), time.perf_counter()
-        f()
-        wall.append(time.perf_counter() - t)
-        cpu.append(time.process_time() - c)
-    return statistics.median(wall), statistics.median(cpu)
-
-
 def target_case(repeats: int = TARGET_REPEATS) -> list[str]:
     """The issue's target: 30P-30N raw files in box:20, files to pruned MedialGraph, and its split."""
     files = [DATA / f"30P-30N-{e}-raw.dat" for e in ("Slat", "Main", "Flap")]
@@ -101,7 +89,7 @@ def target_case(repeats: int = TARGET_REPEATS) -> list[str]:
     }
     rows = []
     for name, f in parts.items():
-        w, c = median_times(f, repeats)
+        c, w = median_cpu_wall(f, repeats, warmup=True)
         rows.append(f"| {name} | {w * 1e3:.1f} | {c * 1e3:.1f} |")
         print(rows[-1], flush=True)
     t_pv = pyvoronoi_time(dom, repeats)
