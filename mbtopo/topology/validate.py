@@ -108,7 +108,7 @@ def _segments(topo: Topology) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def _candidate_batches(seg: np.ndarray, batch: int = 1 << 18) -> Iterator[np.ndarray]:
-    """Batches of distinct pairs (i < j) of segments whose bounding boxes share a grid cell.
+    """Batches of distinct pairs (i < j) of segments whose bounding boxes share a grid cell, each once.
 
     The cell size starts at ``constants.CROSSING_GRID_FACTOR`` median segment lengths and is
     doubled until the grid holds a bounded number of (segment, cell) entries, so one long
@@ -137,26 +137,33 @@ def _candidate_batches(seg: np.ndarray, batch: int = 1 << 18) -> Iterator[np.nda
     cy = i0[owner, 1] + local // w[owner]
     key = cx * (int(i1[:, 1].max()) + 2) + cy
     order = np.argsort(key, kind="stable")
-    key, owner = key[order], owner[order]
+    key, owner, cx, cy = key[order], owner[order], cx[order], cy[order]
+    # entries of one cell are consecutive; pair each with the ones d places on in the same cell
+    start = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
+    size = np.diff(np.r_[start, len(key)])
+    rank = np.arange(len(key)) - np.repeat(start, size)
+    left = np.repeat(size, size) - rank - 1  # entries after this one in its cell
     out: list[np.ndarray] = []
-    size = 0
+    n_out = 0
+    idx = np.flatnonzero(left > 0)
     d = 1
-    while d < len(key):
-        same = key[:-d] == key[d:]
-        if not same.any():
-            break
-        a, b = owner[:-d][same], owner[d:][same]
-        keep = a != b
-        out.append(np.minimum(a, b)[keep] * ns + np.maximum(a, b)[keep])
-        size += len(out[-1])
+    while len(idx):
+        a, b = owner[idx], owner[idx + d]
+        # A pair of segments shares every cell its boxes' overlap touches: keep it only in the cell
+        # holding the overlap's low corner, so it comes once (no np.unique over the pairs).
+        ox = np.floor((np.maximum(lo[a, 0], lo[b, 0]) - origin[0]) / h).astype(np.int64)
+        oy = np.floor((np.maximum(lo[a, 1], lo[b, 1]) - origin[1]) / h).astype(np.int64)
+        keep = (ox == cx[idx]) & (oy == cy[idx])
+        if keep.any():
+            out.append(np.stack([np.minimum(a, b)[keep], np.maximum(a, b)[keep]], axis=1))
+            n_out += len(out[-1])
+        if n_out >= batch:
+            yield np.concatenate(out)
+            out, n_out = [], 0
         d += 1
-        if size >= batch:
-            code = np.unique(np.concatenate(out))
-            yield np.stack([code // ns, code % ns], axis=1)
-            out, size = [], 0
+        idx = idx[left[idx] >= d]
     if out:
-        code = np.unique(np.concatenate(out))
-        yield np.stack([code // ns, code % ns], axis=1)
+        yield np.concatenate(out)
 
 
 def _orient(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
