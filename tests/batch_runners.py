@@ -21,3 +21,13 @@ def flaky_case(case: dict, folder: Path) -> dict:
             marker.write_text("x")
             os._exit(17)
     return shape_case(case, folder)
+
+
+def interrupted_once(case: dict, folder: Path) -> dict:
+    """``shape_case``, but the first run in a folder reports an interrupted optimiser."""
+    marker = folder / ".ran"
+    out = dict(shape_case(dict(case), folder))
+    if not marker.exists():
+        marker.write_text("x")
+        out["status"] = "interrupted"
+    return out

@@ -176,3 +176,14 @@ def test_pipeline_sweep_over_a_case_file(tmp_path):
     for r in rows:
         assert float(r["after.total"]) < float(r["before.total"])
         assert (tmp_path / "runs" / "cases" / r["case_id"] / "grid.vtm").is_file()
+
+
+def test_an_interrupted_case_is_not_finished_work_and_a_rerun_redoes_it(tmp_path):
+    s = Sweep(base={"p": 8, "kv": 1e-3}, grid={"amp": [0.1, 0.2]}, runner="batch_runners:interrupted_once")
+    first = run_sweep(s, tmp_path)
+    rows = _rows(first.results_csv)
+    assert [r["status"] for r in rows] == ["interrupted", "interrupted"] and first.n_ok == 0
+    assert all("interrupted" in r["error"] and r["result.status"] == "interrupted" for r in rows)
+    again = run_sweep(s, tmp_path)
+    assert again.n_skipped == 0 and again.n_ok == 2
+    assert [r["status"] for r in _rows(again.results_csv)] == ["ok", "ok"]

@@ -90,7 +90,9 @@ def run_one(runner: str, case: Case, folder: str, parent: str | None = None, reu
     With ``reuse`` the runner gets ``parent`` (the folder of the case to start from, or None
     when there is none or it failed) and the row records the planned parent's case id as
     ``topology_parent``.
-    Never raises for a failing case: the error goes into the row (status ``"error"``).
+    Never raises for a failing case: the error goes into the row (status ``"error"``). A case
+    whose runner reports ``status == "interrupted"`` (Ctrl-C inside the optimiser) gets status
+    ``"interrupted"``, so a rerun of the sweep redoes it instead of skipping it.
     """
     out = Path(folder)
     out.mkdir(parents=True, exist_ok=True)
@@ -110,6 +112,8 @@ def run_one(runner: str, case: Case, folder: str, parent: str | None = None, reu
         _flatten("", dict(metrics or {}), flat)
         # a runner's own "status" (say, the optimiser's) must not hide the case's
         row.update({(f"result.{k}" if k in _RESERVED else k): v for k, v in flat.items()})
+        if flat.get("status") == "interrupted":  # Ctrl-C inside the optimiser: not finished work
+            row.update(status="interrupted", error="interrupted (Ctrl-C) during processing; a rerun redoes it")
     except MbtopoError as exc:
         row.update(status="error", error=f"{type(exc).__name__}: {exc}")
     except Exception as exc:  # a bug in a case must not stop the sweep; keep where it was
