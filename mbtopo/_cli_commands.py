@@ -9,6 +9,20 @@ import os
 from .cli import command
 
 
+def _geometry_args(p: argparse.ArgumentParser, metavar: str) -> None:
+    """The aerofoil files and the far field, as ``domain``, ``medial`` and ``topology`` take them."""
+    p.add_argument("files", nargs="+", metavar=metavar, help="aerofoil coordinate files (Selig, Lednicer, x y)")
+    p.add_argument("--farfield", default="box:20", metavar="KIND:N",
+                   help="far field: box:N, circle:N or c:N, N in overall chords (default box:20)")
+
+
+def _geometry_domain(args: argparse.Namespace):  # type: ignore[no-untyped-def]
+    """The flow domain of :func:`_geometry_args`' arguments."""
+    from .geometry import Domain, parse_farfield
+
+    return Domain.from_files(args.files, farfield=parse_farfield(args.farfield))
+
+
 @command("info", "print how the C++ core was built (CGAL version, compiler, build type)")
 def _info_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -29,17 +43,13 @@ def _info(args: argparse.Namespace) -> int:
 
 @command("domain", "read aerofoil files, build and validate the flow domain, print a summary")
 def _domain_args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("files", nargs="+", metavar="FILE", help="aerofoil coordinate files (Selig, Lednicer, x y)")
-    p.add_argument("--farfield", default="box:20", metavar="KIND:N",
-                   help="far field: box:N, circle:N or c:N, N in overall chords (default box:20)")
+    _geometry_args(p, "FILE")
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
 
 @_domain_args.run
 def _domain(args: argparse.Namespace) -> int:
-    from .geometry import Domain, parse_farfield
-
-    dom = Domain.from_files(args.files, farfield=parse_farfield(args.farfield))
+    dom = _geometry_domain(args)
     loops = [{"name": lp.name, "kind": lp.kind, "points": len(lp), "features": [int(f) for f in lp.features],
               "area": lp.area, "bbox": list(lp.bbox), "source": lp.source} for lp in dom.loops]
     if args.json:
@@ -230,9 +240,7 @@ def _grid(args: argparse.Namespace) -> int:
 
 @command("medial", "compute the medial axis of aerofoil files in a far field; write JSON or a figure")
 def _medial_args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("files", nargs="+", metavar="GEOMETRY", help="aerofoil coordinate files (Selig, Lednicer, x y)")
-    p.add_argument("--farfield", default="box:20", metavar="KIND:N",
-                   help="far field: box:N, circle:N or c:N, N in overall chords (default box:20)")
+    _geometry_args(p, "GEOMETRY")
     p.add_argument("--out", required=True, metavar="FILE", help="output .json (the graph) or .png/.svg/.pdf (a figure)")
     p.add_argument("--no-prune", action="store_true", help="keep every medial edge (no artefact pruning)")
     p.add_argument("--samples", type=int, default=None, metavar="N", help="samples per Voronoi piece (default 9)")
@@ -246,7 +254,6 @@ def _medial(args: argparse.Namespace) -> int:
     from . import constants
     from ._atomic import atomic_write_text
     from .errors import ExportError
-    from .geometry import Domain, parse_farfield
     from .medial import medial_axis, save_plot
     from .medial.export import graph_to_dict
 
@@ -254,7 +261,7 @@ def _medial(args: argparse.Namespace) -> int:
     suffix = out.suffix.lower()
     if suffix not in (".json", ".png", ".svg", ".pdf"):
         raise ExportError(f"--out {args.out}: unknown output type {suffix or '(none)'!r}; use .json, .png, .svg or .pdf")
-    dom = Domain.from_files(args.files, farfield=parse_farfield(args.farfield))
+    dom = _geometry_domain(args)
     g = medial_axis(dom, prune=not args.no_prune,
                     samples_per_edge=constants.MEDIAL_SAMPLES_PER_EDGE if args.samples is None else args.samples)
     if suffix == ".json":
@@ -354,9 +361,7 @@ def _gallery(args: argparse.Namespace) -> int:
 
 @command("topology", "build the automatic initial block topology of aerofoil files in a far field")
 def _topology_args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("files", nargs="+", metavar="GEOMETRY", help="aerofoil coordinate files (Selig, Lednicer, x y)")
-    p.add_argument("--farfield", default="box:20", metavar="KIND:N",
-                   help="far field: box:N, circle:N or c:N, N in overall chords (default box:20)")
+    _geometry_args(p, "GEOMETRY")
     p.add_argument("--out", required=True, metavar="FILE", help="topology JSON to write")
     p.add_argument("--report", default=None, metavar="FILE", help="also write a JSON report (blocks, valences, angles)")
     p.add_argument("-p", type=int, default=20, help="points per curve (default 20)")
@@ -371,7 +376,6 @@ def _topology(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from ._atomic import atomic_write_text
-    from .geometry import Domain, parse_farfield
     from .topology import save
     from .topology.generate import generate, topology_report
 
@@ -380,7 +384,7 @@ def _topology(args: argparse.Namespace) -> int:
     for f in (args.out, args.report):
         if f and Path(f).exists() and not args.force:
             raise ExportError(f"{f}: already exists; use --force to overwrite")
-    dom = Domain.from_files(args.files, farfield=parse_farfield(args.farfield))
+    dom = _geometry_domain(args)
     topo = generate(dom, p=args.p, wake=not args.no_wake, o_layer=args.o_layer, min_gap_blocks=args.min_gap_blocks)
     save(topo, Path(args.out))
     rep = topology_report(topo)
