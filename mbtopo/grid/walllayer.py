@@ -78,23 +78,17 @@ def enforce_wall_spacing(grid: MultiBlockGrid, wall_spacing: float) -> MultiBloc
             walls.setdefault(p.block, set()).add(p.side)
     for b, sides in walls.items():
         x = blocks[b]
-        ni, nj = x.shape[:2]
-        if sides & {0, 2} and nj > 2:
-            h0 = wall_spacing if 0 in sides else None
-            h1 = wall_spacing if 2 in sides else None
-            for i in range(1, ni - 1):
+        # grid lines along j (between sides 0 and 2), then along i (sides 3 and 1) as the rows
+        # of the transposed view, which writes through to x
+        for lo, hi, rows in ((0, 2, x), (3, 1, x.transpose(1, 0, 2))):
+            if not sides & {lo, hi} or rows.shape[1] <= 2:
+                continue
+            h0 = wall_spacing if lo in sides else None
+            h1 = wall_spacing if hi in sides else None
+            for i in range(1, rows.shape[0] - 1):
                 if h0 is None:
                     assert h1 is not None
-                    x[i, ::-1] = _redistribute(x[i, ::-1], h1, None)
+                    rows[i, ::-1] = _redistribute(rows[i, ::-1], h1, None)
                 else:
-                    x[i, :] = _redistribute(x[i, :], h0, h1)
-        if sides & {1, 3} and ni > 2:
-            h0 = wall_spacing if 3 in sides else None
-            h1 = wall_spacing if 1 in sides else None
-            for j in range(1, nj - 1):
-                if h0 is None:
-                    assert h1 is not None
-                    x[::-1, j] = _redistribute(x[::-1, j], h1, None)
-                else:
-                    x[:, j] = _redistribute(x[:, j], h0, h1)
+                    rows[i, :] = _redistribute(rows[i, :], h0, h1)
     return MultiBlockGrid(blocks, grid.node_ids, grid.interfaces, grid.patches)
