@@ -35,15 +35,19 @@ def topo(request):
     return request.param, BUILDERS[request.param]()
 
 
-@pytest.mark.parametrize("method", ["lbfgs", "random", "anneal"])
-def test_no_crossings_no_hairpins(topo, method):
-    name, t = topo
+def _check(name: str, t, method: str) -> None:  # type: ignore[no-untyped-def]
+    """Every assertion of the two tests below, on one topology and one optimiser."""
     assert t.diagnostics()["hairpins"] == 0, name
     r = optimise(t, Weights(), method=method, trials_per_curve=300)
     r.topology.validate()
     assert (r.diagnostics["crossings"], r.diagnostics["hairpins"]) == (0, 0), (name, method)
     # never worse; 1e-12 relative is the round-off of evaluating an unchanged shape again
     assert r.final.total <= r.initial.total * (1 + 1e-12)
+
+
+@pytest.mark.parametrize("method", ["lbfgs", "random", "anneal"])
+def test_no_crossings_no_hairpins(topo, method):
+    _check(*topo, method)
 
 
 @pytest.fixture(scope="module", params=[pytest.param(n, marks=[] if n in AUTO_FAST else [pytest.mark.slow], id=n)
@@ -54,4 +58,4 @@ def auto_topo(request):
 
 @pytest.mark.parametrize("method", ["lbfgs", "random", "anneal"])
 def test_automatic_no_crossings_no_hairpins(auto_topo, method):
-    test_no_crossings_no_hairpins(auto_topo, method)
+    _check(*auto_topo, method)
