@@ -12,7 +12,7 @@ from ...medial import medial_axis
 from ..build import from_blocks
 from ..model import Topology
 from .boundary import place_on_loop, size_at
-from .olayer import o_layer_rings
+from .olayer import attach_layers, o_layer_rings, ring_chains
 from .dissolve import dissolve_lines
 from .quads import chord_split, pair_triangles, split_faces
 from .smooth import smooth_vertices
@@ -125,10 +125,10 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
         end = domain.outer.point_at(e1[1]) if e1 is not None else w.end
         chains.append(_wake_points(w.start, end, bpts, bh, hmax))
 
-    holes = None
-    rings: list[tuple[np.ndarray, np.ndarray]] = []
-    if o_layer:
-        rings, holes = o_layer_rings(domain, loop_s, bh, bpts)
+    layers = o_layer_rings(domain, loop_s, [(w.loop, e0[1], c[0], c[-1]) for w, (e0, _), c in zip(wakes, ends, chains)]
+                           ) if o_layer else []
+    rchains, rends, rclosed = ring_chains(layers)
+    holes = [L.polygon for L in layers] if layers else None
     steiner = quadtree_points(domain, bpts, bh, hmax, holes)
     if len(steiner):
         a, b = [], []
@@ -136,33 +136,33 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
             q = lp.point_at(ss)
             a.append(q)
             b.append(np.roll(q, -1, axis=0))
-        for c in chains:
+        for c in chains + rchains:
             a.append(c[:-1])
             b.append(c[1:])
-        for ring, _ in rings:
+        for ring, _ in rclosed:
             a.append(ring)
             b.append(np.roll(ring, -1, axis=0))
         steiner = steiner[~encroaching(steiner, np.vstack(a), np.vstack(b), 1.1)]
-        if chains:
+        if chains or layers:
             near = np.zeros(len(steiner), dtype=bool)
-            cp = np.vstack(chains)
+            cp = np.vstack(chains + [L.polygon for L in layers])
             hq = interior_size(steiner, bpts, bh, hmax)
             for k in range(len(steiner)):
                 near[k] = np.hypot(*(cp - steiner[k]).T).min() < 0.5 * hq[k]
             steiner = steiner[~near]
-    verts = Vertices([np.asarray(s, dtype=np.float64) for s in loop_s], chains, ends, steiner,
-                     [(r, i) for r, i in rings])
+    verts = Vertices([np.asarray(s, dtype=np.float64) for s in loop_s], chains + rchains, ends + rends, steiner,
+                     rclosed)
     xy, vl, vs, tri, cset = triangulate(domain, verts, holes)
     if len(tri) == 0:
         raise TopologyError("generate: the triangulation has no triangle inside the domain")
+    faces = pair_triangles(xy, tri, cset)
+    if layers:
+        xy, vl, vs, faces, cset = attach_layers(domain, layers, xy, vl, vs, verts.loop_s, faces, cset)
     walls = {}
     for li, ss in enumerate(verts.loop_s):
         ids = [int(np.flatnonzero((vl == li) & (vs == s))[0]) for s in ss]
         for k in range(len(ids)):
             walls[(ids[k], ids[(k + 1) % len(ids)])] = li
-    faces = pair_triangles(xy, tri, cset)
-    if rings:
-        faces.extend(_layer_faces(xy, vl, vs, verts, domain))
     merge = dissolve and min_gap_blocks == 1  # dissolving would merge the layers asked for across gaps
     errs: list = []
     for split in (chord_split, split_faces):
@@ -214,23 +214,3 @@ def _protected(domain: Domain, xy: np.ndarray, vl: np.ndarray, vs: np.ndarray, v
         keep.update(int(i) for i, dd in zip(idx, d) if dd <= 1e-12 * domain.diagonal)
     return keep
 
-
-def _layer_faces(xy: np.ndarray, vl: np.ndarray, vs: np.ndarray, verts: Vertices, domain: Domain) -> list[list[int]]:
-    """Quads between each element's wall vertices and its O-layer ring (one per wall edge)."""
-    faces = []
-    for ring, li in verts.extra:
-        ss = verts.loop_s[li]
-        wall = [int(np.flatnonzero((vl == li) & (vs == s))[0]) for s in ss]
-        rid = []
-        for q in ring:
-            rid.append(int(np.flatnonzero((xy[:, 0] == q[0]) & (xy[:, 1] == q[1]))[0]))
-        if len(rid) != len(wall):
-            raise TopologyError(f"generate: the O-layer of {domain.loops[li].name!r} was split by the "
-                                f"triangulation ({len(rid)} ring vertices for {len(wall)} wall vertices); "
-                                f"try a larger density")
-        n = len(wall)
-        for k in range(n):
-            a, b = wall[k], wall[(k + 1) % n]
-            c, d = rid[(k + 1) % n], rid[k]
-            faces.append([a, b, c, d])
-    return faces

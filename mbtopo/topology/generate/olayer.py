@@ -1,61 +1,290 @@
-"""The O-layer option: a ring of body-fitted points offset from each element's wall vertices."""
+"""The O-layer option: one body-fitted layer of blocks between each element's wall and an offset ring.
+
+Each wall vertex of an element gets a ring point offset into the domain along the bisector of
+the normals of its two wall sides, so that the two "normal" sides of every layer block (wall
+vertex to ring point) are within half the turn of the wall at that vertex of the wall normal.
+At a vertex a wake leaves (a sharp trailing edge, domain angle >= ``AUTOTOPO_SHARP_TE_DEG``)
+the ring is *cut by the wake*: the vertex gets two ring points, one along the normal of each of
+its wall sides, and the ring polygon passes through the wall vertex itself, from one ring point
+to the other. The wake leaves the wall vertex between them, so four blocks meet at the
+trailing edge as in a C grid: the two layer blocks with about 90 deg there and the two blocks
+either side of the wake with about half of the rest each. (Wrapping the ring round the
+trailing edge instead would give the two layer blocks there corners of about 180 deg, or
+need blocks there with no wall side.) A blunt trailing edge has no wake: its base is a wall
+side like any other and the ring wraps it.
+
+The offset of a vertex is ``AUTOTOPO_OLAYER_THICKNESS`` times its shorter wall side (so the
+layer blocks are at most that thick for their length), at most ``AUTOTOPO_OLAYER_GAP_FRACTION``
+times the distance to every other loop and every wake not leaving this element (two facing
+rings then leave at least the rest of a gap to the blocks between them), halved (up to 3 times)
+while the ring crosses a loop, an earlier ring or a wake.
+
+The triangulation then fills the domain outside the rings (the ring polygons are its holes and
+their sides constraint edges); :func:`attach_layers` adds the layer blocks, splitting a wall
+side where the triangulation split its ring side, so the blocks conform.
+"""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
+from ... import constants
 from ...errors import TopologyError
 from ...geometry.domain import Domain
 from ...geometry.validate import find_intersections
 
-__all__ = ["o_layer_rings"]
+__all__ = ["Layer", "o_layer_rings", "ring_chains", "attach_layers", "segment_distance"]
 
 
-def o_layer_rings(domain: Domain, loop_s: list[np.ndarray], bh: np.ndarray, bpts: np.ndarray
-                  ) -> tuple[list[tuple[np.ndarray, int]], list[np.ndarray]]:
-    """Offset rings (one point per wall vertex) and the hole polygons they bound.
+@dataclass
+class Layer:
+    """The ring of one element.
 
-    Each wall vertex moves into the domain along the bisector of its two side normals by
-    0.5 times its block size (at most 0.5 times the distance to any other loop's vertex).
+    ``polygon`` is the ring polygon (the hole of the triangulation, the element's direction);
+    ``inner[k]`` and ``outer[k]`` are the indices in ``polygon`` of the ring points of wall
+    vertex ``k`` on its incoming and outgoing wall side (equal unless the ring is cut there);
+    ``cut[k]`` is the index of the wall vertex itself in ``polygon`` where the ring is cut
+    (else -1). ``probe`` is ``polygon`` with those wall vertices moved off the wall by a thousandth
+    of the offset, for the crossing checks (the ring touches its element there).
+    """
+
+    loop: int
+    s: np.ndarray
+    polygon: np.ndarray
+    inner: np.ndarray
+    outer: np.ndarray
+    cut: np.ndarray
+    probe: np.ndarray
+
+
+def segment_distance(q: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance from each point of ``q`` to the nearest of the segments ``a[j]-b[j]``.
+
+    Examples
+    --------
+    >>> segment_distance(np.array([[0.5, 1.0], [2.0, 0.0]]), np.array([[0.0, 0.0]]), np.array([[1.0, 0.0]])).tolist()
+    [1.0, 1.0]
+    """
+    if len(a) == 0:
+        return np.full(len(q), np.inf)
+    e = b - a
+    ee = np.maximum((e * e).sum(axis=1), 1e-300)
+    out = np.full(len(q), np.inf)
+    for i0 in range(0, len(q), 256):
+        qq = q[i0:i0 + 256]
+        t = ((qq[:, None, :] - a[None]) * e[None]).sum(axis=2) / ee[None]
+        t = np.clip(t, 0.0, 1.0)
+        c = a[None] + t[:, :, None] * e[None]
+        out[i0:i0 + 256] = np.hypot(qq[:, None, 0] - c[:, :, 0], qq[:, None, 1] - c[:, :, 1]).min(axis=1)
+    return out
+
+
+def _crosses(pa: np.ndarray, pb: np.ndarray, wa: np.ndarray, wb: np.ndarray) -> bool:
+    """Whether any segment ``pa-pb`` properly crosses any segment ``wa-wb``."""
+    if len(wa) == 0 or len(pa) == 0:
+        return False
+
+    def orient(o: np.ndarray, p: np.ndarray, q: np.ndarray) -> np.ndarray:
+        return (p[..., 0] - o[..., 0]) * (q[..., 1] - o[..., 1]) - (p[..., 1] - o[..., 1]) * (q[..., 0] - o[..., 0])
+
+    A, B = pa[:, None], pb[:, None]
+    C, D = wa[None], wb[None]
+    d1, d2 = orient(C, D, A), orient(C, D, B)
+    d3, d4 = orient(A, B, C), orient(A, B, D)
+    return bool(((d1 * d2 < 0) & (d3 * d4 < 0)).any())
+
+
+def o_layer_rings(domain: Domain, loop_s: list[np.ndarray], wakes: list[tuple[int, float, np.ndarray, np.ndarray]]
+                  ) -> list[Layer]:
+    """The ring of every element (module docstring).
+
+    ``wakes`` holds ``(loop, arclength of its wall vertex, start, end)`` of every wake; the ring
+    is cut at those wall vertices.
 
     Raises
     ------
     TopologyError
-        A ring self-intersects or meets another loop or ring even at an eighth of the offset.
+        A ring crosses itself, a loop, another ring or a wake even at an eighth of its offset.
     """
-    rings: list[tuple[np.ndarray, int]] = []
-    offs = np.concatenate([[0], np.cumsum([len(s) for s in loop_s])])
+    layers: list[Layer] = []
+    la, lb = [], []
+    for lp in domain.loops:
+        la.append(lp.points)
+        lb.append(np.roll(lp.points, -1, axis=0))
     for li in range(1, len(domain.loops)):
         lp = domain.loops[li]
-        q = lp.point_at(loop_s[li])
-        h = bh[offs[li]:offs[li + 1]]
-        other = np.vstack([bpts[:offs[li]], bpts[offs[li + 1]:]])
-        dmin = np.hypot(other[None, :, 0] - q[:, None, 0], other[None, :, 1] - q[:, None, 1]).min(axis=1)
+        ss = np.asarray(loop_s[li], dtype=np.float64)
+        q = lp.point_at(ss)
+        n = len(q)
         t_in = q - np.roll(q, 1, axis=0)
         t_out = np.roll(q, -1, axis=0) - q
+        l_in, l_out = np.hypot(*t_in.T), np.hypot(*t_out.T)
         # the domain is left of the loop: the left normal of each side points into it
-        n1 = np.column_stack([-t_in[:, 1], t_in[:, 0]])
-        n2 = np.column_stack([-t_out[:, 1], t_out[:, 0]])
-        n1 /= np.hypot(*n1.T)[:, None]
-        n2 /= np.hypot(*n2.T)[:, None]
+        n1 = np.column_stack([-t_in[:, 1], t_in[:, 0]]) / l_in[:, None]
+        n2 = np.column_stack([-t_out[:, 1], t_out[:, 0]]) / l_out[:, None]
         nb = n1 + n2
         nn = np.hypot(*nb.T)
         small = nn < 1e-6
-        nb[small] = (t_in[small] / np.hypot(*t_in[small].T)[:, None] - t_out[small] / np.hypot(*t_out[small].T)[:, None])
+        nb[small] = t_in[small] / l_in[small, None] - t_out[small] / l_out[small, None]
         nb /= np.hypot(*nb.T)[:, None]
-        d = np.minimum(0.5 * h, 0.5 * dmin)
+        cut = np.zeros(n, dtype=bool)
+        own_w, other_w = [], []
+        for wl, ws, w0, w1 in wakes:
+            if wl == li:
+                k = int(np.argmin(np.abs(np.mod(ss - ws + 0.5 * lp.length, lp.length) - 0.5 * lp.length)))
+                cut[k] = True
+                own_w.append((w0, w1))
+            else:
+                other_w.append((w0, w1))
+        oa = [la[j] for j in range(len(domain.loops)) if j != li] + [w[0][None] for w in other_w]
+        ob = [lb[j] for j in range(len(domain.loops)) if j != li] + [w[1][None] for w in other_w]
+        for L in layers:
+            oa.append(L.polygon)
+            ob.append(np.roll(L.polygon, -1, axis=0))
+        gap = segment_distance(q, np.vstack(oa), np.vstack(ob))
+        d = np.minimum(constants.AUTOTOPO_OLAYER_THICKNESS * np.minimum(l_in, l_out),
+                       constants.AUTOTOPO_OLAYER_GAP_FRACTION * gap)
+        wa = np.array([w[2] for w in wakes]).reshape(-1, 2)
+        wb = np.array([w[3] for w in wakes]).reshape(-1, 2)
         for _ in range(4):
-            ring = q + d[:, None] * nb
-            loops = [lp2.points for lp2 in domain.loops] + [r for r, _ in rings] + [ring]
+            layer = _ring(li, ss, q, d, n1, n2, nb, cut)
+            loops = [lp2.points for lp2 in domain.loops] + [L.probe for L in layers] + [layer.probe]
             try:
-                bad = find_intersections(loops)
-            except Exception:
-                bad = [1]
+                bad = bool(find_intersections(loops))
+            except Exception:  # noqa: BLE001 - a failed check is a crossing
+                bad = True
+            if not bad:  # a wake leaving a cut wall vertex touches the ring there only
+                bad = _crosses(layer.polygon, np.roll(layer.polygon, -1, axis=0), wa, wb)
             if not bad:
                 break
             d = 0.5 * d
         else:
-            raise TopologyError(f"generate: the O-layer round element {lp.name!r} intersects itself or "
-                                f"another loop even at 1/8 of the offset")
-        rings.append((ring, li))
-    return rings, [r for r, _ in rings]
+            raise TopologyError(f"generate: the O-layer round element {lp.name!r} crosses itself, another "
+                                f"loop, ring or wake even at 1/8 of its offset")
+        layers.append(layer)
+    return layers
+
+
+def _ring(li: int, ss: np.ndarray, q: np.ndarray, d: np.ndarray, n1: np.ndarray, n2: np.ndarray,
+          nb: np.ndarray, cut: np.ndarray) -> Layer:
+    pts: list[np.ndarray] = []
+    n = len(q)
+    inner, outer, at = np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64), np.full(n, -1, dtype=np.int64)
+    for k in range(n):
+        if cut[k]:
+            inner[k] = len(pts)
+            pts.append(q[k] + d[k] * n1[k])
+            at[k] = len(pts)
+            pts.append(q[k].copy())
+            outer[k] = len(pts)
+            pts.append(q[k] + d[k] * n2[k])
+        else:
+            inner[k] = outer[k] = len(pts)
+            pts.append(q[k] + d[k] * nb[k])
+    poly = np.array(pts)
+    probe = poly.copy()
+    kc = np.flatnonzero(cut)
+    probe[at[kc]] += 1e-3 * d[kc, None] * nb[kc]
+    return Layer(li, ss, poly, inner, outer, at, probe)
+
+
+def ring_chains(layers: list[Layer]) -> tuple[list[np.ndarray], list[tuple], list[tuple[np.ndarray, int]]]:
+    """The rings as triangulation input: ``(chains, chain ends, closed rings)``.
+
+    A ring cut at wall vertices is given as chains from one cut wall vertex to the next (their
+    ends keyed ``(loop, arclength)`` so that the wall vertex is not duplicated), an uncut ring
+    as a closed ring.
+    """
+    chains, ends, closed = [], [], []
+    for L in layers:
+        cuts = np.flatnonzero(L.cut >= 0)
+        if len(cuts) == 0:
+            closed.append((L.polygon.copy(), L.loop))
+            continue
+        m = len(L.polygon)
+        for j, k in enumerate(cuts):
+            k2 = cuts[(j + 1) % len(cuts)]
+            a, b = int(L.cut[k]), int(L.cut[k2])
+            idx = [(a + i) % m for i in range((b - a) % m + 1)] if b != a else [(a + i) % m for i in range(m + 1)]
+            chains.append(L.polygon[idx].copy())
+            ends.append(((L.loop, float(L.s[k])), (L.loop, float(L.s[k2]))))
+    return chains, ends, closed
+
+
+def attach_layers(domain: Domain, layers: list[Layer], xy: np.ndarray, vl: np.ndarray, vs: np.ndarray,
+                  loop_s: list[np.ndarray], faces: list[list[int]], cset: set[tuple[int, int]]
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[list[int]], set[tuple[int, int]]]:
+    """Add the layer blocks to the faces of the triangulated domain outside the rings.
+
+    The ring points are found in ``xy`` (the triangulation may have put midpoints on ring
+    sides); the wall side under a ring side split into ``m`` pieces is split into ``m`` arcs in
+    the same length ratios (wall vertices the triangulation put there, inside the layer, are
+    dropped). ``loop_s`` is updated in place. Returns ``xy, vl, vs, faces, cset`` with unused
+    vertices removed and the normal sides added to ``cset`` (so that they are kept).
+    """
+    from scipy.spatial import cKDTree
+
+    tree = cKDTree(xy)
+    tol = 1e-12 * domain.diagonal
+    xy_l, vl_l, vs_l = list(xy), list(vl), list(vs)
+    faces = [list(f) for f in faces]
+    cset = set(cset)
+    for L in layers:
+        lp = domain.loops[L.loop]
+        wall = [_vertex(vl, vs, L.loop, s) for s in L.s]
+        ring_ids = [int(i) for i in tree.query(L.polygon)[1]]
+        if np.hypot(*(xy[ring_ids] - L.polygon).T).max() > tol:
+            raise TopologyError(f"generate: a ring point of the O-layer of {lp.name!r} is missing from the triangulation")
+        n = len(L.s)
+        new_s = []
+        for k in range(n):
+            k2 = (k + 1) % n
+            r0, r1 = L.polygon[L.outer[k]], L.polygon[L.inner[k2]]
+            between = _points_on_segment(xy, r0, r1, tol)
+            chain = [ring_ids[L.outer[k]]] + between + [ring_ids[L.inner[k2]]]
+            rp = xy[chain]
+            frac = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(rp, axis=0).T))])
+            frac /= frac[-1]
+            s0, ds = float(L.s[k]), float(lp.arc_length(L.s[k], L.s[k2]))
+            wk = [wall[k]]
+            for f in frac[1:-1]:
+                s = float(np.mod(s0 + f * ds, lp.length))
+                new_s.append(s)
+                wk.append(len(xy_l))
+                xy_l.append(lp.point_at(s))
+                vl_l.append(L.loop)
+                vs_l.append(s)
+            wk.append(wall[k2])
+            for j in range(len(chain) - 1):
+                faces.append([wk[j], wk[j + 1], chain[j + 1], chain[j]])
+                cset.add((min(wk[j], chain[j]), max(wk[j], chain[j])))
+        loop_s[L.loop] = np.unique(np.concatenate([np.asarray(L.s, dtype=np.float64), new_s]))
+    xy2, vl2, vs2 = np.array(xy_l), np.array(vl_l), np.array(vs_l)
+    # wall vertices inside the layers that the triangulation added are no longer used
+    ref = np.zeros(len(xy2), dtype=bool)
+    for f in faces:
+        ref[f] = True
+    new = np.cumsum(ref) - 1
+    faces = [[int(new[v]) for v in f] for f in faces]
+    cset = {(int(min(new[a], new[b])), int(max(new[a], new[b]))) for a, b in cset if ref[a] and ref[b]}
+    return xy2[ref], vl2[ref], vs2[ref], faces, cset
+
+
+def _vertex(vl: np.ndarray, vs: np.ndarray, li: int, s: float) -> int:
+    hit = np.flatnonzero((vl == li) & (vs == s))
+    if len(hit) == 0:
+        raise TopologyError(f"generate: the wall vertex at arclength {s:.9g} of loop {li} is missing")
+    return int(hit[0])
+
+
+def _points_on_segment(xy: np.ndarray, a: np.ndarray, b: np.ndarray, tol: float) -> list[int]:
+    """Indices of the points of ``xy`` strictly inside segment a-b (within ``tol``), from a to b."""
+    e = b - a
+    L2 = float((e * e).sum())
+    t = ((xy - a) * e).sum(axis=1) / L2
+    off = np.abs((xy[:, 0] - a[0]) * e[1] - (xy[:, 1] - a[1]) * e[0]) / np.sqrt(L2)
+    ok = (t > 1e-9) & (t < 1 - 1e-9) & (off <= max(tol, 1e-9 * np.sqrt(L2)))
+    idx = np.flatnonzero(ok)
+    return [int(i) for i in idx[np.argsort(t[idx])]]
