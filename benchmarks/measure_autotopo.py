@@ -5,7 +5,10 @@ For each case of ``tests/test_autotopo_generate.py``: ``generate(p)``, then
 ``tests/test_autotopo_targets.py``); prints a markdown table (blocks, free-vertex valences,
 corner angles at non-singular vertices before -> after, mean abs(theta - 90) at 4-valent
 vertices, C_t, times) and, with ``--figures``, writes ``docs/figures/autotopo_<case>.png``
-(before | after). Run with ``python benchmarks/measure_autotopo.py`` (never by the tests).
+(before | after). ``--o-layer`` generates with ``o_layer=True``; ``--grid`` also tries
+``mbtopo.grid.generate(wall_spacing=1e-5, max_cells=20000)`` on the generated and the processed
+topology (``ok`` or the start of the ``GridError``; times are CPU seconds). Run with
+``python benchmarks/measure_autotopo.py`` (never by the tests).
 """
 
 from __future__ import annotations
@@ -31,26 +34,43 @@ def _fmt(f: dict) -> str:
     return f"{f['min']:.1f} / {f['max']:.1f} / {f['outside']} / {f['mean4']:.1f}"
 
 
+def _grid(topo) -> str:
+    """``ok (cells, CPU s)`` or the start of the GridError of the 1e-5 wall-spacing grid."""
+    from mbtopo.errors import GridError
+    from mbtopo.grid import generate as grid
+
+    t0 = time.process_time()
+    try:
+        g = grid(topo, wall_spacing=1e-5, max_cells=20000)
+    except GridError as exc:
+        return f"GridError: {str(exc)[:90]}"
+    return f"ok ({g.n_cells} cells, {time.process_time() - t0:.1f} s)"
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("-p", type=int, default=6)
     ap.add_argument("--cases", default=",".join(sorted(CASES)))
     ap.add_argument("--figures", action="store_true")
+    ap.add_argument("--o-layer", action="store_true", help="generate(o_layer=True)")
+    ap.add_argument("--grid", action="store_true", help="also the 1e-5 wall-spacing grid before and after")
     a = ap.parse_args()
+    extra = " grid before | grid after |" if a.grid else ""
     print("| case | blocks | free valences | generate | corners before: min / max / outside [30,150] / mean4 "
-          "| after | C_t before -> after | processing |")
-    print("|---|---|---|---|---|---|---|---|")
+          "| after | C_t before -> after | processing |" + extra)
+    print("|---|---|---|---|---|---|---|---|" + ("---|---|" if a.grid else ""))
     for name in a.cases.split(","):
         dom = CASES[name]()
         t0 = time.perf_counter()
-        topo = generate(dom, p=a.p)
+        topo = generate(dom, p=a.p, o_layer=a.o_layer)
         t1 = time.perf_counter()
         res = process(topo)
         t2 = time.perf_counter()
         f0, f1 = corner_figures(topo), corner_figures(res.topology)
         val = valence_histogram(topo, "free")
         print(f"| {name} | {topo.n_blocks} | {val} | {t1 - t0:.2f} s | {_fmt(f0)} | {_fmt(f1)} "
-              f"| {res.initial.total:.3f} -> {res.final.total:.3f} | {t2 - t1:.2f} s ({res.status}) |", flush=True)
+              f"| {res.initial.total:.3f} -> {res.final.total:.3f} | {t2 - t1:.2f} s ({res.status}) |"
+              + (f" {_grid(topo)} | {_grid(res.topology)} |" if a.grid else ""), flush=True)
         if a.figures:
             import matplotlib
             matplotlib.use("Agg")

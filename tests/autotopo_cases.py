@@ -43,12 +43,12 @@ def uiuc_dir():
     return d if d.is_dir() else None
 
 
-def uiuc_outcome(path, p: int = 3) -> tuple[str, str]:
+def uiuc_outcome(path, p: int = 3, o_layer: bool = False) -> tuple[str, str]:
     """``("valid", "")``, ``("bad_file", message)`` or ``("fail", message)`` for one aerofoil file.
 
     The aerofoil is read with :func:`mbtopo.geometry.read_airfoil` (an
     ``InvalidGeometryError`` there is a bad file, a clear error), put in a ``box:5`` far field and
-    given to ``generate``; any ``TopologyError`` or other exception from ``generate`` or an
+    given to ``generate`` (with ``o_layer``); any ``TopologyError`` or other exception from ``generate`` or an
     invalid result is a failure.
     """
     from mbtopo.errors import InvalidGeometryError
@@ -61,7 +61,7 @@ def uiuc_outcome(path, p: int = 3) -> tuple[str, str]:
     except InvalidGeometryError as exc:
         return "bad_file", str(exc)
     try:
-        topo = generate(dom, p=p)
+        topo = generate(dom, p=p, o_layer=o_layer)
     except Exception as exc:  # noqa: BLE001 - every exception of generate is a failure
         return "fail", f"{type(exc).__name__}: {exc}"
     errs = topo.errors()

@@ -249,8 +249,15 @@ def attach_layers(domain: Domain, layers: list[Layer], xy: np.ndarray, vl: np.nd
             frac /= frac[-1]
             s0, ds = float(L.s[k]), float(lp.arc_length(L.s[k], L.s[k2]))
             wk = [wall[k]]
-            for f in frac[1:-1]:
-                s = float(np.mod(s0 + f * ds, lp.length))
+            u_prev = 0.0
+            for f, r in zip(frac[1:-1], rp[1:-1]):
+                # the foot of the ring point on the wall (a normal side), if it lies in order on
+                # this wall side; else the same length fraction of the arc as of the ring side
+                u = float(lp.arc_length(s0, lp.project(r)[0])) if n > 1 else f * ds
+                if not u_prev < u < ds * (1 - 1e-9) or u - u_prev < 1e-6 * ds:
+                    u = f * ds
+                u_prev = u
+                s = float(np.mod(s0 + u, lp.length))
                 new_s.append(s)
                 wk.append(len(xy_l))
                 xy_l.append(lp.point_at(s))
