@@ -1,0 +1,165 @@
+"""The O-layer option of the automatic topology (issue 5): ``generate(domain, o_layer=True)``.
+
+Validity on every case of ``test_autotopo_generate.CASES`` (the multi-element ones with
+``-m slow``), one wall side per layer block, normal sides within the bound the construction
+gives (mbtopo/topology/generate/olayer.py), the ring cut by the wake at sharp trailing edges
+and wrapping a blunt base.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from mbtopo import constants
+from mbtopo.geometry import Domain, Loop, naca
+from mbtopo.topology import generate
+from mbtopo.topology.generate.wake import cast_wakes
+from mbtopo.topology.validate import euler_sums
+
+from test_autotopo_generate import CASES
+
+SLOW_CASES = ("nlr7301", "williams", "30p30n")
+O_LAYER_CASES = [n if n not in SLOW_CASES else pytest.param(n, marks=pytest.mark.slow) for n in sorted(CASES)]
+
+
+def _turn(u: np.ndarray, v: np.ndarray) -> float:
+    """Unsigned angle (degrees) from direction u to direction v."""
+    return float(np.degrees(abs(np.arctan2(u[0] * v[1] - u[1] * v[0], u @ v))))
+
+
+def _wall_neighbours(topo) -> tuple[dict[int, int], dict[int, int]]:
+    """Next and previous vertex along the element walls (exterior curves of loops >= 1)."""
+    nxt, prv = {}, {}
+    for c in range(topo.n_curves):
+        cl = topo.curve_loop(c)
+        if cl is not None and cl[0] >= 1:
+            a, b = topo.curve_ends(c)
+            nxt[a], prv[b] = b, a
+    return nxt, prv
+
+
+def ring_blocks(topo) -> list[tuple[int, int, list[tuple[int, int, float]]]]:
+    """Every block with a side on an element wall: ``(block, number of wall sides, normal sides)``.
+
+    For a block with one wall side from corner ``a`` to ``b``, the normal sides are the sides
+    from ``a`` and from ``b`` to the far corners; each is given as ``(wall vertex, far vertex,
+    deviation)``, the deviation being its angle (degrees) to the inward normal of the block's
+    wall chord.
+    """
+    V = topo.vertices
+    out = []
+    for bi in range(topo.n_blocks):
+        sides = topo.block_sides(bi)
+        wall = [s for s, (c, _) in enumerate(sides) if (topo.curve_loop(c) or (0,))[0] >= 1]
+        if not wall:
+            continue
+        normals = []
+        if len(wall) == 1:
+            s = wall[0]
+            blk = topo.blocks[bi]
+            a, b = int(blk[s]), int(blk[(s + 1) % 4])
+            ch = V[b] - V[a]
+            n_in = np.array([-ch[1], ch[0]]) / np.hypot(*ch)  # the block lies left of its side
+            for v, o in ((a, int(blk[(s + 3) % 4])), (b, int(blk[(s + 2) % 4]))):
+                normals.append((v, o, _turn(n_in, V[o] - V[v])))
+        out.append((bi, len(wall), normals))
+    return out
+
+
+def _half_turn(topo, v: int, nxt: dict[int, int], prv: dict[int, int]) -> float:
+    V = topo.vertices
+    return 0.5 * _turn(V[v] - V[prv[v]], V[nxt[v]] - V[v])
+
+
+def check_ring(topo) -> None:
+    """One wall side per block on a wall, and normal sides within the construction's bound.
+
+    The bound: a ring point is put on the bisector of the normals of the two wall chords at
+    its vertex, so its normal side is within half the wall's turn there of each chord normal.
+    A vertex added later on a wall side (under a ring side split by the triangulation or by a
+    chord) gets a normal side between those at the ends of the wall side, and its new wall
+    chords turn from the old one by at most half that side's arc, itself at most
+    ``AUTOTOPO_MAX_TURN`` (the sizing rule). So each normal side at vertex ``v`` is within
+    the largest half-turn at ``v`` and its two wall neighbours, plus half of
+    ``AUTOTOPO_MAX_TURN``. At a cut vertex (a wake leaves it) the half-turn is about 90 deg and
+    the bound says little there; test_ring_cut_by_wake checks those sides.
+    """
+    nxt, prv = _wall_neighbours(topo)
+    rings = ring_blocks(topo)
+    assert rings
+    several = [bi for bi, nw, _ in rings if nw != 1]
+    assert not several, f"blocks with more than one wall side: {several}"
+    slack = 0.5 * np.degrees(constants.AUTOTOPO_MAX_TURN)
+    for bi, _, normals in rings:
+        for v, o, dev in normals:
+            bound = max(_half_turn(topo, u, nxt, prv) for u in (v, nxt[v], prv[v])) + slack
+            assert dev <= bound, (f"block {bi}: the normal side {v}->{o} at {topo.vertices[v].round(5).tolist()} "
+                                  f"is {dev:.2f} deg off the wall normal (bound {bound:.2f})")
+
+
+@pytest.mark.parametrize("name", O_LAYER_CASES)
+def test_o_layer_valid(name: str) -> None:
+    dom = CASES[name]()
+    topo = generate(dom, p=4, o_layer=True)
+    assert topo.errors() == []
+    e = euler_sums(topo)
+    assert e["chi"] == 1 - len(dom.elements) and e["singularity"] == 4 * e["chi"], e
+    if dom.elements:
+        check_ring(topo)
+
+
+@pytest.mark.parametrize("name", ["naca0012", "rae2822", "nozzle"])
+def test_ring_cut_by_wake(name: str) -> None:
+    # at a sharp trailing edge four blocks meet: two layer blocks whose normal sides there are
+    # along their own wall chord's normal (the ring is cut there), and one either side of the wake
+    dom = CASES[name]()
+    topo = generate(dom, p=4, o_layer=True)
+    V = topo.vertices
+    rings = ring_blocks(topo)
+    for w in cast_wakes(dom):
+        v = int(np.argmin(np.hypot(*(V - w.start).T)))
+        assert np.hypot(*(V[v] - w.start)) < 1e-9
+        assert int((topo.blocks == v).any(axis=1).sum()) == 4
+        at_te = [d for _, _, ns in rings for u, _, d in ns if u == v]
+        assert len(at_te) == 2
+        # the chord there is the placed one unless split (then it turns by at most half its arc)
+        assert max(at_te) <= 0.5 * np.degrees(constants.AUTOTOPO_MAX_TURN), at_te
+        # the wake is made of block edges leaving the trailing edge vertex
+        d = np.hypot(*(V - w.end).T)
+        assert d.min() < 1e-6
+
+
+def test_ring_wraps_blunt_base() -> None:
+    dom = Domain.with_farfield([naca("0012", n=100, sharp_te=False)], "box:20")
+    assert cast_wakes(dom) == []
+    topo = generate(dom, p=4, o_layer=True)
+    assert topo.errors() == []
+    check_ring(topo)
+    # the ring wraps each base corner: two blocks meet there, both layer blocks sharing the
+    # corner's normal side (a cut ring would give four)
+    lp = dom.elements[0]
+    V = topo.vertices
+    layer = {bi for bi, nw, _ in ring_blocks(topo) if nw == 1}
+    for c in lp.points[lp.features]:
+        v = int(np.argmin(np.hypot(*(V - c).T)))
+        assert np.hypot(*(V[v] - c)) < 1e-12
+        at = set(np.flatnonzero((topo.blocks == v).any(axis=1)).tolist())
+        assert len(at) == 2 and at <= layer, at
+
+
+def test_o_layer_narrow_gap_thickness() -> None:
+    # two cylinders 0.1 apart: each ring stays within AUTOTOPO_OLAYER_GAP_FRACTION of the gap
+    t = np.linspace(0, 2 * np.pi, 48, endpoint=False)
+    c1 = Loop("c1", np.column_stack([-0.55 + 0.5 * np.cos(t), 0.5 * np.sin(t)])[::-1])
+    c2 = Loop("c2", np.column_stack([0.55 + 0.5 * np.cos(t), 0.5 * np.sin(t)])[::-1])
+    dom = Domain.with_farfield([c1, c2], "box:10")
+    topo = generate(dom, p=3, o_layer=True)
+    assert topo.errors() == []
+    check_ring(topo)
+    V = topo.vertices
+    for _, _, ns in ring_blocks(topo):
+        for v, o, _ in ns:
+            if abs(V[v][0]) < 0.1 and abs(V[v][1]) < 0.05:  # wall vertices facing the gap
+                thick = float(np.hypot(*(V[o] - V[v])))
+                assert thick <= constants.AUTOTOPO_OLAYER_GAP_FRACTION * 0.1 * (1 + 1e-6), thick
