@@ -5,7 +5,9 @@ A bad file is an ``InvalidGeometryError`` from ``read_airfoil`` whose message na
 any error from ``generate`` (or an invalid result) is a failure of ``generate``. Success is a
 valid topology or a bad file, and the success rate must be at least 99.5 %: over a fixed seeded
 sample of 300 files by default, over every file with ``-m slow`` (measured figures in
-docs/automatic-topology.md; ``benchmarks/uiuc_sweep.py`` runs the whole set with timings).
+docs/automatic-topology.md; ``benchmarks/uiuc_sweep.py`` runs the whole set with timings). The
+same rate with ``o_layer=True``: over the first 20 files of the sample by default, the whole
+sample with ``-m slow``.
 """
 
 from __future__ import annotations
@@ -24,8 +26,8 @@ SAMPLE = sorted(random.Random(20240605).sample(FILES, min(SAMPLE_SIZE, len(FILES
 MIN_SUCCESS_RATE = 0.995  # the issue's target
 
 
-def _check_success_rate(paths) -> None:
-    out = {p.name: uiuc_outcome(p) for p in paths}
+def _check_success_rate(paths, o_layer: bool = False) -> None:
+    out = {p.name: uiuc_outcome(p, o_layer=o_layer) for p in paths}
     unnamed = [k for k, (s, m) in out.items() if s == "bad_file" and k not in m]
     assert not unnamed, f"bad-file errors that do not name the file: {unnamed}"
     fails = sorted((k, m) for k, (s, m) in out.items() if s == "fail")
@@ -46,3 +48,13 @@ def test_uiuc_sample() -> None:
 @pytest.mark.slow
 def test_uiuc_all() -> None:
     _check_success_rate(FILES)
+
+
+def test_uiuc_o_layer_first_of_sample() -> None:
+    # the first 20 files of the sample with o_layer=True (the whole sample: -m slow)
+    _check_success_rate(SAMPLE[:20], o_layer=True)
+
+
+@pytest.mark.slow
+def test_uiuc_sample_o_layer() -> None:
+    _check_success_rate(SAMPLE, o_layer=True)

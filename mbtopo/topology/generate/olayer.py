@@ -219,9 +219,11 @@ def attach_layers(domain: Domain, layers: list[Layer], xy: np.ndarray, vl: np.nd
     """Add the layer blocks to the faces of the triangulated domain outside the rings.
 
     The ring points are found in ``xy`` (the triangulation may have put midpoints on ring
-    sides); the wall side under a ring side split into ``m`` pieces is split into ``m`` arcs in
-    the same length ratios (wall vertices the triangulation put there, inside the layer, are
-    dropped). ``loop_s`` is updated in place. Returns ``xy, vl, vs, faces, cset`` with unused
+    sides); the wall side under a ring side split into ``m`` pieces is split into ``m`` arcs,
+    each new wall vertex at the foot of its ring point on the wall (so the new normal side is
+    normal to the wall), or where that is not in order on the arc, at the ring point's length
+    fraction of the arc. Wall vertices the triangulation put on the wall inside the layer are
+    dropped. ``loop_s`` is updated in place. Returns ``xy, vl, vs, faces, cset`` with unused
     vertices removed and the normal sides added to ``cset`` (so that they are kept).
     """
     from scipy.spatial import cKDTree
@@ -253,9 +255,9 @@ def attach_layers(domain: Domain, layers: list[Layer], xy: np.ndarray, vl: np.nd
             for f, r in zip(frac[1:-1], rp[1:-1]):
                 # the foot of the ring point on the wall (a normal side), if it lies in order on
                 # this wall side; else the same length fraction of the arc as of the ring side
-                u = float(lp.arc_length(s0, lp.project(r)[0])) if n > 1 else f * ds
-                if not u_prev < u < ds * (1 - 1e-9) or u - u_prev < 1e-6 * ds:
-                    u = f * ds
+                u = float(lp.arc_length(s0, lp.project(r)[0]))
+                if not u_prev + 1e-6 * ds < u < ds * (1 - 1e-6):
+                    u = max(f * ds, u_prev + 1e-6 * ds)
                 u_prev = u
                 s = float(np.mod(s0 + u, lp.length))
                 new_s.append(s)
