@@ -239,8 +239,8 @@ AUTOTOPO_SMOOTH_RELAX = 0.5
 #: Rounds of boundary recovery (splitting a missing wall or wake edge) before giving up.
 AUTOTOPO_RECOVERY_ROUNDS = 30
 #: O-layer (generate(o_layer=True), mbtopo.topology.generate.olayer): a ring point is offset from
-#: its wall vertex by this times the shorter of the vertex's two wall sides (layer blocks at most
-#: half as thick as they are long) ...
+#: its wall vertex by this times the mean length of the vertex's two wall sides (layer blocks
+#: about half as thick as they are long) ...
 AUTOTOPO_OLAYER_THICKNESS = 0.5
 #: ... and by at most this times its distance to every other loop, ring and wake, so that two
 #: facing rings take at most half of a gap and the blocks between them get the other half.

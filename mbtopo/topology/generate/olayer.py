@@ -13,8 +13,9 @@ trailing edge instead would give the two layer blocks there corners of about 180
 need blocks there with no wall side.) A blunt trailing edge has no wake: its base is a wall
 side like any other and the ring wraps it.
 
-The offset of a vertex is ``AUTOTOPO_OLAYER_THICKNESS`` times its shorter wall side (so the
-layer blocks are at most that thick for their length), at most ``AUTOTOPO_OLAYER_GAP_FRACTION``
+The offset of a vertex is ``AUTOTOPO_OLAYER_THICKNESS`` times the mean length of its two wall
+sides (the shorter one made 4-cell slivers at the short base of a blunt trailing edge, whose
+1e-5 grid folded; docs/automatic-topology.md), at most ``AUTOTOPO_OLAYER_GAP_FRACTION``
 times the distance to every other loop and every wake not leaving this element (two facing
 rings then leave at least the rest of a gap to the blocks between them), halved (up to 3 times)
 while the ring crosses a loop, an earlier ring or a wake.
@@ -144,7 +145,7 @@ def o_layer_rings(domain: Domain, loop_s: list[np.ndarray], wakes: list[tuple[in
             oa.append(L.polygon)
             ob.append(np.roll(L.polygon, -1, axis=0))
         gap = segment_distance(q, np.vstack(oa), np.vstack(ob))
-        d = np.minimum(constants.AUTOTOPO_OLAYER_THICKNESS * np.minimum(l_in, l_out),
+        d = np.minimum(constants.AUTOTOPO_OLAYER_THICKNESS * 0.5 * (l_in + l_out),
                        constants.AUTOTOPO_OLAYER_GAP_FRACTION * gap)
         wa = np.array([w[2] for w in wakes]).reshape(-1, 2)
         wb = np.array([w[3] for w in wakes]).reshape(-1, 2)
