@@ -2,8 +2,8 @@
 
 Validity on every case of ``test_autotopo_generate.CASES`` (the multi-element ones with
 ``-m slow``), one wall side per layer block, normal sides within the bound the construction
-gives (mbtopo/topology/generate/olayer.py), the ring cut by the wake at sharp trailing edges
-and wrapping a blunt base.
+gives (mbtopo/topology/generate/olayer.py), the ring wrapping sharp trailing edges (with wedge
+blocks either side of the wake) and blunt bases, the ring thickness in a narrow gap.
 """
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ import pytest
 from mbtopo import constants
 from mbtopo.geometry import Domain, Loop, naca
 from mbtopo.topology import generate
+from mbtopo.topology.generate.olayer import segment_distance
 from mbtopo.topology.generate.wake import cast_wakes
 from mbtopo.topology.validate import euler_sums
 
@@ -82,8 +83,8 @@ def check_ring(topo) -> None:
     chords turn from the old one by at most half that side's arc, itself at most
     ``AUTOTOPO_MAX_TURN`` (the sizing rule). So each normal side at vertex ``v`` is within
     the largest half-turn at ``v`` and its two wall neighbours, plus half of
-    ``AUTOTOPO_MAX_TURN``. At a cut vertex (a wake leaves it) the half-turn is about 90 deg and
-    the bound says little there; test_ring_cut_by_wake checks those sides.
+    ``AUTOTOPO_MAX_TURN``. At a sharp trailing edge the half-turn is about 90 deg and the bound
+    says little there; test_ring_wraps_sharp_te checks those sides.
     """
     nxt, prv = _wall_neighbours(topo)
     rings = ring_blocks(topo)
@@ -110,24 +111,32 @@ def test_o_layer_valid(name: str) -> None:
 
 
 @pytest.mark.parametrize("name", ["naca0012", "rae2822", "nozzle"])
-def test_ring_cut_by_wake(name: str) -> None:
+def test_ring_wraps_sharp_te(name: str) -> None:
     # at a sharp trailing edge four blocks meet: two layer blocks whose normal sides there are
-    # along their own wall chord's normal (the ring is cut there), and one either side of the wake
+    # along their own wall chord's normal, and two wedge blocks with no wall side whose common
+    # side is the wake's first edge, to the ring's trailing-edge point on the wake
     dom = CASES[name]()
     topo = generate(dom, p=4, o_layer=True)
     V = topo.vertices
     rings = ring_blocks(topo)
+    layer = {bi for bi, _, _ in rings}
     for w in cast_wakes(dom):
         v = int(np.argmin(np.hypot(*(V - w.start).T)))
         assert np.hypot(*(V[v] - w.start)) < 1e-9
-        assert int((topo.blocks == v).any(axis=1).sum()) == 4
+        at = set(np.flatnonzero((topo.blocks == v).any(axis=1)).tolist())
+        assert len(at) == 4 and len(at & layer) == 2, at
         at_te = [d for _, _, ns in rings for u, _, d in ns if u == v]
         assert len(at_te) == 2
         # the chord there is the placed one unless split (then it turns by at most half its arc)
         assert max(at_te) <= 0.5 * np.degrees(constants.AUTOTOPO_MAX_TURN), at_te
-        # the wake is made of block edges leaving the trailing edge vertex
-        d = np.hypot(*(V - w.end).T)
-        assert d.min() < 1e-6
+        wedges = [topo.blocks[b] for b in at - layer]
+        common = (set(wedges[0].tolist()) & set(wedges[1].tolist())) - {v}
+        assert len(common) == 1
+        p = V[common.pop()]
+        u = (w.end - w.start) / np.hypot(*(w.end - w.start))
+        assert abs(u[0] * (p - V[v])[1] - u[1] * (p - V[v])[0]) < 1e-9 and u @ (p - V[v]) > 0
+        # the wake is made of block edges from there
+        assert np.hypot(*(V - w.end).T).min() < 1e-6
 
 
 def test_ring_wraps_blunt_base() -> None:
@@ -149,7 +158,8 @@ def test_ring_wraps_blunt_base() -> None:
 
 
 def test_o_layer_narrow_gap_thickness() -> None:
-    # two cylinders 0.1 apart: each ring stays within AUTOTOPO_OLAYER_GAP_FRACTION of the gap
+    # two cylinders 0.1 apart: each ring point stays within AUTOTOPO_OLAYER_GAP_FRACTION of the
+    # distance from its wall vertex to the other cylinder, so the rings leave half the gap
     t = np.linspace(0, 2 * np.pi, 48, endpoint=False)
     c1 = Loop("c1", np.column_stack([-0.55 + 0.5 * np.cos(t), 0.5 * np.sin(t)])[::-1])
     c2 = Loop("c2", np.column_stack([0.55 + 0.5 * np.cos(t), 0.5 * np.sin(t)])[::-1])
@@ -158,8 +168,12 @@ def test_o_layer_narrow_gap_thickness() -> None:
     assert topo.errors() == []
     check_ring(topo)
     V = topo.vertices
+    checked = 0
     for _, _, ns in ring_blocks(topo):
         for v, o, _ in ns:
-            if abs(V[v][0]) < 0.1 and abs(V[v][1]) < 0.05:  # wall vertices facing the gap
-                thick = float(np.hypot(*(V[o] - V[v])))
-                assert thick <= constants.AUTOTOPO_OLAYER_GAP_FRACTION * 0.1 * (1 + 1e-6), thick
+            other = dom.loops[2 if topo.vertex_loop[v] == 1 else 1].points
+            gap = float(segment_distance(V[v][None], other, np.roll(other, -1, axis=0))[0])
+            thick = float(np.hypot(*(V[o] - V[v])))
+            assert thick <= constants.AUTOTOPO_OLAYER_GAP_FRACTION * gap * (1 + 1e-9), (V[v], thick, gap)
+            checked += gap < 0.2
+    assert checked >= 4  # the vertices facing the gap were among them

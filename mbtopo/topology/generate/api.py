@@ -12,7 +12,7 @@ from ...medial import medial_axis
 from ..build import from_blocks
 from ..model import Topology
 from .boundary import place_on_loop, size_at
-from .olayer import attach_layers, o_layer_rings, ring_chains
+from .olayer import attach_layers, o_layer_rings, wakes_through_rings
 from .dissolve import dissolve_lines
 from .quads import chord_split, pair_triangles, split_faces
 from .smooth import smooth_vertices
@@ -127,7 +127,8 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
 
     layers = o_layer_rings(domain, loop_s, [(w.loop, e0[1], c[0], c[-1]) for w, (e0, _), c in zip(wakes, ends, chains)]
                            ) if o_layer else []
-    rchains, rends, rclosed = ring_chains(layers)
+    chains = wakes_through_rings(layers, chains, ends)
+    rclosed = [(L.polygon.copy(), L.loop) for L in layers]
     holes = [L.polygon for L in layers] if layers else None
     steiner = quadtree_points(domain, bpts, bh, hmax, holes)
     if len(steiner):
@@ -136,7 +137,7 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
             q = lp.point_at(ss)
             a.append(q)
             b.append(np.roll(q, -1, axis=0))
-        for c in chains + rchains:
+        for c in chains:
             a.append(c[:-1])
             b.append(c[1:])
         for ring, _ in rclosed:
@@ -150,8 +151,7 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
             for k in range(len(steiner)):
                 near[k] = np.hypot(*(cp - steiner[k]).T).min() < 0.5 * hq[k]
             steiner = steiner[~near]
-    verts = Vertices([np.asarray(s, dtype=np.float64) for s in loop_s], chains + rchains, ends + rends, steiner,
-                     rclosed)
+    verts = Vertices([np.asarray(s, dtype=np.float64) for s in loop_s], chains, ends, steiner, rclosed)
     xy, vl, vs, tri, cset = triangulate(domain, verts, holes)
     if len(tri) == 0:
         raise TopologyError("generate: the triangulation has no triangle inside the domain")

@@ -4,14 +4,17 @@ Each wall vertex of an element gets a ring point offset into the domain along th
 the normals of its two wall sides, so that the two "normal" sides of every layer block (wall
 vertex to ring point) are within half the turn of the wall at that vertex of the wall normal.
 At a vertex a wake leaves (a sharp trailing edge, domain angle >= ``AUTOTOPO_SHARP_TE_DEG``)
-the ring is *cut by the wake*: the vertex gets two ring points, one along the normal of each of
-its wall sides, and the ring polygon passes through the wall vertex itself, from one ring point
-to the other. The wake leaves the wall vertex between them, so four blocks meet at the
-trailing edge as in a C grid: the two layer blocks with about 90 deg there and the two blocks
-either side of the wake with about half of the rest each. (Wrapping the ring round the
-trailing edge instead would give the two layer blocks there corners of about 180 deg, or
-need blocks there with no wall side.) A blunt trailing edge has no wake: its base is a wall
-side like any other and the ring wraps it.
+the vertex gets two ring points, one along the normal of each of its wall sides, and the ring
+wraps the trailing edge through three more points one offset downstream along the wake: the
+two ring points moved downstream, and the ring's trailing-edge point on the wake between them.
+The two "wedge" blocks between the normal sides and the wake (no wall side; their common side
+is the wake's first edge, from the trailing edge to the ring's trailing-edge point, where the
+wake cut leaves the ring) make four blocks of about 90 deg meet at the trailing edge, as in a
+C grid. (With the ring point on the bisector, the two layer blocks there would have corners of
+about 180 deg at the wall; with the ring cut by the wake through the wall vertex, a
+triangle of the fill next to a normal side took a chord through it and pulled the side's
+midpoint off the normal, 56 deg on RAE2822.) A blunt trailing edge has no wake: its base is a
+wall side like any other and the ring wraps it.
 
 The offset of a vertex is ``AUTOTOPO_OLAYER_THICKNESS`` times the mean length of its two wall
 sides (the shorter one made 4-cell slivers at the short base of a blunt trailing edge, whose
@@ -36,7 +39,7 @@ from ...errors import TopologyError
 from ...geometry.domain import Domain
 from ...geometry.validate import find_intersections
 
-__all__ = ["Layer", "o_layer_rings", "ring_chains", "attach_layers", "segment_distance"]
+__all__ = ["Layer", "o_layer_rings", "wakes_through_rings", "attach_layers", "segment_distance"]
 
 
 @dataclass
@@ -45,10 +48,9 @@ class Layer:
 
     ``polygon`` is the ring polygon (the hole of the triangulation, the element's direction);
     ``inner[k]`` and ``outer[k]`` are the indices in ``polygon`` of the ring points of wall
-    vertex ``k`` on its incoming and outgoing wall side (equal unless the ring is cut there);
-    ``cut[k]`` is the index of the wall vertex itself in ``polygon`` where the ring is cut
-    (else -1). ``probe`` is ``polygon`` with those wall vertices moved off the wall by a thousandth
-    of the offset, for the crossing checks (the ring touches its element there).
+    vertex ``k`` on its incoming and outgoing wall side (equal unless a wake leaves it);
+    ``cut[k]`` is the index of the ring's trailing-edge point on the wake of wall vertex ``k``
+    (else -1), between ``inner[k] + 1`` and ``outer[k] - 1``.
     """
 
     loop: int
@@ -57,7 +59,6 @@ class Layer:
     inner: np.ndarray
     outer: np.ndarray
     cut: np.ndarray
-    probe: np.ndarray
 
 
 def segment_distance(q: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -102,7 +103,7 @@ def o_layer_rings(domain: Domain, loop_s: list[np.ndarray], wakes: list[tuple[in
     """The ring of every element (module docstring).
 
     ``wakes`` holds ``(loop, arclength of its wall vertex, start, end)`` of every wake; the ring
-    is cut at those wall vertices.
+    wraps those wall vertices with wedge blocks.
 
     Raises
     ------
@@ -131,12 +132,14 @@ def o_layer_rings(domain: Domain, loop_s: list[np.ndarray], wakes: list[tuple[in
         nb[small] = t_in[small] / l_in[small, None] - t_out[small] / l_out[small, None]
         nb /= np.hypot(*nb.T)[:, None]
         cut = np.zeros(n, dtype=bool)
-        own_w, other_w = [], []
+        tw = np.zeros((n, 2))
+        other_w, own = [], []
         for wl, ws, w0, w1 in wakes:
             if wl == li:
                 k = int(np.argmin(np.abs(np.mod(ss - ws + 0.5 * lp.length, lp.length) - 0.5 * lp.length)))
                 cut[k] = True
-                own_w.append((w0, w1))
+                tw[k] = (w1 - w0) / np.hypot(*(w1 - w0))
+                own.append((k, w1))
             else:
                 other_w.append((w0, w1))
         oa = [la[j] for j in range(len(domain.loops)) if j != li] + [w[0][None] for w in other_w]
@@ -147,16 +150,17 @@ def o_layer_rings(domain: Domain, loop_s: list[np.ndarray], wakes: list[tuple[in
         gap = segment_distance(q, np.vstack(oa), np.vstack(ob))
         d = np.minimum(constants.AUTOTOPO_OLAYER_THICKNESS * 0.5 * (l_in + l_out),
                        constants.AUTOTOPO_OLAYER_GAP_FRACTION * gap)
-        wa = np.array([w[2] for w in wakes]).reshape(-1, 2)
-        wb = np.array([w[3] for w in wakes]).reshape(-1, 2)
+        wa0 = np.array([w[0] for w in other_w]).reshape(-1, 2)
+        wb = np.array([w[1] for w in other_w] + [w1 for _, w1 in own]).reshape(-1, 2)
         for _ in range(4):
-            layer = _ring(li, ss, q, d, n1, n2, nb, cut)
-            loops = [lp2.points for lp2 in domain.loops] + [L.probe for L in layers] + [layer.probe]
+            layer = _ring(li, ss, q, d, n1, n2, nb, cut, tw)
+            loops = [lp2.points for lp2 in domain.loops] + [L.polygon for L in layers] + [layer.polygon]
             try:
                 bad = bool(find_intersections(loops))
             except Exception:  # noqa: BLE001 - a failed check is a crossing
                 bad = True
-            if not bad:  # a wake leaving a cut wall vertex touches the ring there only
+            if not bad:  # its own wakes from the ring's trailing-edge points (they leave the ring there)
+                wa = np.vstack([wa0] + [layer.polygon[layer.cut[k]][None] for k, _ in own])
                 bad = _crosses(layer.polygon, np.roll(layer.polygon, -1, axis=0), wa, wb)
             if not bad:
                 break
@@ -169,49 +173,45 @@ def o_layer_rings(domain: Domain, loop_s: list[np.ndarray], wakes: list[tuple[in
 
 
 def _ring(li: int, ss: np.ndarray, q: np.ndarray, d: np.ndarray, n1: np.ndarray, n2: np.ndarray,
-          nb: np.ndarray, cut: np.ndarray) -> Layer:
+          nb: np.ndarray, cut: np.ndarray, tw: np.ndarray) -> Layer:
     pts: list[np.ndarray] = []
     n = len(q)
     inner, outer, at = np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64), np.full(n, -1, dtype=np.int64)
     for k in range(n):
-        if cut[k]:
+        if cut[k]:  # round the trailing edge, one offset downstream along the wake
+            a, b = q[k] + d[k] * n1[k], q[k] + d[k] * n2[k]
             inner[k] = len(pts)
-            pts.append(q[k] + d[k] * n1[k])
-            at[k] = len(pts)
-            pts.append(q[k].copy())
-            outer[k] = len(pts)
-            pts.append(q[k] + d[k] * n2[k])
+            at[k] = len(pts) + 2
+            outer[k] = len(pts) + 4
+            pts.extend([a, a + d[k] * tw[k], q[k] + d[k] * tw[k], b + d[k] * tw[k], b])
         else:
             inner[k] = outer[k] = len(pts)
             pts.append(q[k] + d[k] * nb[k])
-    poly = np.array(pts)
-    probe = poly.copy()
-    kc = np.flatnonzero(cut)
-    probe[at[kc]] += 1e-3 * d[kc, None] * nb[kc]
-    return Layer(li, ss, poly, inner, outer, at, probe)
+    return Layer(li, ss, np.array(pts), inner, outer, at)
 
 
-def ring_chains(layers: list[Layer]) -> tuple[list[np.ndarray], list[tuple], list[tuple[np.ndarray, int]]]:
-    """The rings as triangulation input: ``(chains, chain ends, closed rings)``.
+def wakes_through_rings(layers: list[Layer], chains: list[np.ndarray], ends: list[tuple]) -> list[np.ndarray]:
+    """The wake chains with their first edge ending at the ring's trailing-edge point.
 
-    A ring cut at wall vertices is given as chains from one cut wall vertex to the next (their
-    ends keyed ``(loop, arclength)`` so that the wall vertex is not duplicated), an uncut ring
-    as a closed ring.
+    A wake from wall vertex ``k`` of a ring's element is given as its wall vertex, the ring's
+    trailing-edge point (the same coordinates, so the triangulation takes them as one vertex)
+    and then its points more than twice the offset downstream (the end is always kept).
     """
-    chains, ends, closed = [], [], []
+    at = {}
     for L in layers:
-        cuts = np.flatnonzero(L.cut >= 0)
-        if len(cuts) == 0:
-            closed.append((L.polygon.copy(), L.loop))
+        for k in np.flatnonzero(L.cut >= 0):
+            at[(L.loop, float(L.s[k]))] = L.polygon[L.cut[k]]
+    out = []
+    for c, (e0, _) in zip(chains, ends):
+        p = at.get((e0[0], float(e0[1]))) if e0 is not None else None
+        if p is None:
+            out.append(c)
             continue
-        m = len(L.polygon)
-        for j, k in enumerate(cuts):
-            k2 = cuts[(j + 1) % len(cuts)]
-            a, b = int(L.cut[k]), int(L.cut[k2])
-            idx = [(a + i) % m for i in range((b - a) % m + 1)] if b != a else [(a + i) % m for i in range(m + 1)]
-            chains.append(L.polygon[idx].copy())
-            ends.append(((L.loop, float(L.s[k])), (L.loop, float(L.s[k2]))))
-    return chains, ends, closed
+        d = float(np.hypot(*(p - c[0])))
+        far = np.hypot(*(c - c[0]).T) > 2.0 * d
+        far[-1] = True
+        out.append(np.vstack([c[:1], p[None], c[far]]))
+    return out
 
 
 def attach_layers(domain: Domain, layers: list[Layer], xy: np.ndarray, vl: np.ndarray, vs: np.ndarray,
@@ -269,7 +269,18 @@ def attach_layers(domain: Domain, layers: list[Layer], xy: np.ndarray, vl: np.nd
             wk.append(wall[k2])
             for j in range(len(chain) - 1):
                 faces.append([wk[j], wk[j + 1], chain[j + 1], chain[j]])
-                cset.add((min(wk[j], chain[j]), max(wk[j], chain[j])))
+            for u, v in zip(wk, chain):
+                cset.add((min(u, v), max(u, v)))
+        for k in np.flatnonzero(L.cut >= 0):
+            # the two wedge blocks round the trailing edge, between the normal sides and the wake
+            i0 = int(L.inner[k])
+            a, cu, pw, cl, b = (ring_ids[i] for i in range(i0, i0 + 5))
+            for i in range(i0, i0 + 4):
+                if _points_on_segment(xy, L.polygon[i], L.polygon[i + 1], tol):
+                    raise TopologyError(f"generate: the triangulation split the O-layer of {lp.name!r} round its "
+                                        f"trailing edge at {L.polygon[i].round(6).tolist()}; try another density")
+            faces.append([a, wall[k], pw, cu])
+            faces.append([pw, wall[k], b, cl])
         loop_s[L.loop] = np.unique(np.concatenate([np.asarray(L.s, dtype=np.float64), new_s]))
     xy2, vl2, vs2 = np.array(xy_l), np.array(vl_l), np.array(vs_l)
     # wall vertices inside the layers that the triangulation added are no longer used

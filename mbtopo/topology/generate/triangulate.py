@@ -58,14 +58,21 @@ class Vertices:
                 vl.append(-1)
                 vs.append(np.nan)
             cons.extend(zip(ids[:-1], ids[1:]))
+        # a ring point that is also a wake point (an O-layer's trailing-edge point) is one vertex
+        chain_at = {(float(xy[i][0]), float(xy[i][1])): i for i in range(len(xy)) if vl[i] == -1}
         for ring, _ in self.extra:
-            first = len(xy)
+            ids = []
             for q in ring:
+                key = (float(q[0]), float(q[1]))
+                if key in chain_at:
+                    ids.append(chain_at[key])
+                    continue
+                ids.append(len(xy))
                 xy.append(q)
                 vl.append(-1)
                 vs.append(np.nan)
             n = len(ring)
-            cons.extend((first + k, first + (k + 1) % n) for k in range(n))
+            cons.extend((ids[k], ids[(k + 1) % n]) for k in range(n))
         for q in self.steiner:
             xy.append(q)
             vl.append(-1)
