@@ -109,6 +109,18 @@ def o_layer_rings(domain: Domain, loop_s: list[np.ndarray], wakes: list[tuple[in
     ------
     TopologyError
         A ring crosses itself, a loop, another ring or a wake even at an eighth of its offset.
+
+    Examples
+    --------
+    A regular 16-gon of radius 1 gets a concentric ring, offset by half its side:
+
+    >>> from mbtopo.geometry import Loop
+    >>> t = np.linspace(0, 2 * np.pi, 16, endpoint=False)
+    >>> d = Domain.with_farfield([Loop("c", np.column_stack([np.cos(t), -np.sin(t)]))], "box:10")
+    >>> (ring,) = o_layer_rings(d, [lp.arclength[:-1] for lp in d.loops], [])
+    >>> r = np.hypot(*ring.polygon.T)
+    >>> len(r), bool(np.ptp(r) < 1e-12), bool(abs(r[0] - 1 - np.sin(np.pi / 16)) < 1e-12)
+    (16, True, True)
     """
     layers: list[Layer] = []
     la, lb = [], []
