@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "mbtopo/errors.hpp"
 #include "mbtopo/validity.hpp"
 #include "trial_engine.hpp"
 
@@ -63,14 +64,17 @@ TrialEngine::TrialEngine(const CostModel& model, const CostWeights& weights, std
   dirty_.assign(nc, 1);
   dist_.assign(nc * 2 * p_, 0.0);
   sq_.assign(nc * 2, 0.0);
+  sqa_.assign(nc * 2 * p_, 0.0);
   const int64_t wmax = std::max<int64_t>(1, p_ / 2);
   cos2_.assign(wmax * (p_ + 1), 0.0);
-  seg_buf_.assign(size_t(p_), 0.0);
+  seg_.assign(size_t(nc * (p_ - 1)), 0.0);
+  new_seg_.assign(size_t(nc * (p_ - 1)), 0.0);
   hair_buf_.assign(size_t(2 * p_), 0.0);
   // trial scratch, sized for the largest move (every point of every curve, at a refresh)
   saved_idx_.assign(size_t(nc * p_), 0);
   saved_xy_.assign(size_t(2 * nc * p_), 0.0);
   dscratch_.assign(size_t(2 * nc * p_), 0.0);  // at most p per pair
+  ascratch_.assign(size_t(2 * nc * p_), 0.0);
   moved_.reserve(size_t(nc));
   aff_c_.reserve(size_t(nc));
   aff_k_.reserve(m.corners().size());
@@ -118,16 +122,37 @@ CurveTerm TrialEngine::term_from(int64_t i, double sq0, double sq1, double li, d
   return r;
 }
 
-double TrialEngine::curve_length(int64_t c) const {
+double TrialEngine::curve_length(int64_t c) {
   const double* q = x.data() + c * p_ * 2;
-  // segment lengths first (independent square roots, vectorisable), then the sum in order
-  double* seg = seg_buf_.data();
+  // segment lengths first (independent square roots, vectorisable), kept in seg_, then the sum
+  // in order
+  double* seg = &seg_[size_t(c * (p_ - 1))];
   for (int64_t j = 0; j + 1 < p_; ++j) {
     double dx = q[2 * j + 2] - q[2 * j], dy = q[2 * j + 3] - q[2 * j + 1];
     seg[j] = std::sqrt(dx * dx + dy * dy);
   }
   double len = 0.0;
   for (int64_t j = 0; j + 1 < p_; ++j) len += seg[j];
+  return len;
+}
+
+// Length of moved slot s after the move: the square roots of the segments next to the moved
+// points only (into new_seg_), the others from seg_; summed in the order of curve_length(), so
+// the same bits as a full recomputation.
+double TrialEngine::moved_length(size_t s) {
+  const Range& r = moved_[s];
+  const int64_t a = std::max<int64_t>(r.lo - 1, 0), b = std::min<int64_t>(r.hi, p_ - 2);
+  const double* q = x.data() + r.c * p_ * 2;
+  const double* old = &seg_[size_t(r.c * (p_ - 1))];
+  double* seg = &new_seg_[s * size_t(p_ - 1)];
+  for (int64_t j = a; j <= b; ++j) {
+    double dx = q[2 * j + 2] - q[2 * j], dy = q[2 * j + 3] - q[2 * j + 1];
+    seg[j] = std::sqrt(dx * dx + dy * dy);
+  }
+  double len = 0.0;
+  for (int64_t j = 0; j < a; ++j) len += old[j];
+  for (int64_t j = a; j <= b; ++j) len += seg[j];
+  for (int64_t j = b + 1; j + 1 < p_; ++j) len += old[j];
   return len;
 }
 
@@ -145,41 +170,73 @@ void TrialEngine::curve_shape(int64_t c, double& shoe, double* bb, double* cb) c
   }
 }
 
-void TrialEngine::full_eval() {
+void TrialEngine::full_eval() { re_eval(true, false); }
+
+// Rebuild the cached terms of everything that changed since the last refresh (all: everything):
+// the curves moved (dirty_), the pairs, curve terms, corners and blocks that read them. Each
+// cached value is recomputed from the points exactly as a full evaluation would, and a clean
+// value was computed from the same points, so the result is the same bits as rebuilding all
+// (the totals are summed in the same order). With rescale, abar/bbar are first set from the
+// distances (the means of CostModel::scales, from the same square roots in the same order).
+void TrialEngine::re_eval(bool all, bool rescale) {
   const int64_t nc = m.nc();
+  auto changed = [&](int64_t c) { return all || dirty_[c] != 0; };
   for (int64_t c = 0; c < nc; ++c) {
+    if (!changed(c)) continue;
     len_[c] = curve_length(c);
     curve_shape(c, shoe_[c], &bbox_[4 * c], &cbox_[c * nch_ * 4]);
   }
-  cs = ce = cv = 0.0;
   for (int64_t i : m.interior_curves()) {
     const auto& o = m.opposites()[i];
+    bool any = false;
     for (int k = 0; k < 2; ++k) {
+      if (!changed(i) && !changed(o[k].curve)) continue;
+      any = true;
       double* d = &dist_[(i * 2 + k) * p_];
       pair_distances(i, k, 0, p_ - 1, d);
+      double* a2 = &sqa_[(i * 2 + k) * p_];
       double sq = 0.0;
       for (int64_t j = 1; j + 1 < p_; ++j) {
         double A = d[j + 1] - 2.0 * d[j] + d[j - 1];
-        sq += A * A;
+        a2[j] = A * A;
+        sq += a2[j];
       }
       sq_[i * 2 + k] = sq;
+      if (rescale) {
+        double sm = 0.0;
+        for (int64_t j = 0; j < p_; ++j) sm += d[j];
+        (k == 0 ? abar : bbar)[i] = sm / double(p_);
+      }
     }
+    if (!any) continue;
+    if (rescale && (!(abar[i] > 0.0) || !(bbar[i] > 0.0)))
+      throw TopologyError("interior curve " + std::to_string(i) + " coincides with an opposite side (mean distance 0)");
     CurveTerm t = term_from(i, sq_[i * 2], sq_[i * 2 + 1], len_[i], len_[o[0].curve], len_[o[1].curve]);
     ccs_[i] = t.cs;
     cce_[i] = t.ce;
-    cs += t.cs;
-    ce += t.ce;
+  }
+  cs = ce = cv = 0.0;
+  for (int64_t i : m.interior_curves()) {
+    cs += ccs_[i];
+    ce += cce_[i];
   }
   for (size_t k = 0; k < m.corners().size(); ++k) {
-    ccv_[k] = m.corner_cost(m.corner_theta(x.data(), m.corners()[k], etan()), m.corners()[k].target, w.degrees, 0.0);
+    const Corner& kk = m.corners()[k];
+    if (changed(kk.c_out) || changed(kk.c_in))
+      ccv_[k] = m.corner_cost(m.corner_theta(x.data(), kk, etan()), kk.target, w.degrees, 0.0);
     cv += ccv_[k];
   }
-  for (int64_t b = 0; b < m.arrays().nb; ++b) area_[b] = block_area(m, x.data(), b);
+  for (int64_t b = 0; b < m.arrays().nb; ++b) {
+    bool any = all;
+    for (int sd = 0; sd < 4 && !any; ++sd) any = changed(m.side_curve(b, sd));
+    if (any) area_[b] = block_area(m, x.data(), b);
+  }
 }
 
 bool TrialEngine::refresh(bool respace) {
   bool kept = false;
-  if (all_dirty_) full_eval();  // x was set from outside: make the caches consistent first
+  const bool all = all_dirty_;
+  if (all) full_eval();  // x was set from outside: make the caches consistent first
   if (respace) {
     // re-spacing the curves changed since the last refresh is one trial move: the local
     // validity test applies, and it is kept only as a whole
@@ -187,7 +244,7 @@ bool TrialEngine::refresh(bool respace) {
     std::vector<double>& y = resample_buf_;
     y.resize(size_t(p_ * 3));
     for (int64_t c : m.interior_curves()) {
-      if (!all_dirty_ && !dirty_[c]) continue;
+      if (!all && !dirty_[c]) continue;
       const double* q = x.data() + c * p_ * 2;
       resample(q, p_, y.data(), y.data() + 2 * p_);
       for (int64_t j = 1; j + 1 < p_; ++j) {
@@ -197,15 +254,14 @@ bool TrialEngine::refresh(bool respace) {
     }
     if (!moved_.empty()) {
       // kept on validity alone (its cost does not decide); no delta()/accept() bookkeeping:
-      // full_eval() below rebuilds every cached term from the points either way
+      // re_eval() below rebuilds the cached terms of every curve it moved (all dirty) either way
       kept = valid_local();
       if (!kept) reject();
     }
   }
-  std::fill(dirty_.begin(), dirty_.end(), 0);
-  all_dirty_ = false;
-  m.scales(x.data(), abar, bbar);
+  // abar/bbar, normals and spacing change only where a curve moved (dirty_)
   for (int64_t c : m.interior_curves()) {
+    if (!all && !dirty_[c]) continue;
     const double* q = x.data() + c * p_ * 2;
     double* n = normal.data() + c * p_ * 2;
     for (int64_t j = 1; j + 1 < p_; ++j) {
@@ -215,8 +271,11 @@ bool TrialEngine::refresh(bool respace) {
       n[2 * j + 1] = l > 0 ? tx / l : 0.0;
     }
   }
-  full_eval();
-  for (int64_t c = 0; c < m.nc(); ++c) spacing[c] = len_[c] / double(p_ - 1);
+  re_eval(all, true);
+  for (int64_t c = 0; c < m.nc(); ++c)
+    if (all || dirty_[c]) spacing[c] = len_[c] / double(p_ - 1);
+  std::fill(dirty_.begin(), dirty_.end(), 0);
+  all_dirty_ = false;
   return kept;
 }
 
@@ -343,7 +402,23 @@ void TrialEngine::displace_vertex(int64_t v, double dx, double dy) {
     int64_t c = ce / 2;
     bool at_end = (ce % 2) == 1;
     // as displace() for each point k = 0 .. p-2 from the vertex, with the range set once
+    const bool fresh = c_stamp_[c] != stamp_;  // no point of c saved yet in this trial
     touch_curve(c, at_end ? 1 : 0, at_end ? p_ - 1 : p_ - 2);
+    if (fresh) {  // save_point() without its check, in the same order
+      for (int64_t k = 0; k + 1 < p_; ++k) {
+        const double wt = 1.0 - double(k) / double(p_ - 1);
+        const int64_t pt = c * p_ + (at_end ? p_ - 1 - k : k), n = n_saved_ + k;
+        pt_stamp_[pt] = stamp_;
+        pt_slot_[pt] = n;
+        saved_idx_[size_t(n)] = pt;
+        saved_xy_[size_t(2 * n)] = x[2 * pt];
+        saved_xy_[size_t(2 * n + 1)] = x[2 * pt + 1];
+        x[2 * pt] += wt * dx;
+        x[2 * pt + 1] += wt * dy;
+      }
+      n_saved_ += p_ - 1;
+      continue;
+    }
     for (int64_t k = 0; k + 1 < p_; ++k) {
       double wt = 1.0 - double(k) / double(p_ - 1);
       int64_t pt = c * p_ + (at_end ? p_ - 1 - k : k);
@@ -361,21 +436,23 @@ double TrialEngine::cur_len(int64_t c) const {
 // u.sq = sq_ - (sum over [tlo, thi] of A_t^2 before) + (the same after) for one or two pairs.
 void TrialEngine::diff_sums(PairUpdate* u0, PairUpdate* u1) const {
   PairUpdate* us[2] = {u0, u1};
-  const double* od[2];
+  const double* oa[2];
   const double* dn[2];
+  double* na[2];
   int64_t n[2] = {0, 0};
   double so[2] = {0.0, 0.0}, sn[2] = {0.0, 0.0};
   const int np = u1 ? 2 : 1;
   for (int h = 0; h < np; ++h) {
-    od[h] = &dist_[(us[h]->i * 2 + us[h]->k) * p_ + us[h]->tlo];  // od[h][v]: distance tlo + v
-    dn[h] = &dscratch_[us[h]->base + 1];                          // dn[h][v]: the same after
+    oa[h] = &sqa_[(us[h]->i * 2 + us[h]->k) * p_ + us[h]->tlo];  // oa[h][v]: A_{tlo+v}^2 before
+    dn[h] = &dscratch_[us[h]->base + 1];                         // dn[h][v]: distance tlo + v after
+    na[h] = &ascratch_[us[h]->base];                             // na[h][v]: A_{tlo+v}^2 after
     n[h] = us[h]->thi - us[h]->tlo + 1;
   }
   auto step = [&](int h, int64_t v) {
-    double A0 = od[h][v + 1] - 2.0 * od[h][v] + od[h][v - 1];
     double A1 = dn[h][v + 1] - 2.0 * dn[h][v] + dn[h][v - 1];
-    so[h] += A0 * A0;
-    sn[h] += A1 * A1;
+    na[h][v] = A1 * A1;
+    so[h] += oa[h][v];
+    sn[h] += na[h][v];
   };
   const int64_t both = np == 2 ? std::min(n[0], n[1]) : 0;
   for (int64_t v = 0; v < both; ++v) {
@@ -391,7 +468,7 @@ void TrialEngine::diff_sums(PairUpdate* u0, PairUpdate* u1) const {
 double TrialEngine::delta() {
   const size_t nm = moved_.size();
   new_len_.resize(nm);
-  for (size_t s = 0; s < nm; ++s) new_len_[s] = curve_length(moved_[s].c);
+  for (size_t s = 0; s < nm; ++s) new_len_[s] = moved_length(s);
   for (const Range& r : moved_)
     for (int64_t i : m.dependents(r.c))
       if (dep_stamp_[i] != stamp_) {
@@ -723,11 +800,15 @@ void TrialEngine::build_grid() {
 void TrialEngine::accept() {
   moved_shapes();
   for (const Range& r : moved_) dirty_[r.c] = 1;
+  for (int64_t idx : saved_t_) dirty_[size_t(idx / 4)] = 1;  // exact tangents (sliding) of a curve
   for (size_t s = 0; s < moved_.size(); ++s) {
     int64_t c = moved_[s].c;
     double d = new_shoe_[s] - shoe_[c];
     for (const auto& bs : m.curve_blocks(c)) area_[bs[0]] += 0.5 * (m.side_reversed(bs[0], int(bs[1])) ? -d : d);
     len_[c] = new_len_[s];
+    const int64_t a = std::max<int64_t>(moved_[s].lo - 1, 0), b = std::min<int64_t>(moved_[s].hi, p_ - 2);
+    std::copy(&new_seg_[s * size_t(p_ - 1) + size_t(a)], &new_seg_[s * size_t(p_ - 1) + size_t(b + 1)],
+              &seg_[size_t(c * (p_ - 1) + a)]);
     shoe_[c] = new_shoe_[s];
     std::copy(&new_bbox_[4 * s], &new_bbox_[4 * s] + 4, &bbox_[4 * c]);
     std::copy(&new_cbox_[s * size_t(nch_ * 4)], &new_cbox_[(s + 1) * size_t(nch_ * 4)], &cbox_[c * nch_ * 4]);
@@ -740,6 +821,7 @@ void TrialEngine::accept() {
   for (const PairUpdate& u : upd_) {
     std::copy(&dscratch_[u.off], &dscratch_[u.off] + (u.jhi - u.jlo + 1), &dist_[(u.i * 2 + u.k) * p_ + u.jlo]);
     sq_[u.i * 2 + u.k] = u.sq;
+    std::copy(&ascratch_[u.base], &ascratch_[u.base] + (u.thi - u.tlo + 1), &sqa_[(u.i * 2 + u.k) * p_ + u.tlo]);
   }
   cs += d_cs_;
   ce += d_ce_;

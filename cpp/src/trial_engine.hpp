@@ -36,7 +36,7 @@ class TrialEngine {
   bool refresh(bool respace);
   // Call after changing x from outside (all caches and spacing are rebuilt at the next refresh).
   void mark_all_dirty() { all_dirty_ = true; }
-  void full_eval();
+  void full_eval();  // every cached term from the points (lagged scales as they are)
 
   // --- one trial move: begin, displace points, delta, then accept or reject ---------------
   void begin();
@@ -98,6 +98,8 @@ class TrialEngine {
   std::vector<CurveTerm> new_ct_;
   // cached distances a_j (k = 0) and b_j (k = 1) of each interior curve, and sum of A_j^2
   std::vector<double> dist_, sq_;
+  std::vector<double> sqa_;       // A_j^2 of each pair (nc*2*p, j = 1 .. p-2), the terms of sq_
+  mutable std::vector<double> ascratch_;  // A_j^2 after the move, per PairUpdate at [base ..]: tlo .. thi
   struct PairUpdate {
     int64_t i, jlo, jhi;
     int k;
@@ -110,7 +112,8 @@ class TrialEngine {
   void diff_sums(PairUpdate* u0, PairUpdate* u1) const;
   std::vector<PairUpdate> upd_;
   std::vector<double> dscratch_;  // distances of the pairs in upd_ after the move (2 nc p: p a pair at most)
-  mutable std::vector<double> seg_buf_;  // p: segment lengths of one curve (curve_length)
+  std::vector<double> seg_;      // nc*(p-1): current segment lengths of every curve
+  std::vector<double> new_seg_;  // per moved slot, p-1: segment lengths after the move (moved_length)
   std::vector<double> hair_buf_;         // 2p: one curve's points before the move (valid_local)
   std::vector<double> cos2_;  // cos^2 section weights, [(w - 1) * (p + 1) + |j - j_c|]
   void pair_distances(int64_t i, int k, int64_t jlo, int64_t jhi, double* out) const;
@@ -144,7 +147,9 @@ class TrialEngine {
   int64_t grid_cell(double v, int a) const;
   double d_cv_ = 0, d_cs_ = 0, d_ce_ = 0;
   void next_stamp();
-  double curve_length(int64_t c) const;
+  void re_eval(bool all, bool rescale);
+  double curve_length(int64_t c);  // from the points; also sets seg_ of c
+  double moved_length(size_t s);   // moved slot s, after the move
   void curve_shape(int64_t c, double& shoe, double* bb, double* cb) const;  // shoelace, boxes
   double cur_len(int64_t c) const;
   bool monotone(const double* q) const;  // every segment has a positive dot with the chord
