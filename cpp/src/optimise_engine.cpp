@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "mbtopo/errors.hpp"
 #include "mbtopo/validity.hpp"
@@ -12,6 +15,26 @@ namespace mbtopo {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+
+// out[j] = |a_j - b_j| for j = 0 .. n-1, where a_j = a[2j..2j+1] and b_j = b[step*j..] (step 2,
+// or -2 to walk b backwards). Two points per SSE2 step (x86-64 baseline): the same operations
+// as the scalar form (dx*dx + dy*dy, one correctly rounded sqrt), so the same bits.
+void point_distances(const double* a, const double* b, int64_t step, int64_t n, double* out) {
+  int64_t j = 0;
+#if defined(__SSE2__)
+  for (; j + 1 < n; j += 2) {
+    __m128d d0 = _mm_sub_pd(_mm_loadu_pd(a + 2 * j), _mm_loadu_pd(b + step * j));
+    __m128d d1 = _mm_sub_pd(_mm_loadu_pd(a + 2 * j + 2), _mm_loadu_pd(b + step * (j + 1)));
+    d0 = _mm_mul_pd(d0, d0);
+    d1 = _mm_mul_pd(d1, d1);
+    _mm_storeu_pd(out + j, _mm_sqrt_pd(_mm_add_pd(_mm_unpacklo_pd(d0, d1), _mm_unpackhi_pd(d0, d1))));
+  }
+#endif
+  for (; j < n; ++j) {
+    const double dx = a[2 * j] - b[step * j], dy = a[2 * j + 1] - b[step * j + 1];
+    out[j] = std::sqrt(dx * dx + dy * dy);
+  }
+}
 
 // s: scratch of p values (arclengths)
 void resample(const double* q, int64_t p, double* out, double* s) {
@@ -68,6 +91,8 @@ TrialEngine::TrialEngine(const CostModel& model, const CostWeights& weights, std
   const int64_t wmax = std::max<int64_t>(1, p_ / 2);
   cos2_.assign(wmax * (p_ + 1), 0.0);
   seg_.assign(size_t(nc * (p_ - 1)), 0.0);
+  vwt_.assign(size_t(p_), 0.0);
+  for (int64_t k = 0; k < p_; ++k) vwt_[size_t(k)] = 1.0 - double(k) / double(p_ - 1);
   new_seg_.assign(size_t(nc * (p_ - 1)), 0.0);
   hair_buf_.assign(size_t(2 * p_), 0.0);
   // trial scratch, sized for the largest move (every point of every curve, at a refresh)
@@ -99,19 +124,10 @@ void TrialEngine::pair_distances(int64_t i, int k, int64_t jlo, int64_t jhi, dou
   const Opposite& o = m.opposites()[i][k];
   const double* xi = x.data() + i * p_ * 2;
   const double* xo = x.data() + o.curve * p_ * 2;
-  // two loops without a branch inside, so that the compiler can vectorise the square roots
-  if (o.flip) {
-    const double* xr = xo + 2 * (p_ - 1);
-    for (int64_t j = jlo; j <= jhi; ++j) {
-      double dx = xi[2 * j] - xr[-2 * j], dy = xi[2 * j + 1] - xr[1 - 2 * j];
-      out[j - jlo] = std::sqrt(dx * dx + dy * dy);
-    }
-  } else {
-    for (int64_t j = jlo; j <= jhi; ++j) {
-      double dx = xi[2 * j] - xo[2 * j], dy = xi[2 * j + 1] - xo[2 * j + 1];
-      out[j - jlo] = std::sqrt(dx * dx + dy * dy);
-    }
-  }
+  if (o.flip)
+    point_distances(xi + 2 * jlo, xo + 2 * (p_ - 1 - jlo), -2, jhi - jlo + 1, out);
+  else
+    point_distances(xi + 2 * jlo, xo + 2 * jlo, 2, jhi - jlo + 1, out);
 }
 
 CurveTerm TrialEngine::term_from(int64_t i, double sq0, double sq1, double li, double la, double lb) const {
@@ -127,10 +143,7 @@ double TrialEngine::curve_length(int64_t c) {
   // segment lengths first (independent square roots, vectorisable), kept in seg_, then the sum
   // in order
   double* seg = &seg_[size_t(c * (p_ - 1))];
-  for (int64_t j = 0; j + 1 < p_; ++j) {
-    double dx = q[2 * j + 2] - q[2 * j], dy = q[2 * j + 3] - q[2 * j + 1];
-    seg[j] = std::sqrt(dx * dx + dy * dy);
-  }
+  point_distances(q + 2, q, 2, p_ - 1, seg);
   double len = 0.0;
   for (int64_t j = 0; j + 1 < p_; ++j) len += seg[j];
   return len;
@@ -145,10 +158,7 @@ double TrialEngine::moved_length(size_t s) {
   const double* q = x.data() + r.c * p_ * 2;
   const double* old = &seg_[size_t(r.c * (p_ - 1))];
   double* seg = &new_seg_[s * size_t(p_ - 1)];
-  for (int64_t j = a; j <= b; ++j) {
-    double dx = q[2 * j + 2] - q[2 * j], dy = q[2 * j + 3] - q[2 * j + 1];
-    seg[j] = std::sqrt(dx * dx + dy * dy);
-  }
+  point_distances(q + 2 * a + 2, q + 2 * a, 2, b - a + 1, seg + a);
   double len = 0.0;
   for (int64_t j = 0; j < a; ++j) len += old[j];
   for (int64_t j = a; j <= b; ++j) len += seg[j];
@@ -406,7 +416,7 @@ void TrialEngine::displace_vertex(int64_t v, double dx, double dy) {
     touch_curve(c, at_end ? 1 : 0, at_end ? p_ - 1 : p_ - 2);
     if (fresh) {  // save_point() without its check, in the same order
       for (int64_t k = 0; k + 1 < p_; ++k) {
-        const double wt = 1.0 - double(k) / double(p_ - 1);
+        const double wt = vwt_[size_t(k)];
         const int64_t pt = c * p_ + (at_end ? p_ - 1 - k : k), n = n_saved_ + k;
         pt_stamp_[pt] = stamp_;
         pt_slot_[pt] = n;

@@ -112,6 +112,7 @@ class TrialEngine {
   void diff_sums(PairUpdate* u0, PairUpdate* u1) const;
   std::vector<PairUpdate> upd_;
   std::vector<double> dscratch_;  // distances of the pairs in upd_ after the move (2 nc p: p a pair at most)
+  std::vector<double> vwt_;      // p: 1 - k/(p-1), the share of a vertex move at point k from it
   std::vector<double> seg_;      // nc*(p-1): current segment lengths of every curve
   std::vector<double> new_seg_;  // per moved slot, p-1: segment lengths after the move (moved_length)
   std::vector<double> hair_buf_;         // 2p: one curve's points before the move (valid_local)
