@@ -70,6 +70,8 @@ TrialEngine::TrialEngine(const CostModel& model, const CostWeights& weights, std
   bbox_.assign(nc * 4, 0.0);
   ccs_.assign(nc, 0.0);
   cce_.assign(nc, 0.0);
+  cee_.assign(size_t(2 * nc), 0.0);
+  csf_.assign(size_t(4 * nc), 0.0);
   ccv_.assign(m.corners().size(), 0.0);
   area_.assign(nb, 0.0);
   nch_ = (p_ - 2) / kChunk + 1;
@@ -83,6 +85,9 @@ TrialEngine::TrialEngine(const CostModel& model, const CostWeights& weights, std
   cand_stamp_.assign(nc, 0);
   k_stamp_.assign(m.corners().size(), 0);
   b_stamp_.assign(nb, 0);
+  strip_stamp_.assign(size_t(2 * nb), 0);
+  strip_slot_.assign(size_t(2 * nb), 0);
+  strips_.reserve(size_t(2 * nb));
   c_slot_.assign(nc, 0);
   dirty_.assign(nc, 1);
   dist_.assign(nc * 2 * p_, 0.0);
@@ -130,11 +135,27 @@ void TrialEngine::pair_distances(int64_t i, int k, int64_t jlo, int64_t jhi, dou
     point_distances(xi + 2 * jlo, xo + 2 * jlo, 2, jhi - jlo + 1, out);
 }
 
-CurveTerm TrialEngine::term_from(int64_t i, double sq0, double sq1, double li, double la, double lb) const {
+void TrialEngine::set_scale_factors(int64_t i) {
   const double ab = abar[i], bb = bbar[i];
-  CurveTerm r;
-  r.cs = (bb / (ab + bb)) * sq0 / (ab * ab) + (ab / (ab + bb)) * sq1 / (bb * bb);
-  r.ce = expansion_term(li, la, ab, w.expansion) + expansion_term(li, lb, bb, w.expansion);
+  double* f = &csf_[4 * i];
+  f[0] = bb / (ab + bb);
+  f[1] = ab * ab;
+  f[2] = ab / (ab + bb);
+  f[3] = bb * bb;
+}
+
+// The terms of interior curve i; the expansion part of side k is recomputed only if new_e[k]
+// (else e[k] is kept: it was computed from the same lengths and scale). C_s is
+// (bb / (ab + bb)) * sq0 / (ab * ab) + (ab / (ab + bb)) * sq1 / (bb * bb), with the factors
+// of the scales computed once per refresh (set_scale_factors): the same operations.
+TrialEngine::NewTerm TrialEngine::term_from(int64_t i, double sq0, double sq1, double li, double la, double lb,
+                                            const bool* new_e, const double* e) const {
+  const double* f = &csf_[4 * i];
+  NewTerm r;
+  r.cs = f[0] * sq0 / f[1] + f[2] * sq1 / f[3];
+  r.e[0] = new_e[0] ? expansion_term(li, la, abar[i], w.expansion) : e[0];
+  r.e[1] = new_e[1] ? expansion_term(li, lb, bbar[i], w.expansion) : e[1];
+  r.ce = r.e[0] + r.e[1];
   return r;
 }
 
@@ -221,9 +242,13 @@ void TrialEngine::re_eval(bool all, bool rescale) {
     if (!any) continue;
     if (rescale && (!(abar[i] > 0.0) || !(bbar[i] > 0.0)))
       throw TopologyError("interior curve " + std::to_string(i) + " coincides with an opposite side (mean distance 0)");
-    CurveTerm t = term_from(i, sq_[i * 2], sq_[i * 2 + 1], len_[i], len_[o[0].curve], len_[o[1].curve]);
+    set_scale_factors(i);
+    const bool all_e[2] = {true, true};
+    NewTerm t = term_from(i, sq_[i * 2], sq_[i * 2 + 1], len_[i], len_[o[0].curve], len_[o[1].curve], all_e, nullptr);
     ccs_[i] = t.cs;
     cce_[i] = t.ce;
+    cee_[2 * i] = t.e[0];
+    cee_[2 * i + 1] = t.e[1];
   }
   cs = ce = cv = 0.0;
   for (int64_t i : m.interior_curves()) {
@@ -255,12 +280,20 @@ bool TrialEngine::refresh(bool respace) {
     y.resize(size_t(p_ * 3));
     for (int64_t c : m.interior_curves()) {
       if (!all && !dirty_[c]) continue;
-      const double* q = x.data() + c * p_ * 2;
+      double* q = x.data() + c * p_ * 2;
       resample(q, p_, y.data(), y.data() + 2 * p_);
+      // displace(c, j, ...) for every point that changes (c is not yet moved in this trial)
+      int64_t lo = -1, hi = -1;
       for (int64_t j = 1; j + 1 < p_; ++j) {
         double dx = y[2 * j] - q[2 * j], dy = y[2 * j + 1] - q[2 * j + 1];
-        if (dx != 0.0 || dy != 0.0) displace(c, j, dx, dy);
+        if (dx == 0.0 && dy == 0.0) continue;
+        save_fresh(c * p_ + j);
+        q[2 * j] += dx;
+        q[2 * j + 1] += dy;
+        if (lo < 0) lo = j;
+        hi = j;
       }
+      if (lo >= 0) touch_curve(c, lo, hi);
     }
     if (!moved_.empty()) {
       // kept on validity alone (its cost does not decide); no delta()/accept() bookkeeping:
@@ -291,7 +324,7 @@ bool TrialEngine::refresh(bool respace) {
 
 void TrialEngine::next_stamp() {
   if (++stamp_ == 0) {
-    for (auto* v : {&pt_stamp_, &c_stamp_, &dep_stamp_, &k_stamp_, &b_stamp_, &cand_stamp_})
+    for (auto* v : {&pt_stamp_, &c_stamp_, &dep_stamp_, &k_stamp_, &b_stamp_, &cand_stamp_, &strip_stamp_})
       std::fill(v->begin(), v->end(), 0u);
     stamp_ = 1;
     shape_stamp_ = 0;
@@ -417,16 +450,11 @@ void TrialEngine::displace_vertex(int64_t v, double dx, double dy) {
     if (fresh) {  // save_point() without its check, in the same order
       for (int64_t k = 0; k + 1 < p_; ++k) {
         const double wt = vwt_[size_t(k)];
-        const int64_t pt = c * p_ + (at_end ? p_ - 1 - k : k), n = n_saved_ + k;
-        pt_stamp_[pt] = stamp_;
-        pt_slot_[pt] = n;
-        saved_idx_[size_t(n)] = pt;
-        saved_xy_[size_t(2 * n)] = x[2 * pt];
-        saved_xy_[size_t(2 * n + 1)] = x[2 * pt + 1];
+        const int64_t pt = c * p_ + (at_end ? p_ - 1 - k : k);
+        save_fresh(pt);
         x[2 * pt] += wt * dx;
         x[2 * pt + 1] += wt * dy;
       }
-      n_saved_ += p_ - 1;
       continue;
     }
     for (int64_t k = 0; k + 1 < p_; ++k) {
@@ -542,7 +570,9 @@ double TrialEngine::delta() {
     const auto& o = m.opposites()[i];
     double sq[2] = {sq_[i * 2], sq_[i * 2 + 1]};
     for (; u < upd_.size() && upd_[u].a == a; ++u) sq[upd_[u].k] = upd_[u].sq;
-    new_ct_[a] = term_from(i, sq[0], sq[1], cur_len(i), cur_len(o[0].curve), cur_len(o[1].curve));
+    const bool mi = c_stamp_[i] == stamp_;
+    const bool new_e[2] = {mi || c_stamp_[o[0].curve] == stamp_, mi || c_stamp_[o[1].curve] == stamp_};
+    new_ct_[a] = term_from(i, sq[0], sq[1], cur_len(i), cur_len(o[0].curve), cur_len(o[1].curve), new_e, &cee_[2 * i]);
     d_cs_ += new_ct_[a].cs - ccs_[i];
     d_ce_ += new_ct_[a].ce - cce_[i];
   }
@@ -599,7 +629,11 @@ bool TrialEngine::valid_local() {
     }
     if (turns(q, jlo, jhi) > turns(old, jlo, jhi)) return false;
   }
-  // sub-quads next to the moved points, and the signed areas of the blocks touched
+  // sub-quads next to the moved points, and the signed areas of the blocks touched. The ranges
+  // of one strip (block, pair of opposite sides) that overlap or touch are checked as one (the
+  // same sub-quads once instead of twice when both sides moved, as at a refresh); a range apart
+  // from the strip's first is checked on its own.
+  strips_.clear();
   for (size_t s = 0; s < moved_.size(); ++s) {
     const Range& r = moved_[s];
     for (const auto& bs : m.curve_blocks(r.c)) {
@@ -608,13 +642,31 @@ bool TrialEngine::valid_local() {
       bool rev = m.side_reversed(b, side);
       int64_t ulo = rev ? p_ - 1 - r.hi : r.lo, uhi = rev ? p_ - 1 - r.lo : r.hi;
       int64_t tlo = side < 2 ? ulo - 1 : p_ - 2 - uhi, thi = side < 2 ? uhi : p_ - 1 - ulo;
-      if (!(strip_min_area(m, X, b, side % 2, tlo, thi) > 0.0)) return false;
+      tlo = std::max<int64_t>(tlo, 0);
+      thi = std::min<int64_t>(thi, p_ - 2);
       if (b_stamp_[b] != stamp_) {
         b_stamp_[b] = stamp_;
         aff_b_.push_back(b);
       }
+      if (tlo > thi) continue;
+      const int64_t key = 2 * b + side % 2;
+      if (strip_stamp_[key] != stamp_) {
+        strip_stamp_[key] = stamp_;
+        strip_slot_[key] = int64_t(strips_.size());
+        strips_.push_back({key, tlo, thi});
+        continue;
+      }
+      Range& st = strips_[size_t(strip_slot_[key])];
+      if (tlo <= st.hi + 1 && st.lo <= thi + 1) {
+        st.lo = std::min(st.lo, tlo);
+        st.hi = std::max(st.hi, thi);
+      } else if (!(strip_min_area(m, X, b, side % 2, tlo, thi) > 0.0)) {
+        return false;
+      }
     }
   }
+  for (const Range& st : strips_)
+    if (!(strip_min_area(m, X, st.c / 2, int(st.c % 2), st.lo, st.hi) > 0.0)) return false;
   for (int64_t b : aff_b_) {
     double a = area_[b];
     for (int s = 0; s < 4; ++s) {
@@ -826,6 +878,8 @@ void TrialEngine::accept() {
   for (size_t a = 0; a < aff_c_.size(); ++a) {
     ccs_[aff_c_[a]] = new_ct_[a].cs;
     cce_[aff_c_[a]] = new_ct_[a].ce;
+    cee_[2 * aff_c_[a]] = new_ct_[a].e[0];
+    cee_[2 * aff_c_[a] + 1] = new_ct_[a].e[1];
   }
   for (size_t a = 0; a < aff_k_.size(); ++a) ccv_[aff_k_[a]] = new_cv_[a];
   for (const PairUpdate& u : upd_) {

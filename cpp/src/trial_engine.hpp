@@ -68,7 +68,9 @@ class TrialEngine {
   std::vector<double> len_, shoe_, bbox_, ccs_, cce_, ccv_, area_;
   // trial scratch
   uint32_t stamp_ = 1;
-  std::vector<uint32_t> pt_stamp_, c_stamp_, dep_stamp_, k_stamp_, b_stamp_, cand_stamp_;
+  std::vector<uint32_t> pt_stamp_, c_stamp_, dep_stamp_, k_stamp_, b_stamp_, cand_stamp_, strip_stamp_;
+  std::vector<int64_t> strip_slot_;  // per strip (2 b + pair): index into strips_ in this trial
+  std::vector<Range> strips_;        // strips to check in valid_local(): c = 2 b + pair, lo..hi
   std::vector<int64_t> c_slot_;
   std::vector<int64_t> pt_slot_;      // index into saved_idx_ of a point moved in this trial
   std::vector<uint8_t> interior_mask_;
@@ -87,6 +89,14 @@ class TrialEngine {
     saved_xy_[size_t(2 * n_saved_ + 1)] = x[2 * pt + 1];
     ++n_saved_;
   }
+  void save_fresh(int64_t pt) {  // save_point() of a point of a curve not yet moved in this trial
+    pt_stamp_[pt] = stamp_;
+    pt_slot_[pt] = n_saved_;
+    saved_idx_[size_t(n_saved_)] = pt;
+    saved_xy_[size_t(2 * n_saved_)] = x[2 * pt];
+    saved_xy_[size_t(2 * n_saved_ + 1)] = x[2 * pt + 1];
+    ++n_saved_;
+  }
   void touch_curve(int64_t c, int64_t lo, int64_t hi);  // mark points lo..hi of c as moved
   std::vector<int64_t> saved_v_, saved_t_;
   std::vector<double> saved_vval_, saved_tval_;
@@ -95,7 +105,12 @@ class TrialEngine {
   // per moved slot: length (delta), shoelace sum, bounding box, chunk boxes (moved_shapes)
   std::vector<double> new_len_, new_shoe_, new_bbox_;
   std::vector<int64_t> aff_c_, aff_k_, aff_b_;
-  std::vector<CurveTerm> new_ct_;
+  struct NewTerm {
+    double cs = 0.0, ce = 0.0, e[2] = {0.0, 0.0};  // e: the expansion parts of the two sides
+  };
+  std::vector<NewTerm> new_ct_;
+  std::vector<double> cee_;  // nc*2: the expansion parts of cce_ (side 0, side 1)
+  std::vector<double> csf_;  // nc*4: bb/(ab+bb), ab^2, ab/(ab+bb), bb^2 of the current scales
   // cached distances a_j (k = 0) and b_j (k = 1) of each interior curve, and sum of A_j^2
   std::vector<double> dist_, sq_;
   std::vector<double> sqa_;       // A_j^2 of each pair (nc*2*p, j = 1 .. p-2), the terms of sq_
@@ -118,7 +133,9 @@ class TrialEngine {
   std::vector<double> hair_buf_;         // 2p: one curve's points before the move (valid_local)
   std::vector<double> cos2_;  // cos^2 section weights, [(w - 1) * (p + 1) + |j - j_c|]
   void pair_distances(int64_t i, int k, int64_t jlo, int64_t jhi, double* out) const;
-  CurveTerm term_from(int64_t i, double sq0, double sq1, double li, double la, double lb) const;
+  void set_scale_factors(int64_t i);  // csf_ of curve i from abar, bbar
+  NewTerm term_from(int64_t i, double sq0, double sq1, double li, double la, double lb, const bool* new_e,
+                    const double* e) const;
   std::vector<double> new_cv_, new_area_;
   // Crossing test: bounding boxes of fixed chunks of kChunk segments of every curve (current
   // state), and of the moved curves after the move (per moved slot).
