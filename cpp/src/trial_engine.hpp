@@ -81,15 +81,9 @@ class TrialEngine {
   std::vector<int64_t> saved_idx_;  // points saved in this trial: the first n_saved_ entries
   int64_t n_saved_ = 0;
   void save_point(int64_t pt) {  // keep the value before the trial, once per point
-    if (pt_stamp_[pt] == stamp_) return;
-    pt_stamp_[pt] = stamp_;
-    pt_slot_[pt] = n_saved_;
-    saved_idx_[size_t(n_saved_)] = pt;
-    saved_xy_[size_t(2 * n_saved_)] = x[2 * pt];
-    saved_xy_[size_t(2 * n_saved_ + 1)] = x[2 * pt + 1];
-    ++n_saved_;
+    if (pt_stamp_[pt] != stamp_) save_fresh(pt);
   }
-  void save_fresh(int64_t pt) {  // save_point() of a point of a curve not yet moved in this trial
+  void save_fresh(int64_t pt) {  // save_point() of a point not yet saved (its curve not yet moved)
     pt_stamp_[pt] = stamp_;
     pt_slot_[pt] = n_saved_;
     saved_idx_[size_t(n_saved_)] = pt;
