@@ -6,13 +6,17 @@ Both kernels are compiled from source with the flags of the Release core library
 ``mbtopo::process(method=random, early_stop=false)`` on kernel arrays written here from
 ``patch(9, 9, p=30)``: no Python in the timed part, CPU time of the thread. The two builds run
 alternately (seeds 0-2 per round) so that both see the same load; medians and bests are printed.
-``--check`` first compares the two builds' results (accepted moves, refreshes, invalid moves, final
+The ratio is also given as the median of the paired ratios (the two runs of one seed in one
+round, next to each other in time). ``--instructions N`` counts the instructions of one run per
+build at N trials per curve under valgrind (callgrind), a figure the machine's load does not
+change. ``--check`` first compares the two builds' results (accepted moves, refreshes, invalid moves, final
 C_t, a hash of every coordinate) on O8 and C3 with sliding boundary vertices (random and anneal,
 default step and 8 times it, seeds 0-3) and on the patch.
 
 Example::
 
-    .venv/bin/python benchmarks/process_ab.py --base main --trials-per-curve 3000 --rounds 3 --check
+    .venv/bin/python benchmarks/process_ab.py --base main --trials-per-curve 3000 --rounds 3 --check \
+        --instructions 300
 """
 
 from __future__ import annotations
@@ -104,12 +108,22 @@ def identity(exes: dict[str, Path], files: dict[str, Path]) -> tuple[int, int]:
     return len(runs), differ
 
 
+def instructions(exe: Path, arrays: Path, n: int, work: Path) -> float:
+    """Instructions per trial of one run (seed 0) under valgrind's callgrind, start-up included."""
+    r = subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={work / 'callgrind.out'}", str(exe),
+                        str(arrays), str(n), "0"], capture_output=True, text=True, check=True)
+    total = next(int(line.split()[-1]) for line in r.stderr.splitlines() if "Collected" in line)
+    return total / float(r.stdout.split()[1])
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--base", default="main", help="git revision to compare against (default main)")
     ap.add_argument("--trials-per-curve", type=int, default=3000)
     ap.add_argument("--rounds", type=int, default=3, help="alternations of seeds 0-2 (default 3)")
     ap.add_argument("--check", action="store_true", help="first compare the two builds' results")
+    ap.add_argument("--instructions", type=int, default=0, metavar="N",
+                    help="also count instructions per trial under callgrind at N trials per curve")
     args = ap.parse_args(argv)
     with tempfile.TemporaryDirectory(prefix="mbtopo-ab-") as tmp:
         work = Path(tmp)
@@ -138,7 +152,13 @@ def main(argv: list[str] | None = None) -> int:
         for k, r in rates.items():
             print(f"| {k} | {statistics.median(r) / 1e6:.3f} | {max(r) / 1e6:.3f} | {len(r)} |")
         b, h = (statistics.median(r) for r in rates.values())
-        print(f"ratio (median): {h / b:.3f}x")
+        rb, rh = rates.values()
+        paired = statistics.median(y / x for x, y in zip(rb, rh))
+        print(f"ratio this tree / {args.base}: of the medians {h / b:.3f}x, median of paired runs {paired:.3f}x")
+        if args.instructions > 0:
+            ir = {k: instructions(e, files["patch"], args.instructions, work) for k, e in exes.items()}
+            print(f"instructions per trial (callgrind, N = {args.instructions} per curve, seed 0): "
+                  + ", ".join(f"{k} {v:,.0f}" for k, v in ir.items()) + f"; ratio {ir[args.base] / ir['this tree']:.3f}x")
     return 0
 
 
