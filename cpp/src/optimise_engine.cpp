@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
+#include "mbtopo/errors.hpp"
 #include "mbtopo/validity.hpp"
 #include "trial_engine.hpp"
 
@@ -11,6 +15,26 @@ namespace mbtopo {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+
+// out[j] = |a_j - b_j| for j = 0 .. n-1, where a_j = a[2j..2j+1] and b_j = b[step*j..] (step 2,
+// or -2 to walk b backwards). Two points per SSE2 step (x86-64 baseline): the same operations
+// as the scalar form (dx*dx + dy*dy, one correctly rounded sqrt), so the same bits.
+void point_distances(const double* a, const double* b, int64_t step, int64_t n, double* out) {
+  int64_t j = 0;
+#if defined(__SSE2__)
+  for (; j + 1 < n; j += 2) {
+    __m128d d0 = _mm_sub_pd(_mm_loadu_pd(a + 2 * j), _mm_loadu_pd(b + step * j));
+    __m128d d1 = _mm_sub_pd(_mm_loadu_pd(a + 2 * j + 2), _mm_loadu_pd(b + step * (j + 1)));
+    d0 = _mm_mul_pd(d0, d0);
+    d1 = _mm_mul_pd(d1, d1);
+    _mm_storeu_pd(out + j, _mm_sqrt_pd(_mm_add_pd(_mm_unpacklo_pd(d0, d1), _mm_unpackhi_pd(d0, d1))));
+  }
+#endif
+  for (; j < n; ++j) {
+    const double dx = a[2 * j] - b[step * j], dy = a[2 * j + 1] - b[step * j + 1];
+    out[j] = std::sqrt(dx * dx + dy * dy);
+  }
+}
 
 // s: scratch of p values (arclengths)
 void resample(const double* q, int64_t p, double* out, double* s) {
@@ -46,6 +70,8 @@ TrialEngine::TrialEngine(const CostModel& model, const CostWeights& weights, std
   bbox_.assign(nc * 4, 0.0);
   ccs_.assign(nc, 0.0);
   cce_.assign(nc, 0.0);
+  cee_.assign(size_t(2 * nc), 0.0);
+  csf_.assign(size_t(4 * nc), 0.0);
   ccv_.assign(m.corners().size(), 0.0);
   area_.assign(nb, 0.0);
   nch_ = (p_ - 2) / kChunk + 1;
@@ -59,18 +85,26 @@ TrialEngine::TrialEngine(const CostModel& model, const CostWeights& weights, std
   cand_stamp_.assign(nc, 0);
   k_stamp_.assign(m.corners().size(), 0);
   b_stamp_.assign(nb, 0);
+  strip_stamp_.assign(size_t(2 * nb), 0);
+  strip_slot_.assign(size_t(2 * nb), 0);
+  strips_.reserve(size_t(2 * nb));
   c_slot_.assign(nc, 0);
   dirty_.assign(nc, 1);
   dist_.assign(nc * 2 * p_, 0.0);
   sq_.assign(nc * 2, 0.0);
+  sqa_.assign(nc * 2 * p_, 0.0);
   const int64_t wmax = std::max<int64_t>(1, p_ / 2);
   cos2_.assign(wmax * (p_ + 1), 0.0);
-  seg_buf_.assign(size_t(p_), 0.0);
+  seg_.assign(size_t(nc * (p_ - 1)), 0.0);
+  vwt_.assign(size_t(p_), 0.0);
+  for (int64_t k = 0; k < p_; ++k) vwt_[size_t(k)] = 1.0 - double(k) / double(p_ - 1);
+  new_seg_.assign(size_t(nc * (p_ - 1)), 0.0);
   hair_buf_.assign(size_t(2 * p_), 0.0);
   // trial scratch, sized for the largest move (every point of every curve, at a refresh)
   saved_idx_.assign(size_t(nc * p_), 0);
   saved_xy_.assign(size_t(2 * nc * p_), 0.0);
   dscratch_.assign(size_t(2 * nc * p_), 0.0);  // at most p per pair
+  ascratch_.assign(size_t(2 * nc * p_), 0.0);
   moved_.reserve(size_t(nc));
   aff_c_.reserve(size_t(nc));
   aff_k_.reserve(m.corners().size());
@@ -95,39 +129,61 @@ void TrialEngine::pair_distances(int64_t i, int k, int64_t jlo, int64_t jhi, dou
   const Opposite& o = m.opposites()[i][k];
   const double* xi = x.data() + i * p_ * 2;
   const double* xo = x.data() + o.curve * p_ * 2;
-  // two loops without a branch inside, so that the compiler can vectorise the square roots
-  if (o.flip) {
-    const double* xr = xo + 2 * (p_ - 1);
-    for (int64_t j = jlo; j <= jhi; ++j) {
-      double dx = xi[2 * j] - xr[-2 * j], dy = xi[2 * j + 1] - xr[1 - 2 * j];
-      out[j - jlo] = std::sqrt(dx * dx + dy * dy);
-    }
-  } else {
-    for (int64_t j = jlo; j <= jhi; ++j) {
-      double dx = xi[2 * j] - xo[2 * j], dy = xi[2 * j + 1] - xo[2 * j + 1];
-      out[j - jlo] = std::sqrt(dx * dx + dy * dy);
-    }
-  }
+  if (o.flip)
+    point_distances(xi + 2 * jlo, xo + 2 * (p_ - 1 - jlo), -2, jhi - jlo + 1, out);
+  else
+    point_distances(xi + 2 * jlo, xo + 2 * jlo, 2, jhi - jlo + 1, out);
 }
 
-CurveTerm TrialEngine::term_from(int64_t i, double sq0, double sq1, double li, double la, double lb) const {
+void TrialEngine::set_scale_factors(int64_t i) {
   const double ab = abar[i], bb = bbar[i];
-  CurveTerm r;
-  r.cs = (bb / (ab + bb)) * sq0 / (ab * ab) + (ab / (ab + bb)) * sq1 / (bb * bb);
-  r.ce = expansion_term(li, la, ab, w.expansion) + expansion_term(li, lb, bb, w.expansion);
+  double* f = &csf_[4 * i];
+  f[0] = bb / (ab + bb);
+  f[1] = ab * ab;
+  f[2] = ab / (ab + bb);
+  f[3] = bb * bb;
+}
+
+// The terms of interior curve i; the expansion part of side k is recomputed only if new_e[k]
+// (else e[k] is kept: it was computed from the same lengths and scale). C_s is
+// (bb / (ab + bb)) * sq0 / (ab * ab) + (ab / (ab + bb)) * sq1 / (bb * bb), with the factors
+// of the scales computed once per refresh (set_scale_factors): the same operations.
+TrialEngine::NewTerm TrialEngine::term_from(int64_t i, double sq0, double sq1, double li, double la, double lb,
+                                            const bool* new_e, const double* e) const {
+  const double* f = &csf_[4 * i];
+  NewTerm r;
+  r.cs = f[0] * sq0 / f[1] + f[2] * sq1 / f[3];
+  r.e[0] = new_e[0] ? expansion_term(li, la, abar[i], w.expansion) : e[0];
+  r.e[1] = new_e[1] ? expansion_term(li, lb, bbar[i], w.expansion) : e[1];
+  r.ce = r.e[0] + r.e[1];
   return r;
 }
 
-double TrialEngine::curve_length(int64_t c) const {
+double TrialEngine::curve_length(int64_t c) {
   const double* q = x.data() + c * p_ * 2;
-  // segment lengths first (independent square roots, vectorisable), then the sum in order
-  double* seg = seg_buf_.data();
-  for (int64_t j = 0; j + 1 < p_; ++j) {
-    double dx = q[2 * j + 2] - q[2 * j], dy = q[2 * j + 3] - q[2 * j + 1];
-    seg[j] = std::sqrt(dx * dx + dy * dy);
-  }
+  // segment lengths first (independent square roots, vectorisable), kept in seg_, then the sum
+  // in order
+  double* seg = &seg_[size_t(c * (p_ - 1))];
+  point_distances(q + 2, q, 2, p_ - 1, seg);
   double len = 0.0;
   for (int64_t j = 0; j + 1 < p_; ++j) len += seg[j];
+  return len;
+}
+
+// Length of moved slot s after the move: the square roots of the segments next to the moved
+// points only (into new_seg_), the others from seg_; summed in the order of curve_length(), so
+// the same bits as a full recomputation.
+double TrialEngine::moved_length(size_t s) {
+  const Range& r = moved_[s];
+  const int64_t a = std::max<int64_t>(r.lo - 1, 0), b = std::min<int64_t>(r.hi, p_ - 2);
+  const double* q = x.data() + r.c * p_ * 2;
+  const double* old = &seg_[size_t(r.c * (p_ - 1))];
+  double* seg = &new_seg_[s * size_t(p_ - 1)];
+  point_distances(q + 2 * a + 2, q + 2 * a, 2, b - a + 1, seg + a);
+  double len = 0.0;
+  for (int64_t j = 0; j < a; ++j) len += old[j];
+  for (int64_t j = a; j <= b; ++j) len += seg[j];
+  for (int64_t j = b + 1; j + 1 < p_; ++j) len += old[j];
   return len;
 }
 
@@ -145,41 +201,77 @@ void TrialEngine::curve_shape(int64_t c, double& shoe, double* bb, double* cb) c
   }
 }
 
-void TrialEngine::full_eval() {
+void TrialEngine::full_eval() { re_eval(true, false); }
+
+// Rebuild the cached terms of everything that changed since the last refresh (all: everything):
+// the curves moved (dirty_), the pairs, curve terms, corners and blocks that read them. Each
+// cached value is recomputed from the points exactly as a full evaluation would, and a clean
+// value was computed from the same points, so the result is the same bits as rebuilding all
+// (the totals are summed in the same order). With rescale, abar/bbar are first set from the
+// distances (the means of CostModel::scales, from the same square roots in the same order).
+void TrialEngine::re_eval(bool all, bool rescale) {
   const int64_t nc = m.nc();
+  auto changed = [&](int64_t c) { return all || dirty_[c] != 0; };
   for (int64_t c = 0; c < nc; ++c) {
+    if (!changed(c)) continue;
     len_[c] = curve_length(c);
     curve_shape(c, shoe_[c], &bbox_[4 * c], &cbox_[c * nch_ * 4]);
   }
-  cs = ce = cv = 0.0;
   for (int64_t i : m.interior_curves()) {
     const auto& o = m.opposites()[i];
+    bool any = false;
     for (int k = 0; k < 2; ++k) {
+      if (!changed(i) && !changed(o[k].curve)) continue;
+      any = true;
       double* d = &dist_[(i * 2 + k) * p_];
       pair_distances(i, k, 0, p_ - 1, d);
+      double* a2 = &sqa_[(i * 2 + k) * p_];
       double sq = 0.0;
       for (int64_t j = 1; j + 1 < p_; ++j) {
         double A = d[j + 1] - 2.0 * d[j] + d[j - 1];
-        sq += A * A;
+        a2[j] = A * A;
+        sq += a2[j];
       }
       sq_[i * 2 + k] = sq;
+      if (rescale) {
+        double sm = 0.0;
+        for (int64_t j = 0; j < p_; ++j) sm += d[j];
+        (k == 0 ? abar : bbar)[i] = sm / double(p_);
+      }
     }
-    CurveTerm t = term_from(i, sq_[i * 2], sq_[i * 2 + 1], len_[i], len_[o[0].curve], len_[o[1].curve]);
+    if (!any) continue;
+    if (rescale && (!(abar[i] > 0.0) || !(bbar[i] > 0.0)))
+      throw TopologyError("interior curve " + std::to_string(i) + " coincides with an opposite side (mean distance 0)");
+    set_scale_factors(i);
+    const bool all_e[2] = {true, true};
+    NewTerm t = term_from(i, sq_[i * 2], sq_[i * 2 + 1], len_[i], len_[o[0].curve], len_[o[1].curve], all_e, nullptr);
     ccs_[i] = t.cs;
     cce_[i] = t.ce;
-    cs += t.cs;
-    ce += t.ce;
+    cee_[2 * i] = t.e[0];
+    cee_[2 * i + 1] = t.e[1];
+  }
+  cs = ce = cv = 0.0;
+  for (int64_t i : m.interior_curves()) {
+    cs += ccs_[i];
+    ce += cce_[i];
   }
   for (size_t k = 0; k < m.corners().size(); ++k) {
-    ccv_[k] = m.corner_cost(m.corner_theta(x.data(), m.corners()[k], etan()), m.corners()[k].target, w.degrees, 0.0);
+    const Corner& kk = m.corners()[k];
+    if (changed(kk.c_out) || changed(kk.c_in))
+      ccv_[k] = m.corner_cost(m.corner_theta(x.data(), kk, etan()), kk.target, w.degrees, 0.0);
     cv += ccv_[k];
   }
-  for (int64_t b = 0; b < m.arrays().nb; ++b) area_[b] = block_area(m, x.data(), b);
+  for (int64_t b = 0; b < m.arrays().nb; ++b) {
+    bool any = all;
+    for (int sd = 0; sd < 4 && !any; ++sd) any = changed(m.side_curve(b, sd));
+    if (any) area_[b] = block_area(m, x.data(), b);
+  }
 }
 
 bool TrialEngine::refresh(bool respace) {
   bool kept = false;
-  if (all_dirty_) full_eval();  // x was set from outside: make the caches consistent first
+  const bool all = all_dirty_;
+  if (all) full_eval();  // x was set from outside: make the caches consistent first
   if (respace) {
     // re-spacing the curves changed since the last refresh is one trial move: the local
     // validity test applies, and it is kept only as a whole
@@ -187,25 +279,32 @@ bool TrialEngine::refresh(bool respace) {
     std::vector<double>& y = resample_buf_;
     y.resize(size_t(p_ * 3));
     for (int64_t c : m.interior_curves()) {
-      if (!all_dirty_ && !dirty_[c]) continue;
-      const double* q = x.data() + c * p_ * 2;
+      if (!all && !dirty_[c]) continue;
+      double* q = x.data() + c * p_ * 2;
       resample(q, p_, y.data(), y.data() + 2 * p_);
+      // displace(c, j, ...) for every point that changes (c is not yet moved in this trial)
+      int64_t lo = -1, hi = -1;
       for (int64_t j = 1; j + 1 < p_; ++j) {
         double dx = y[2 * j] - q[2 * j], dy = y[2 * j + 1] - q[2 * j + 1];
-        if (dx != 0.0 || dy != 0.0) displace(c, j, dx, dy);
+        if (dx == 0.0 && dy == 0.0) continue;
+        save_fresh(c * p_ + j);
+        q[2 * j] += dx;
+        q[2 * j + 1] += dy;
+        if (lo < 0) lo = j;
+        hi = j;
       }
+      if (lo >= 0) touch_curve(c, lo, hi);
     }
     if (!moved_.empty()) {
       // kept on validity alone (its cost does not decide); no delta()/accept() bookkeeping:
-      // full_eval() below rebuilds every cached term from the points either way
+      // re_eval() below rebuilds the cached terms of every curve it moved (all dirty) either way
       kept = valid_local();
       if (!kept) reject();
     }
   }
-  std::fill(dirty_.begin(), dirty_.end(), 0);
-  all_dirty_ = false;
-  m.scales(x.data(), abar, bbar);
+  // abar/bbar, normals and spacing change only where a curve moved (dirty_)
   for (int64_t c : m.interior_curves()) {
+    if (!all && !dirty_[c]) continue;
     const double* q = x.data() + c * p_ * 2;
     double* n = normal.data() + c * p_ * 2;
     for (int64_t j = 1; j + 1 < p_; ++j) {
@@ -215,14 +314,17 @@ bool TrialEngine::refresh(bool respace) {
       n[2 * j + 1] = l > 0 ? tx / l : 0.0;
     }
   }
-  full_eval();
-  for (int64_t c = 0; c < m.nc(); ++c) spacing[c] = len_[c] / double(p_ - 1);
+  re_eval(all, true);
+  for (int64_t c = 0; c < m.nc(); ++c)
+    if (all || dirty_[c]) spacing[c] = len_[c] / double(p_ - 1);
+  std::fill(dirty_.begin(), dirty_.end(), 0);
+  all_dirty_ = false;
   return kept;
 }
 
 void TrialEngine::next_stamp() {
   if (++stamp_ == 0) {
-    for (auto* v : {&pt_stamp_, &c_stamp_, &dep_stamp_, &k_stamp_, &b_stamp_, &cand_stamp_})
+    for (auto* v : {&pt_stamp_, &c_stamp_, &dep_stamp_, &k_stamp_, &b_stamp_, &cand_stamp_, &strip_stamp_})
       std::fill(v->begin(), v->end(), 0u);
     stamp_ = 1;
     shape_stamp_ = 0;
@@ -343,7 +445,18 @@ void TrialEngine::displace_vertex(int64_t v, double dx, double dy) {
     int64_t c = ce / 2;
     bool at_end = (ce % 2) == 1;
     // as displace() for each point k = 0 .. p-2 from the vertex, with the range set once
+    const bool fresh = c_stamp_[c] != stamp_;  // no point of c saved yet in this trial
     touch_curve(c, at_end ? 1 : 0, at_end ? p_ - 1 : p_ - 2);
+    if (fresh) {  // save_point() without its check, in the same order
+      for (int64_t k = 0; k + 1 < p_; ++k) {
+        const double wt = vwt_[size_t(k)];
+        const int64_t pt = c * p_ + (at_end ? p_ - 1 - k : k);
+        save_fresh(pt);
+        x[2 * pt] += wt * dx;
+        x[2 * pt + 1] += wt * dy;
+      }
+      continue;
+    }
     for (int64_t k = 0; k + 1 < p_; ++k) {
       double wt = 1.0 - double(k) / double(p_ - 1);
       int64_t pt = c * p_ + (at_end ? p_ - 1 - k : k);
@@ -361,21 +474,23 @@ double TrialEngine::cur_len(int64_t c) const {
 // u.sq = sq_ - (sum over [tlo, thi] of A_t^2 before) + (the same after) for one or two pairs.
 void TrialEngine::diff_sums(PairUpdate* u0, PairUpdate* u1) const {
   PairUpdate* us[2] = {u0, u1};
-  const double* od[2];
+  const double* oa[2];
   const double* dn[2];
+  double* na[2];
   int64_t n[2] = {0, 0};
   double so[2] = {0.0, 0.0}, sn[2] = {0.0, 0.0};
   const int np = u1 ? 2 : 1;
   for (int h = 0; h < np; ++h) {
-    od[h] = &dist_[(us[h]->i * 2 + us[h]->k) * p_ + us[h]->tlo];  // od[h][v]: distance tlo + v
-    dn[h] = &dscratch_[us[h]->base + 1];                          // dn[h][v]: the same after
+    oa[h] = &sqa_[(us[h]->i * 2 + us[h]->k) * p_ + us[h]->tlo];  // oa[h][v]: A_{tlo+v}^2 before
+    dn[h] = &dscratch_[us[h]->base + 1];                         // dn[h][v]: distance tlo + v after
+    na[h] = &ascratch_[us[h]->base];                             // na[h][v]: A_{tlo+v}^2 after
     n[h] = us[h]->thi - us[h]->tlo + 1;
   }
   auto step = [&](int h, int64_t v) {
-    double A0 = od[h][v + 1] - 2.0 * od[h][v] + od[h][v - 1];
     double A1 = dn[h][v + 1] - 2.0 * dn[h][v] + dn[h][v - 1];
-    so[h] += A0 * A0;
-    sn[h] += A1 * A1;
+    na[h][v] = A1 * A1;
+    so[h] += oa[h][v];
+    sn[h] += na[h][v];
   };
   const int64_t both = np == 2 ? std::min(n[0], n[1]) : 0;
   for (int64_t v = 0; v < both; ++v) {
@@ -391,7 +506,7 @@ void TrialEngine::diff_sums(PairUpdate* u0, PairUpdate* u1) const {
 double TrialEngine::delta() {
   const size_t nm = moved_.size();
   new_len_.resize(nm);
-  for (size_t s = 0; s < nm; ++s) new_len_[s] = curve_length(moved_[s].c);
+  for (size_t s = 0; s < nm; ++s) new_len_[s] = moved_length(s);
   for (const Range& r : moved_)
     for (int64_t i : m.dependents(r.c))
       if (dep_stamp_[i] != stamp_) {
@@ -455,7 +570,9 @@ double TrialEngine::delta() {
     const auto& o = m.opposites()[i];
     double sq[2] = {sq_[i * 2], sq_[i * 2 + 1]};
     for (; u < upd_.size() && upd_[u].a == a; ++u) sq[upd_[u].k] = upd_[u].sq;
-    new_ct_[a] = term_from(i, sq[0], sq[1], cur_len(i), cur_len(o[0].curve), cur_len(o[1].curve));
+    const bool mi = c_stamp_[i] == stamp_;
+    const bool new_e[2] = {mi || c_stamp_[o[0].curve] == stamp_, mi || c_stamp_[o[1].curve] == stamp_};
+    new_ct_[a] = term_from(i, sq[0], sq[1], cur_len(i), cur_len(o[0].curve), cur_len(o[1].curve), new_e, &cee_[2 * i]);
     d_cs_ += new_ct_[a].cs - ccs_[i];
     d_ce_ += new_ct_[a].ce - cce_[i];
   }
@@ -512,7 +629,11 @@ bool TrialEngine::valid_local() {
     }
     if (turns(q, jlo, jhi) > turns(old, jlo, jhi)) return false;
   }
-  // sub-quads next to the moved points, and the signed areas of the blocks touched
+  // sub-quads next to the moved points, and the signed areas of the blocks touched. The ranges
+  // of one strip (block, pair of opposite sides) that overlap or touch are checked as one (the
+  // same sub-quads once instead of twice when both sides moved, as at a refresh); a range apart
+  // from the strip's first is checked on its own.
+  strips_.clear();
   for (size_t s = 0; s < moved_.size(); ++s) {
     const Range& r = moved_[s];
     for (const auto& bs : m.curve_blocks(r.c)) {
@@ -521,13 +642,31 @@ bool TrialEngine::valid_local() {
       bool rev = m.side_reversed(b, side);
       int64_t ulo = rev ? p_ - 1 - r.hi : r.lo, uhi = rev ? p_ - 1 - r.lo : r.hi;
       int64_t tlo = side < 2 ? ulo - 1 : p_ - 2 - uhi, thi = side < 2 ? uhi : p_ - 1 - ulo;
-      if (!(strip_min_area(m, X, b, side % 2, tlo, thi) > 0.0)) return false;
+      tlo = std::max<int64_t>(tlo, 0);
+      thi = std::min<int64_t>(thi, p_ - 2);
       if (b_stamp_[b] != stamp_) {
         b_stamp_[b] = stamp_;
         aff_b_.push_back(b);
       }
+      if (tlo > thi) continue;
+      const int64_t key = 2 * b + side % 2;
+      if (strip_stamp_[key] != stamp_) {
+        strip_stamp_[key] = stamp_;
+        strip_slot_[key] = int64_t(strips_.size());
+        strips_.push_back({key, tlo, thi});
+        continue;
+      }
+      Range& st = strips_[size_t(strip_slot_[key])];
+      if (tlo <= st.hi + 1 && st.lo <= thi + 1) {
+        st.lo = std::min(st.lo, tlo);
+        st.hi = std::max(st.hi, thi);
+      } else if (!(strip_min_area(m, X, b, side % 2, tlo, thi) > 0.0)) {
+        return false;
+      }
     }
   }
+  for (const Range& st : strips_)
+    if (!(strip_min_area(m, X, st.c / 2, int(st.c % 2), st.lo, st.hi) > 0.0)) return false;
   for (int64_t b : aff_b_) {
     double a = area_[b];
     for (int s = 0; s < 4; ++s) {
@@ -723,11 +862,15 @@ void TrialEngine::build_grid() {
 void TrialEngine::accept() {
   moved_shapes();
   for (const Range& r : moved_) dirty_[r.c] = 1;
+  for (int64_t idx : saved_t_) dirty_[size_t(idx / 4)] = 1;  // exact tangents (sliding) of a curve
   for (size_t s = 0; s < moved_.size(); ++s) {
     int64_t c = moved_[s].c;
     double d = new_shoe_[s] - shoe_[c];
     for (const auto& bs : m.curve_blocks(c)) area_[bs[0]] += 0.5 * (m.side_reversed(bs[0], int(bs[1])) ? -d : d);
     len_[c] = new_len_[s];
+    const int64_t a = std::max<int64_t>(moved_[s].lo - 1, 0), b = std::min<int64_t>(moved_[s].hi, p_ - 2);
+    std::copy(&new_seg_[s * size_t(p_ - 1) + size_t(a)], &new_seg_[s * size_t(p_ - 1) + size_t(b + 1)],
+              &seg_[size_t(c * (p_ - 1) + a)]);
     shoe_[c] = new_shoe_[s];
     std::copy(&new_bbox_[4 * s], &new_bbox_[4 * s] + 4, &bbox_[4 * c]);
     std::copy(&new_cbox_[s * size_t(nch_ * 4)], &new_cbox_[(s + 1) * size_t(nch_ * 4)], &cbox_[c * nch_ * 4]);
@@ -735,11 +878,14 @@ void TrialEngine::accept() {
   for (size_t a = 0; a < aff_c_.size(); ++a) {
     ccs_[aff_c_[a]] = new_ct_[a].cs;
     cce_[aff_c_[a]] = new_ct_[a].ce;
+    cee_[2 * aff_c_[a]] = new_ct_[a].e[0];
+    cee_[2 * aff_c_[a] + 1] = new_ct_[a].e[1];
   }
   for (size_t a = 0; a < aff_k_.size(); ++a) ccv_[aff_k_[a]] = new_cv_[a];
   for (const PairUpdate& u : upd_) {
     std::copy(&dscratch_[u.off], &dscratch_[u.off] + (u.jhi - u.jlo + 1), &dist_[(u.i * 2 + u.k) * p_ + u.jlo]);
     sq_[u.i * 2 + u.k] = u.sq;
+    std::copy(&ascratch_[u.base], &ascratch_[u.base] + (u.thi - u.tlo + 1), &sqa_[(u.i * 2 + u.k) * p_ + u.tlo]);
   }
   cs += d_cs_;
   ce += d_ce_;

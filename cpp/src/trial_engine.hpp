@@ -36,7 +36,7 @@ class TrialEngine {
   bool refresh(bool respace);
   // Call after changing x from outside (all caches and spacing are rebuilt at the next refresh).
   void mark_all_dirty() { all_dirty_ = true; }
-  void full_eval();
+  void full_eval();  // every cached term from the points (lagged scales as they are)
 
   // --- one trial move: begin, displace points, delta, then accept or reject ---------------
   void begin();
@@ -68,7 +68,9 @@ class TrialEngine {
   std::vector<double> len_, shoe_, bbox_, ccs_, cce_, ccv_, area_;
   // trial scratch
   uint32_t stamp_ = 1;
-  std::vector<uint32_t> pt_stamp_, c_stamp_, dep_stamp_, k_stamp_, b_stamp_, cand_stamp_;
+  std::vector<uint32_t> pt_stamp_, c_stamp_, dep_stamp_, k_stamp_, b_stamp_, cand_stamp_, strip_stamp_;
+  std::vector<int64_t> strip_slot_;  // per strip (2 b + pair): index into strips_ in this trial
+  std::vector<Range> strips_;        // strips to check in valid_local(): c = 2 b + pair, lo..hi
   std::vector<int64_t> c_slot_;
   std::vector<int64_t> pt_slot_;      // index into saved_idx_ of a point moved in this trial
   std::vector<uint8_t> interior_mask_;
@@ -79,7 +81,9 @@ class TrialEngine {
   std::vector<int64_t> saved_idx_;  // points saved in this trial: the first n_saved_ entries
   int64_t n_saved_ = 0;
   void save_point(int64_t pt) {  // keep the value before the trial, once per point
-    if (pt_stamp_[pt] == stamp_) return;
+    if (pt_stamp_[pt] != stamp_) save_fresh(pt);
+  }
+  void save_fresh(int64_t pt) {  // save_point() of a point not yet saved (its curve not yet moved)
     pt_stamp_[pt] = stamp_;
     pt_slot_[pt] = n_saved_;
     saved_idx_[size_t(n_saved_)] = pt;
@@ -95,9 +99,16 @@ class TrialEngine {
   // per moved slot: length (delta), shoelace sum, bounding box, chunk boxes (moved_shapes)
   std::vector<double> new_len_, new_shoe_, new_bbox_;
   std::vector<int64_t> aff_c_, aff_k_, aff_b_;
-  std::vector<CurveTerm> new_ct_;
+  struct NewTerm {
+    double cs = 0.0, ce = 0.0, e[2] = {0.0, 0.0};  // e: the expansion parts of the two sides
+  };
+  std::vector<NewTerm> new_ct_;
+  std::vector<double> cee_;  // nc*2: the expansion parts of cce_ (side 0, side 1)
+  std::vector<double> csf_;  // nc*4: bb/(ab+bb), ab^2, ab/(ab+bb), bb^2 of the current scales
   // cached distances a_j (k = 0) and b_j (k = 1) of each interior curve, and sum of A_j^2
   std::vector<double> dist_, sq_;
+  std::vector<double> sqa_;       // A_j^2 of each pair (nc*2*p, j = 1 .. p-2), the terms of sq_
+  mutable std::vector<double> ascratch_;  // A_j^2 after the move, per PairUpdate at [base ..]: tlo .. thi
   struct PairUpdate {
     int64_t i, jlo, jhi;
     int k;
@@ -110,11 +121,15 @@ class TrialEngine {
   void diff_sums(PairUpdate* u0, PairUpdate* u1) const;
   std::vector<PairUpdate> upd_;
   std::vector<double> dscratch_;  // distances of the pairs in upd_ after the move (2 nc p: p a pair at most)
-  mutable std::vector<double> seg_buf_;  // p: segment lengths of one curve (curve_length)
+  std::vector<double> vwt_;      // p: 1 - k/(p-1), the share of a vertex move at point k from it
+  std::vector<double> seg_;      // nc*(p-1): current segment lengths of every curve
+  std::vector<double> new_seg_;  // per moved slot, p-1: segment lengths after the move (moved_length)
   std::vector<double> hair_buf_;         // 2p: one curve's points before the move (valid_local)
   std::vector<double> cos2_;  // cos^2 section weights, [(w - 1) * (p + 1) + |j - j_c|]
   void pair_distances(int64_t i, int k, int64_t jlo, int64_t jhi, double* out) const;
-  CurveTerm term_from(int64_t i, double sq0, double sq1, double li, double la, double lb) const;
+  void set_scale_factors(int64_t i);  // csf_ of curve i from abar, bbar
+  NewTerm term_from(int64_t i, double sq0, double sq1, double li, double la, double lb, const bool* new_e,
+                    const double* e) const;
   std::vector<double> new_cv_, new_area_;
   // Crossing test: bounding boxes of fixed chunks of kChunk segments of every curve (current
   // state), and of the moved curves after the move (per moved slot).
@@ -144,7 +159,9 @@ class TrialEngine {
   int64_t grid_cell(double v, int a) const;
   double d_cv_ = 0, d_cs_ = 0, d_ce_ = 0;
   void next_stamp();
-  double curve_length(int64_t c) const;
+  void re_eval(bool all, bool rescale);
+  double curve_length(int64_t c);  // from the points; also sets seg_ of c
+  double moved_length(size_t s);   // moved slot s, after the move
   void curve_shape(int64_t c, double& shoe, double* bb, double* cb) const;  // shoelace, boxes
   double cur_len(int64_t c) const;
   bool monotone(const double* q) const;  // every segment has a positive dot with the chord
