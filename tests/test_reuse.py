@@ -55,23 +55,19 @@ def test_mapping_is_exact_for_a_rigid_motion_of_the_whole_domain(processed):
     assert np.array_equal(mapped.blocks, processed.blocks)
 
 
-# Measured on the chord-paired automatic topology (213 blocks): L-BFGS leaves a sliver block at
-# the flap (area 3.9e-5, a 1.6 deg corner) with a curve point within round-off of the next curve's
-# segment; the validity guard has no margin, so the 1e-15 round-off of the rotation turns that
-# into a crossing (curves 433/444) and map_topology refuses the exactly moved topology.
-@pytest.mark.xfail(strict=True, raises=TopologyError, reason="measured: sliver left by L-BFGS, see above")
+# The exactly moved topology must still pass the check: the 1e-15 round-off of the rotation
+# may not turn a contact into a crossing. Before L-BFGS held the degrees of freedom that block a
+# line search, it left a sliver here (area 3.9e-5, a 1.6 deg corner, a curve point within
+# round-off of the next curve) and this failed.
 def test_rigidly_moved_topology_stays_valid(processed):
     mapped = map_topology(processed, _rigid(processed.domain)[0])
     assert mapped.errors() == []
 
 
-# Measured after the chord pairing merged: reused 8.77e-3 per block against 4.90e-3 from scratch
-# (the mapped start keeps the sliver above); before it, +2.3 % with the earlier generator.
-@pytest.mark.xfail(strict=True, reason="measured: reused 8.77e-3 vs scratch 4.90e-3 per block (+79 %)")
 def test_reused_topology_is_valid_and_processes_to_a_cost_no_worse_than_scratch(processed):
     # C_t is a sum over blocks and the two structures differ, so the cost is compared per block.
-    # Measured (p = 4) with the earlier generator: +2.3 %, in 93 L-BFGS iterations against 585;
-    # the criterion allows 5 %.
+    # Measured (p = 4): reused 3.352e-3 per block against 3.391e-3 from scratch, in 20 L-BFGS
+    # iterations against 1076; the criterion allows 5 %.
     d1 = _domain(20.5, 0.031)
     reused = optimise(map_topology(processed, d1))
     scratch = optimise(generate(d1, p=P, density=0.5))
@@ -80,6 +76,18 @@ def test_reused_topology_is_valid_and_processes_to_a_cost_no_worse_than_scratch(
     assert per_block[0] <= 1.05 * per_block[1]
     assert reused.initial.total < scratch.initial.total  # it starts near a minimum
     assert reused.trials < scratch.trials
+
+
+def test_lbfgs_is_not_stopped_by_one_blocked_region():
+    # A line search blocked by one block closing up used to stop L-BFGS for the whole topology:
+    # it "converged" at C_t 1.869 here, 3.1 times what random search reaches with 500 trials per
+    # curve (0.596). Holding the dofs of the offending curves: 0.714, 1.20 times. The criterion
+    # allows 1.25 (a stuck run is far beyond it).
+    start = generate(_domain(), p=P, density=0.5)
+    lb = optimise(start)
+    rs = optimise(start, method="random", trials_per_curve=500, seed=0)
+    assert lb.topology.errors() == [] and lb.diagnostics["crossings"] == 0
+    assert lb.final.total <= 1.25 * rs.final.total
 
 
 def test_large_change_falls_back_to_a_new_topology(processed):

@@ -58,7 +58,8 @@ double strip_min_area(const CostModel& m, const double* x, int64_t b, int pair, 
 }
 
 namespace {
-int64_t count_crossings(const CostModel& m, const double* x, bool stop_at_first) {
+// With `curves`, every crossing is counted and both curves of each are appended to it.
+int64_t count_crossings(const CostModel& m, const double* x, bool stop_at_first, std::vector<int64_t>* curves = nullptr) {
   const int64_t nc = m.nc(), p = m.p(), ns = nc * (p - 1);
   double lo[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   double hi[2] = {-lo[0], -lo[1]};
@@ -115,7 +116,12 @@ int64_t count_crossings(const CostModel& m, const double* x, bool stop_at_first)
         if (cell(ox, 0) != ci || cell(oy, 1) != cj) continue;
         if (segments_cross(a, a + 2, c, c + 2)) {
           ++count;
-          if (stop_at_first) return count;
+          if (curves != nullptr) {
+            curves->push_back(s1 / (p - 1));
+            curves->push_back(s2 / (p - 1));
+          } else if (stop_at_first) {
+            return count;
+          }
         }
       }
   }
@@ -177,6 +183,24 @@ bool is_valid(const CostModel& m, const double* x) {
       if (!(strip_min_area(m, x, b, pair, 0, p - 2) > 0.0)) return false;
   }
   return count_crossings(m, x, true) == 0;
+}
+
+std::vector<int64_t> invalid_curves(const CostModel& m, const double* x) {
+  const int64_t p = m.p();
+  std::vector<int64_t> out;
+  for (int64_t b = 0; b < m.arrays().nb; ++b) {
+    if (!(block_area(m, x, b) > 0.0))
+      for (int s = 0; s < 4; ++s) out.push_back(m.side_curve(b, s));
+    for (int pair = 0; pair < 2; ++pair)
+      if (!(strip_min_area(m, x, b, pair, 0, p - 2) > 0.0)) {
+        out.push_back(m.side_curve(b, pair));
+        out.push_back(m.side_curve(b, pair + 2));
+      }
+  }
+  count_crossings(m, x, false, &out);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
 }
 
 }  // namespace mbtopo

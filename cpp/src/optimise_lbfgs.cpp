@@ -217,6 +217,73 @@ struct Dofs {
   }
 };
 
+// Hairpins (consecutive segments with a negative dot product) of curve c.
+int64_t curve_hairpins(const CostModel& m, const double* x, int64_t c) {
+  const int64_t p = m.p();
+  const double* q = x + c * p * 2;
+  int64_t n = 0;
+  for (int64_t j = 1; j + 1 < p; ++j) {
+    double ax = q[2 * j] - q[2 * j - 2], ay = q[2 * j + 1] - q[2 * j - 1];
+    double bx = q[2 * j + 2] - q[2 * j], by = q[2 * j + 3] - q[2 * j + 1];
+    if (ax * bx + ay * by < 0.0) ++n;
+  }
+  return n;
+}
+
+// A line search that needs this many halvings because of invalid trial points is blocked.
+constexpr int kBlockedCuts = 4;
+
+// The degrees of freedom held at zero for the rest of an outer iteration because they move a
+// curve that takes part in what makes a trial point invalid (a crossing, a folded block or
+// sub-quad, a new hairpin). Without this, one block closing up against a neighbour stops the
+// line search for every other degree of freedom (measured: L-BFGS "converged" at 3.3 times the
+// cost random search reaches on a 213-block automatic topology).
+struct Frozen {
+  const CostModel& m;
+  const Dofs& dofs;
+  std::vector<char> held;
+  std::vector<int64_t> point_base, vertex_base, start_hairpins;
+  Frozen(const CostModel& model, const Dofs& d, const double* x)
+      : m(model), dofs(d), held(size_t(d.n), 0), point_base(size_t(model.nc()), -1),
+        vertex_base(size_t(model.arrays().nv), -1), start_hairpins(size_t(model.nc()), 0) {
+    int64_t k = 0;
+    for (int64_t c : m.interior_curves()) {
+      point_base[c] = k++ * (m.p() - 2);
+      start_hairpins[c] = curve_hairpins(m, x, c);
+    }
+    k = 0;
+    for (int64_t v : m.free_vertices()) vertex_base[v] = d.n_point + 2 * k++;
+  }
+  int64_t mark(int64_t i) {
+    if (held[i]) return 0;
+    held[i] = 1;
+    return 1;
+  }
+  // Holds every dof that moves a point of an offending curve at the invalid point xbad;
+  // returns how many dofs were newly held.
+  int64_t freeze_offending(const std::vector<double>& xbad) {
+    std::vector<int64_t> curves = invalid_curves(m, xbad.data());
+    for (int64_t c : m.interior_curves())
+      if (curve_hairpins(m, xbad.data(), c) > start_hairpins[c]) curves.push_back(c);
+    const TopologyArrays& t = m.arrays();
+    int64_t added = 0;
+    for (int64_t c : curves) {
+      if (point_base[c] >= 0)
+        for (int64_t j = 0; j + 2 < m.p(); ++j) added += mark(point_base[c] + j);
+      for (int e = 0; e < 2; ++e) {
+        const int64_t v = t.curve_ends[2 * c + e];
+        if (vertex_base[v] >= 0) added += mark(vertex_base[v]) + mark(vertex_base[v] + 1);
+        if (m.slide_index(v) >= 0) added += mark(dofs.n_slide0 + m.slide_index(v));
+      }
+    }
+    return added;
+  }
+  void apply(std::vector<double>& g) const {
+    for (size_t i = 0; i < g.size(); ++i)
+      if (held[i]) g[i] = 0.0;
+  }
+};
+
 double dot(const std::vector<double>& a, const std::vector<double>& b) {
   double s = 0;
   for (size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
@@ -257,6 +324,8 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
     const double fscale = 1.0 / std::max(std::fabs(f), 1e-300);
     dofs.pull_back(gx, gz, z);
     dofs.hold(z, gz);
+    Frozen frozen(model, dofs, x.data());
+    std::vector<double> xbad;
     std::deque<std::vector<double>> S, Y;
     std::deque<double> R;
     int calm = 0;
@@ -293,19 +362,31 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
       }
       bool found = false;
       double ft = f;
-      int cut_used = 0;
+      int cut_used = 0, n_invalid = 0;
       for (int cut = 0; cut < 40 && step > 0; ++cut, step *= 0.5) {
         cut_used = cut;
         zt = z;
         for (size_t i = 0; i < zt.size(); ++i) zt[i] += step * dir[i];
         dofs.project(zt);
         dofs.apply(zt, xt, &st);
-        if (!is_valid(model, xt.data()) || interior_hairpins(model, xt.data()) > hairpins_allowed) continue;
+        if (!is_valid(model, xt.data()) || interior_hairpins(model, xt.data()) > hairpins_allowed) {
+          ++n_invalid;
+          xbad = xt;
+          continue;
+        }
         ft = model.gradient(xt.data(), w, e.abar, e.bbar, eps, gx.data(), sliding ? etan_of(st) : nullptr);
         if (ft <= f + 1e-4 * step * slope) {
           found = true;
           break;
         }
+      }
+      // blocked by validity: hold what the invalid trial point moved into trouble, restart the
+      // memory and go on with the other degrees of freedom
+      const bool refrozen = n_invalid > 0 && (!found || cut_used >= kBlockedCuts) && frozen.freeze_offending(xbad) > 0;
+      if (refrozen) {
+        S.clear(); Y.clear(); R.clear();
+        frozen.apply(gz);
+        if (!found) continue;
       }
       if (sliding && !slide_off && (!found || cut_used >= 8)) {
         // a slide dof stalls the line search (the exact wall tangent, hence C_v, jumps where a
@@ -321,13 +402,14 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
       dofs.hold(zt, gzt);
       if (slide_off)
         for (int64_t i = dofs.n_slide0; i < dofs.n; ++i) gzt[i] = 0.0;
+      frozen.apply(gzt);
       std::vector<double> s(dofs.n), y(dofs.n);
       for (int64_t i = 0; i < dofs.n; ++i) {
         s[i] = zt[i] - z[i];
         y[i] = gzt[i] - gz[i];
       }
       double sy = dot(s, y);
-      if (sy > 1e-300) {
+      if (sy > 1e-300 && !refrozen) {
         S.push_back(s);
         Y.push_back(y);
         R.push_back(1.0 / sy);

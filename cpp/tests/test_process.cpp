@@ -109,9 +109,22 @@ static void test_segments_cross() {
   CHECK(!segments_cross(o, m, e, f));     // collinear, disjoint
 }
 
+// invalid_curves: empty on a valid topology; one interior point pushed through the wall below
+// names exactly that curve and the wall (their crossing and the folded sub-quads between them).
+static void test_invalid_curves() {
+  const int64_t p = 9;
+  mbtopo::CostModel m(patch(2, p));  // curve 2: (0, 1) -> (1, 1), interior; curve 0 the wall below it
+  std::vector<double> x = m.arrays().points;
+  CHECK(mbtopo::invalid_curves(m, x.data()).empty());
+  x[(2 * p + p / 2) * 2 + 1] = -0.5;
+  CHECK(!mbtopo::is_valid(m, x.data()));
+  CHECK((mbtopo::invalid_curves(m, x.data()) == std::vector<int64_t>{0, 2}));
+}
+
 int main() {
   mbtopo::CostWeights w{1e-2, 1.0, 1e-2, false};
   test_segments_cross();
+  test_invalid_curves();
   {
     mbtopo::CostModel m(two_blocks(10, 0.0));
     std::vector<double> a, b;

@@ -3,6 +3,7 @@
 #pragma once
 #include <algorithm>
 #include <cstdint>
+#include <vector>
 
 #include "mbtopo/cost.hpp"
 
@@ -63,6 +64,10 @@ inline bool segments_cross(const double* a, const double* b, const double* c, co
 Diagnostics diagnose(const CostModel& m, const double* x);
 // True iff no crossing, every block area and every sub-quad area is positive.
 bool is_valid(const CostModel& m, const double* x);
+// The curves taking part in what makes is_valid false, sorted, each once: the four sides of a
+// block whose area is not positive, the two sides of a strip with a sub-quad whose area is not
+// positive, both curves of every crossing. Empty iff is_valid.
+std::vector<int64_t> invalid_curves(const CostModel& m, const double* x);
 // Consecutive segments with a negative dot product, on interior curves only (exterior curves
 // never move). Optimisers refuse any step that makes this larger than at the start.
 int64_t interior_hairpins(const CostModel& m, const double* x);
