@@ -88,9 +88,9 @@ int64_t count_crossings(const CostModel& m, const double* x, bool stop_at_first,
     r[2] = cell(std::min(a[1], a[3]), 1);
     r[3] = cell(std::max(a[1], a[3]), 1);
   };
-  std::vector<int64_t> start(size_t(nx * ny + 1), 0);
-  int64_t r[4];
+  std::vector<int64_t> start(size_t(nx * ny + 1), 0), range(size_t(4 * ns));
   for (int64_t sg = 0; sg < ns; ++sg) {
+    int64_t* r = &range[4 * sg];
     cells_of(sg, r);
     for (int64_t ii = r[0]; ii <= r[1]; ++ii)
       for (int64_t jj = r[2]; jj <= r[3]; ++jj) ++start[ii * ny + jj + 1];
@@ -98,7 +98,7 @@ int64_t count_crossings(const CostModel& m, const double* x, bool stop_at_first,
   for (size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
   std::vector<int64_t> fill(start.begin(), start.end() - 1), segs(size_t(start.back()));
   for (int64_t sg = 0; sg < ns; ++sg) {
-    cells_of(sg, r);
+    const int64_t* r = &range[4 * sg];
     for (int64_t ii = r[0]; ii <= r[1]; ++ii)
       for (int64_t jj = r[2]; jj <= r[3]; ++jj) segs[fill[ii * ny + jj]++] = sg;
   }
@@ -110,10 +110,10 @@ int64_t count_crossings(const CostModel& m, const double* x, bool stop_at_first,
         int64_t s1 = segs[u], s2 = segs[v];
         const double* a = x + ((s1 / (p - 1)) * p + s1 % (p - 1)) * 2;
         const double* c = x + ((s2 / (p - 1)) * p + s2 % (p - 1)) * 2;
-        // count each pair once: in the cell holding the low corner of the bbox overlap
-        double ox = std::max(std::min(a[0], a[2]), std::min(c[0], c[2]));
-        double oy = std::max(std::min(a[1], a[3]), std::min(c[1], c[3]));
-        if (cell(ox, 0) != ci || cell(oy, 1) != cj) continue;
+        // count each pair once: in the cell holding the low corner of the bbox overlap (cell()
+        // is monotone, so that cell is the larger of the two low cells in each direction)
+        if (std::max(range[4 * s1], range[4 * s2]) != ci || std::max(range[4 * s1 + 2], range[4 * s2 + 2]) != cj)
+          continue;
         if (segments_cross(a, a + 2, c, c + 2)) {
           ++count;
           if (curves != nullptr) {
