@@ -12,7 +12,7 @@ from mbtopo import _core
 from mbtopo.gallery import shapes
 from mbtopo.grid import algebraic_grid, assign_intervals, smooth_grid
 from mbtopo.grid.multiblock import MultiBlockGrid
-from mbtopo.grid.quality import first_layer_heights, node_orthogonality, quality
+from mbtopo.grid.quality import corner_jacobians, first_layer_heights, node_orthogonality, quality
 from mbtopo.grid.walllayer import enforce_wall_spacing
 from mbtopo.topology.examples import c3_naca0012, o8_naca0012, two_block_shape
 
@@ -120,3 +120,16 @@ GROWS = {"marine_hull", B_FOLDED}
 def test_overall_worst_orthogonality_does_not_grow(grids, name: str) -> None:  # type: ignore[no-untyped-def]
     g0, g1 = grids(name)
     assert _worst(g1)[0] <= _worst(g0)[0]
+
+
+@pytest.mark.parametrize("name", ["williams_A", "williams_B"])
+def test_untangling_never_inverts_a_valid_corner(grids, name: str) -> None:  # type: ignore[no-untyped-def]
+    """The Williams TFI grids fold; smoothing untangles them, and every cell corner that was
+    positive before smoothing is still positive after it (the tangled-grid guard checks corner
+    by corner, then the valid-grid guard takes over)."""
+    g0, g1 = grids(name)
+    before = np.concatenate([corner_jacobians(x)[0].ravel() for x in g0.blocks])
+    after = np.concatenate([corner_jacobians(x)[0].ravel() for x in g1.blocks])
+    assert before.min() < 0  # the TFI grid is tangled
+    assert after.min() > 0
+    assert np.all(after[before > 0] > 0)

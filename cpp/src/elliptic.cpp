@@ -89,6 +89,36 @@ inline CornerCheck check(const double* xy, const int64_t* s, double cx, double c
   return {mj, ms};
 }
 
+// The 12 corner cross products of the 4 cells around c that change when c moves, in the
+// order of check() (per cell: the corners at c, p and r).
+inline void corners_of(const double* xy, const int64_t* s, double cx, double cy, double* out) {
+  static const int cyc[4][3] = {{0, 1, 2}, {2, 3, 4}, {4, 5, 6}, {6, 7, 0}};
+  int n = 0;
+  for (const auto& k : cyc) {
+    const double px = xy[2 * s[k[0]]], py = xy[2 * s[k[0]] + 1];
+    const double qx = xy[2 * s[k[1]]], qy = xy[2 * s[k[1]] + 1];
+    const double rx = xy[2 * s[k[2]]], ry = xy[2 * s[k[2]] + 1];
+    out[n++] = cross(px - cx, py - cy, rx - cx, ry - cy);  // at c: c->p and c->r
+    out[n++] = cross(qx - px, qy - py, cx - px, cy - py);  // at p: p->q and p->c
+    out[n++] = cross(cx - rx, cy - ry, qx - rx, qy - ry);  // at r: r->c and r->q
+  }
+}
+
+// The tangled-grid guard: no corner that is positive before the move may become <= 0 (a fold
+// elsewhere in the stencil must not let a valid cell invert), and no corner may end below the
+// smallest corner of the stencil before the move (the worst fold does not deepen).
+inline bool untangle_move(const double* xy, const int64_t* s, double x0, double y0, double px,
+                          double py) {
+  double before[12], after[12];
+  corners_of(xy, s, x0, y0, before);
+  corners_of(xy, s, px, py, after);
+  double floor_j = 0.0;
+  for (double b : before) floor_j = std::min(floor_j, b);
+  bool ok = true;
+  for (int k = 0; k < 12; ++k) ok &= after[k] >= floor_j && (before[k] <= 0 || after[k] > 0);
+  return ok;
+}
+
 // The valid-grid guard as a predicate. Around a free node c the 8 neighbours
 // n0..n7 (E NE N NW W SW S SE) are fixed while c moves; the cells are (c, n2k, n2k+1, n2k+2).
 // A move is accepted if every corner it changes keeps J >= jmin and sin^2 >= smin (smin >= 0
@@ -161,6 +191,18 @@ void check_stencil(const Stencil& st, int64_t n_nodes) {
     if (v < 0 || v >= n_nodes) throw ContractError("elliptic: stencil node id out of range");
   for (int64_t v : st.free_nodes)
     if (v < 0 || v >= n_nodes) throw ContractError("elliptic: free node id out of range");
+}
+
+// Smallest corner cross product and signed corner sin^2 over the cells around free nodes.
+void stencil_minima(const double* xy, const Stencil& st, double& jmin, double& smin) {
+  jmin = std::numeric_limits<double>::infinity();
+  smin = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < st.free_nodes.size(); ++i) {
+    const int64_t c = st.free_nodes[i];
+    const CornerCheck k = check(xy, st.nbr.data() + 8 * i, xy[2 * c], xy[2 * c + 1]);
+    jmin = std::min(jmin, k.min_j);
+    smin = std::min(smin, k.min_s2sgn);
+  }
 }
 
 }  // namespace
@@ -249,8 +291,14 @@ void control_functions(const double* xy, const Stencil& st, double clip, double*
 // only if every corner it changes keeps J >= Jmin and sin >= Smin: neither minimum can then
 // decrease, and no cell can invert. If the starting grid is already tangled (Jmin <= 0), a move
 // is accepted if no corner it changes gets a smaller cross product than the smallest of the
-// corners before the move, or crosses zero from positive. A rejected move is retried with half
-// and a quarter of the step, then dropped for this sweep.
+// corners before the move, and no corner it changes crosses zero from positive (checked corner
+// by corner: with one folded corner in the stencil, testing only the stencil's minimum let a
+// valid neighbouring cell invert, block 211 of the automatic 30P-30N grid). A rejected move
+// is retried with half and a quarter of the step, then dropped for this sweep. After the first sweep that leaves
+// every corner positive, the valid-grid guard takes over with that grid's minima as floors, so
+// from then on no corner sine drops below the untangled grid's least one (before, a tangled
+// start left the sines unguarded for all 500 sweeps: the automatic 30P-30N grid's least corner
+// sine went to 6.9e-8, 5.5e-6 with the switch).
 SmoothResult smooth(double* xy, int64_t n_nodes, const Stencil& st, const double* phi,
                     const double* psi, const int64_t* anchor, const SmoothOptions& opt) {
   check_stencil(st, n_nodes);
@@ -267,23 +315,28 @@ SmoothResult smooth(double* xy, int64_t n_nodes, const Stencil& st, const double
     throw ContractError("smooth: omega must lie in (0, 2)");
   SmoothResult res;
   const int64_t m = static_cast<int64_t>(st.free_nodes.size());
-  double jmin = std::numeric_limits<double>::infinity();
-  double smin = std::numeric_limits<double>::infinity();
-  for (int64_t i = 0; i < m; ++i) {
-    const int64_t c = st.free_nodes[i];
-    const CornerCheck k = check(xy, st.nbr.data() + 8 * i, xy[2 * c], xy[2 * c + 1]);
-    jmin = std::min(jmin, k.min_j);
-    smin = std::min(smin, k.min_s2sgn);
-  }
+  double jmin, smin;
+  stencil_minima(xy, st, jmin, smin);
   if (m == 0) {
     res.converged = true;
     return res;
   }
   res.floor_jacobian = jmin;
   res.floor_scaled = smin >= 0 ? std::sqrt(smin) : -std::sqrt(-smin);
-  const bool valid = jmin > 0;
+  bool valid = jmin > 0;
   for (int sweep = 0; sweep < opt.max_sweeps; ++sweep) {
     double change2 = 0.0;
+    if (!valid && opt.guard && sweep > 0) {
+      // Still tangled: has the last sweep untangled it? Then smooth on under the valid-grid
+      // guard, with the floors of the untangled grid.
+      double j, s2;
+      stencil_minima(xy, st, j, s2);
+      if (j > 0) {
+        valid = true;
+        jmin = j;
+        smin = s2;
+      }
+    }
     // Even list positions first, then odd: consecutive updates are then (for block-ordered
     // ids) not neighbours, so the CPU can overlap them instead of waiting on the last write.
     for (int64_t k = 0; k < m; ++k) {
@@ -318,10 +371,7 @@ SmoothResult smooth(double* xy, int64_t n_nodes, const Stencil& st, const double
         if (valid) {
           ok = valid_move(ring, px, py, jmin, smin);
         } else {
-          const CornerCheck after = check(xy, s, px, py);
-          const CornerCheck before = check(xy, s, x0, y0);
-          const double floor_j = std::min(before.min_j, 0.0);
-          ok = after.min_j >= floor_j && (floor_j < 0 || after.min_j > 0);
+          ok = untangle_move(xy, s, x0, y0, px, py);
         }
         if (ok) break;
       }
