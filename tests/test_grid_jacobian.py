@@ -32,9 +32,11 @@ HAND_MADE = {
 }
 
 # The Williams starts (12 blocks; docs/gallery.md) and what the gallery's optimisers make of them
-# (300 trials per curve, seed 0). After annealing the grids fold: measured 1 cell of block 2 at
-# the main TE (A, least corner Jacobian -1.1e-11) and 5 cells of block 4, the slot strip, near
-# (1.34, -0.117) above the flap TE (B, -5.6e-6). Not fixed.
+# (300 trials per curve, seed 0). After annealing the grids fold: measured 1 cell of block 5
+# near (1.370, -0.201) (A, least corner Jacobian -6.9e-5) and 1 cell of block 4 near
+# (1.009, -0.004) (B, -1.4e-7), with the corner-by-corner tangled-grid guard of
+# cpp/src/elliptic.cpp (before it: 1 cell of block 2 at the main TE, -1.1e-11, and 5 cells of
+# block 4 above the flap TE, -5.6e-6). Not fixed.
 WILLIAMS = {"williams_A": lambda: shapes.williams("A"), "williams_B": lambda: shapes.williams("B")}
 PROCESSED = {f"williams_{v}_{m}": (v, m) for v in "AB" for m in ("random", "lbfgs", "anneal")}
 FOLDS_AFTER_PROCESSING = {"williams_A_anneal", "williams_B_anneal"}
@@ -72,3 +74,44 @@ def test_positive_jacobian_at_wall_spacing_1e5(name: str) -> None:
     g = mt.grid.generate(topo, wall_spacing=WALL, max_cells=8000)
     jmin, smin = min_jacobian(g)
     assert jmin > 0.0 and smin > 0.0, f"{name}: min corner Jacobian {jmin:.3g}, min sine {smin:.3g}"
+
+
+def _auto_30p30n() -> mt.topology.Topology:
+    from mbtopo.demo import bundled_30p30n
+    from mbtopo.geometry import box
+
+    dom = Domain.from_files(bundled_30p30n(), farfield=box(chords=20), names=["slat", "main", "flap"])
+    return autotopo(dom, p=10)
+
+
+@pytest.mark.slow
+def test_30p30n_automatic_positive_jacobian_at_20000_cells() -> None:
+    """The automatic 30P-30N topology (697 blocks) at 20 000 cells: its TFI grid folds in 5
+    blocks; smoothing untangles them and inverts no corner that was valid (before the
+    corner-by-corner tangled-grid guard, block 211 came out folded, corner Jacobian -2.9e-12)."""
+    from mbtopo.grid import algebraic_grid, assign_intervals, smooth_grid
+    from mbtopo.grid.walllayer import enforce_wall_spacing
+
+    topo = _auto_30p30n()
+    g = mt.grid.generate(topo, wall_spacing=WALL, max_cells=20_000)
+    jmin, smin = min_jacobian(g)
+    assert jmin > 0.0 and smin > 0.0, (jmin, smin)
+    n = assign_intervals(topo, max_cells=20_000, wall_spacing=WALL)
+    g0 = enforce_wall_spacing(algebraic_grid(topo, n, WALL), WALL)
+    g1 = smooth_grid(g0)[0]
+    before = np.concatenate([corner_jacobians(x)[0].ravel() for x in g0.blocks])
+    after = np.concatenate([corner_jacobians(x)[0].ravel() for x in g1.blocks])
+    assert before.min() < 0 < after.min()
+    assert np.all(after[before > 0] > 0)
+    assert np.array_equal(g1.nodes(), g.nodes())  # generate smooths the same way
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, raises=mt.errors.GridError,
+                   reason="measured: block 576 (2 x 5 cells, a corner on the main element's lower "
+                   "surface near (0.314, -0.054), both sides there wall-normal with 2 and 5 cells) "
+                   "folds in TFI (least corner Jacobian -7e-5) and stays folded (-3.5e-6)")
+def test_30p30n_automatic_positive_jacobian_at_8000_cells() -> None:
+    g = mt.grid.generate(_auto_30p30n(), wall_spacing=WALL, max_cells=8000)
+    jmin, smin = min_jacobian(g)
+    assert jmin > 0.0 and smin > 0.0

@@ -110,10 +110,11 @@ def test_where_the_overall_worst_does_not_improve_smoothing_cannot_move_it(grids
         assert not _movable(g0)[node], (w0, w1, node)
 
 
-# marine_hull: the overall worst grows, 80.03 -> 81.05 deg, at the valence-3 free vertex
-# (-1.6 b, -2.2 draft) = (-1.6, -1.76), which the smoother keeps fixed while it moves the
-# nodes next to it (measured at 8000 cells; docs/grid.md). Not fixed.
-GROWS = {"marine_hull", B_FOLDED}
+# marine_hull: the overall worst grew, 80.03 -> 81.05 deg, at the valence-3 free vertex
+# (-1.6, -1.76) while the smoother kept it fixed and moved the nodes next to it; now that
+# irregular vertices move too (mbtopo.grid.smooth._IrregularRing) it goes 80.03 -> 75.58
+# (measured at 8000 cells; docs/grid.md).
+GROWS = {B_FOLDED}
 
 
 @pytest.mark.parametrize("name", _xfail_for(GROWS, "measured, see GROWS and B_FOLDED"))
@@ -133,3 +134,18 @@ def test_untangling_never_inverts_a_valid_corner(grids, name: str) -> None:  # t
     assert before.min() < 0  # the TFI grid is tangled
     assert after.min() > 0
     assert np.all(after[before > 0] > 0)
+
+
+def test_irregular_vertices_move_and_stay_fixed_without_relaxation(grids) -> None:  # type: ignore[no-untyped-def]
+    """marine_hull's two free valence-3 vertices: smoothing moves them (and the least corner
+    sine does not drop); with ``relax_irregular=False`` they keep their TFI position exactly."""
+    g0, g1 = grids("marine_hull")
+    fixed = np.zeros(g0.n_nodes, dtype=bool)
+    fixed[g0.boundary_nodes()] = True
+    st = _core.build_stencil(np.ascontiguousarray(g0.cells(), dtype=np.int64), g0.n_nodes, fixed.astype(np.uint8))
+    irr = np.asarray(st.irregular)
+    assert len(irr) == 2
+    assert np.all(np.hypot(*(g1.nodes()[irr] - g0.nodes()[irr]).T) > 0)
+    assert quality(g1)["min_scaled_jacobian"] >= quality(g0)["min_scaled_jacobian"]
+    g2 = smooth_grid(g0, relax_irregular=False)[0]
+    assert np.array_equal(g2.nodes()[irr], g0.nodes()[irr])

@@ -46,7 +46,8 @@ class SmoothReport:
 
 def smooth_nodes(xy: np.ndarray, cells: np.ndarray, fixed: np.ndarray, *, control: bool = True,
                  sweeps: int = 200, omega: float = 1.0, tol: float = constants.SMOOTH_TOL,
-                 guard: bool = True, anchor: np.ndarray | None = None) -> tuple[np.ndarray, SmoothReport]:
+                 guard: bool = True, anchor: np.ndarray | None = None,
+                 relax_irregular: bool = True) -> tuple[np.ndarray, SmoothReport]:
     """Smooth a quad mesh given by node coordinates and counter-clockwise cells.
 
     Parameters
@@ -66,6 +67,11 @@ def smooth_nodes(xy: np.ndarray, cells: np.ndarray, fixed: np.ndarray, *, contro
         Per node, a node id it must keep its starting distance from (it may only turn about
         it), or -1. :func:`smooth_grid` anchors every first-layer node to the wall node below
         it, which keeps the first-cell height exactly.
+    relax_irregular : bool
+        With the guard: move the free nodes that are not regular (block vertices of valence
+        other than 4, not anchored) between ``IRREGULAR_ROUNDS`` rounds of the regular
+        smoother, toward the mean of their cells' centroids, only where that raises the least
+        corner sine of their cells (:class:`_IrregularRing`). ``False``: they stay fixed.
 
     Returns
     -------
@@ -113,10 +119,95 @@ def smooth_nodes(xy: np.ndarray, cells: np.ndarray, fixed: np.ndarray, *, contro
         if anchor.shape != (len(xy),) or anchor.max(initial=-1) >= len(xy) or anchor.min(initial=-1) < -1:
             raise GridError(f"anchor must hold one node id (or -1) per node ({len(xy)})")
         anc = anchor[st.free_nodes]
-    out, r = _core.smooth(xy, st, phi, psi, anc, int(sweeps), float(omega), float(tol), bool(guard))
-    rep = SmoothReport(r.sweeps, r.converged, r.last_change, r.rejected, r.halved,
-                       len(st.free_nodes), len(st.irregular), r.floor_jacobian, r.floor_scaled)
-    return out, rep
+    irregular = np.asarray(st.irregular, dtype=np.int64)
+    if anchor is not None:
+        irregular = irregular[anchor[irregular] < 0]
+    if not (guard and relax_irregular and len(irregular)):
+        out, r = _core.smooth(xy, st, phi, psi, anc, int(sweeps), float(omega), float(tol), bool(guard))
+        return out, SmoothReport(r.sweeps, r.converged, r.last_change, r.rejected, r.halved,
+                                 len(st.free_nodes), len(st.irregular), r.floor_jacobian, r.floor_scaled)
+    # Irregular vertices (valence other than 4) between rounds of the regular smoother: without
+    # this the smoother moves their neighbours while they stay put (the automatic 30P-30N
+    # grid's worst cell, corner sine 0.075 and OpenFOAM skewness 6.96, sat at one).
+    ring = _IrregularRing(cells, irregular)
+    out, done, first = xy, 0, None
+    total = [0, 0]
+    chunk = max(1, -(-int(sweeps) // IRREGULAR_ROUNDS))
+    while done < int(sweeps):
+        n = min(chunk, int(sweeps) - done)
+        out, r = _core.smooth(out, st, phi, psi, anc, n, float(omega), float(tol), True)
+        first = first or r
+        total[0] += r.rejected
+        total[1] += r.halved
+        done += r.sweeps
+        moved = ring.relax(out, first.floor_jacobian)
+        if r.converged and not moved:
+            break
+    assert first is not None
+    return out, SmoothReport(done, r.converged, r.last_change, total[0], total[1], len(st.free_nodes),
+                             len(st.irregular), first.floor_jacobian, first.floor_scaled)
+
+
+#: Rounds of the regular smoother between which the irregular vertices move.
+IRREGULAR_ROUNDS = 10
+
+
+class _IrregularRing:
+    """The cells around each irregular vertex, and a guarded move of the vertex.
+
+    A vertex moves toward the mean of the centroids of its cells (1, 1/2, 1/4 of the step);
+    the first step that raises the least corner sine of those cells is taken, if it also keeps
+    every corner cross product of them at or above ``floor`` (> 0) or, on a tangled grid,
+    inverts none. So neither the grid's least corner sine nor its least Jacobian can decrease.
+
+    Examples
+    --------
+    >>> xy = np.array([[0., 0], [1, 0], [2, 0], [0, 1], [1.4, 1.2], [2, 1], [0, 2], [1, 2], [2, 2]])
+    >>> cells = np.array([[0, 1, 4, 3], [1, 2, 5, 4], [3, 4, 7, 6], [4, 5, 8, 7]])
+    >>> r = _IrregularRing(cells, np.array([4]))
+    >>> r.relax(xy, 1e-3), bool(np.hypot(*(xy[4] - [1.0, 1.0])) < 0.45)
+    (1, True)
+    """
+
+    def __init__(self, cells: np.ndarray, nodes: np.ndarray) -> None:
+        self.cells = cells
+        flat = cells.ravel()
+        order = np.argsort(flat, kind="stable")
+        start = np.searchsorted(flat[order], nodes)
+        stop = np.searchsorted(flat[order], nodes, side="right")
+        self.nodes = nodes
+        self.rings = [order[a:b] // 4 for a, b in zip(start, stop)]
+
+    @staticmethod
+    def _corners(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        nxt = np.roll(p, -1, axis=1) - p
+        prv = np.roll(p, 1, axis=1) - p
+        j = nxt[..., 0] * prv[..., 1] - nxt[..., 1] * prv[..., 0]
+        return j, j / (np.hypot(*nxt.transpose(2, 0, 1)) * np.hypot(*prv.transpose(2, 0, 1)))
+
+    def relax(self, xy: np.ndarray, floor: float) -> int:
+        """Move the vertices in ``xy`` (in place); the number moved."""
+        moved = 0
+        for v, ring in zip(self.nodes, self.rings):
+            cell = self.cells[ring]
+            p = xy[cell]
+            j0, s0 = self._corners(p)
+            target = p.mean(axis=1).mean(axis=0)
+            x0 = xy[v].copy()
+            at = cell == v
+            for f in (1.0, 0.5, 0.25):
+                p[at] = x0 + f * (target - x0)
+                j1, s1 = self._corners(p)
+                if s1.min() <= s0.min():
+                    continue
+                if floor > 0 and j1.min() < floor:
+                    continue
+                if floor <= 0 and np.any((j0 > 0) & (j1 <= 0)):
+                    continue
+                xy[v] = p[at][0]
+                moved += 1
+                break
+        return moved
 
 
 def wall_layer_anchors(grid: MultiBlockGrid, layers: str = "line") -> np.ndarray:
