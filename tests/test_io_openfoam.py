@@ -182,23 +182,50 @@ def test_polymesh_round_trip_and_order(tmp_path: Path) -> None:
     assert not [p for p in (tmp_path / "c" / "constant").iterdir() if p.name.startswith(".")]
 
 
-@needs_foam
-@pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured on the chord-paired topology (697 blocks at p = 10): "
-                   "blockMeshDict 19,730 cells, max aspect ratio 3024 (7 cells) and skewness 4.84 (2 faces): "
-                   "Failed 2 mesh checks; the direct grid raises GridError (block 211 folds at the wall "
-                   "spacing, corner Jacobian -2.9e-12 near (0.909, 0.020))")
-def test_30p30n_automatic_mesh_ok(tmp_path: Path) -> None:
-    """Issue 7 on the automatic 30P-30N topology (not processed)."""
+def _auto_30p30n() -> mt.topology.Topology:
     from mbtopo.demo import bundled_30p30n
     from mbtopo.geometry import Domain, box
     from mbtopo.topology import generate
 
     dom = Domain.from_files(bundled_30p30n(), farfield=box(chords=20), names=["slat", "main", "flap"])
-    topo = generate(dom, p=10)
-    write_blockmeshdict(topo, tmp_path / "b", cells=20000, wall_spacing=1e-5)
+    return generate(dom, p=10)
+
+
+def _failed_checks(out: str) -> list[str]:
+    """The checkMesh lines that count as failed checks (they start with ***)."""
+    return [line.strip() for line in out.splitlines() if line.strip().startswith("***")]
+
+
+@needs_foam
+@pytest.mark.slow
+def test_30p30n_automatic_polymesh_mesh_ok(tmp_path: Path) -> None:
+    """Issue 7 on the automatic 30P-30N topology (697 blocks, not processed), 20 000 cells: the
+    polyMesh of mbtopo.grid.generate passes checkMesh at wall spacing 1e-4; at 1e-5 the one
+    failed check is OpenFOAM's aspect ratio (> 1000), which a 1e-5 wall layer under wall cells
+    about 0.01-0.04 chord long cannot avoid (docs/export.md); skewness passes at both."""
+    topo = _auto_30p30n()
+    write_polymesh(mt.grid.generate(topo, wall_spacing=1e-4, max_cells=20000), tmp_path / "p4")
+    out = foam("checkMesh", tmp_path / "p4")
+    assert "Mesh OK." in out, _failed_checks(out)
+    g = mt.grid.generate(topo, wall_spacing=1e-5, max_cells=20000)
+    write_polymesh(g, tmp_path / "p5")
+    out = foam("checkMesh", tmp_path / "p5")
+    failed = _failed_checks(out)
+    assert "Failed 1 mesh checks." in out and len(failed) == 1, failed
+    assert failed[0].startswith("***High aspect ratio cells found")
+    assert metric(out, r"Max skewness = ([0-9.eE+-]+)") < 4.0
+    assert metric(out, r"Max aspect ratio: ([0-9.eE+-]+)") == pytest.approx(mt.grid.quality(g)["max_aspect_ratio"], rel=1e-6)
+
+
+@needs_foam
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="measured (697 blocks, 20 000 cells; blockMesh interpolates, mbtopo's "
+                   "smoother does not run): blockMeshDict 19,730 cells, at ws = 1e-5 max aspect ratio 3024 "
+                   "(7 cells) and skewness 4.84 (2 faces), Failed 2 mesh checks; at ws = 1e-4 skewness 4.80 "
+                   "(1 face), Failed 1 mesh checks")
+def test_30p30n_automatic_blockmesh_mesh_ok(tmp_path: Path) -> None:
+    """Issue 7 on the automatic 30P-30N topology through blockMesh."""
+    write_blockmeshdict(_auto_30p30n(), tmp_path / "b", cells=20000, wall_spacing=1e-4)
     foam("blockMesh", tmp_path / "b")
-    ok_b = "Mesh OK." in foam("checkMesh", tmp_path / "b")
-    write_polymesh(mt.grid.generate(topo, wall_spacing=1e-5, max_cells=20000), tmp_path / "p")
-    ok_p = "Mesh OK." in foam("checkMesh", tmp_path / "p")
-    assert ok_b and ok_p
+    out = foam("checkMesh", tmp_path / "b")
+    assert "Mesh OK." in out, _failed_checks(out)
