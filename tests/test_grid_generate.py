@@ -215,3 +215,22 @@ def test_folded_block_is_named_and_smoothing_untangles_it() -> None:
         generate(t, None, max_cells=200, smooth=False)
     # the shared curve's nodes are free, so smoothing pulls it back inside the walls
     assert quality(generate(t, None, max_cells=200))["min_jacobian"] > 0
+
+
+def test_short_wall_normal_sides_named_only_below_the_growth_count() -> None:
+    """The refusal's hint lists a block's wall-normal sides with fewer cells than growing from
+    the wall spacing at GRID_MAX_GROWTH needs, and none once the counts carry it."""
+    from mbtopo import constants
+    from mbtopo.grid.generate import _short_wall_normal_sides
+    from mbtopo.grid.intervals import curve_lengths, growth_count
+
+    t = o8_naca0012(p=10)
+    few = np.full(t.n_curves, 2, dtype=np.int64)
+    short = [s for b in range(t.n_blocks) for s in _short_wall_normal_sides(t, few, b, 1e-5)]
+    assert short and all(n == 2 for _, n, _ in short)
+    L = curve_lengths(t)
+    for c, _, need in short:
+        assert need == growth_count(L[c], 1e-5, constants.GRID_MAX_GROWTH)
+    many = np.full(t.n_curves, max(need for _, _, need in short), dtype=np.int64)
+    assert not any(_short_wall_normal_sides(t, many, b, 1e-5) for b in range(t.n_blocks))
+    assert _short_wall_normal_sides(t, few, 0, None) == []

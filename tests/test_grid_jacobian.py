@@ -110,8 +110,13 @@ def test_30p30n_automatic_positive_jacobian_at_20000_cells() -> None:
 @pytest.mark.xfail(strict=True, raises=mt.errors.GridError,
                    reason="measured: block 576 (2 x 5 cells, a corner on the main element's lower "
                    "surface near (0.314, -0.054), both sides there wall-normal with 2 and 5 cells) "
-                   "folds in TFI (least corner Jacobian -7e-5) and stays folded (-3.5e-6)")
+                   "folds in TFI (least corner Jacobian -7e-5) and stays folded (-1.3e-6); generate "
+                   "refuses it naming the short wall-normal sides")
 def test_30p30n_automatic_positive_jacobian_at_8000_cells() -> None:
-    g = mt.grid.generate(_auto_30p30n(), wall_spacing=WALL, max_cells=8000)
+    try:
+        g = mt.grid.generate(_auto_30p30n(), wall_spacing=WALL, max_cells=8000)
+    except mt.errors.GridError as exc:
+        assert "wall-normal sides have too few cells" in str(exc), str(exc)
+        raise
     jmin, smin = min_jacobian(g)
     assert jmin > 0.0 and smin > 0.0

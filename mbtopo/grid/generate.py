@@ -153,12 +153,39 @@ def generate(topology: Topology, wall_spacing: float | None = 1e-5, max_cells: i
         from .smooth import smooth_grid
 
         grid, _ = smooth_grid(grid, sweeps=sweeps, omega=omega)
-    _check_valid(grid)
+    _check_valid(grid, topology, n, wall_spacing)
     return grid
 
 
-def _check_valid(grid: MultiBlockGrid) -> None:
-    """Raise GridError naming the first block with an inverted or degenerate cell."""
+def _short_wall_normal_sides(topo: Topology, counts: np.ndarray, block: int,
+                             wall_spacing: float | None) -> list[tuple[int, int, int]]:
+    """``(curve, cells, cells needed)`` for the wall-normal sides of ``block`` with fewer cells
+    than growing from the wall spacing at ``GRID_MAX_GROWTH`` takes to reach their length."""
+    if wall_spacing is None:
+        return []
+    from .intervals import curve_lengths, growth_count
+    from .spacing import wall_locked_ends
+
+    locked = wall_locked_ends(topo)
+    lengths = curve_lengths(topo)
+    out = []
+    for c, _ in topo.block_sides(block):
+        if topo.curve_kind(c) != "interior" or not locked[c].any():
+            continue
+        if locked[c].all():
+            need = 2 * growth_count(0.5 * lengths[c], wall_spacing, constants.GRID_MAX_GROWTH)
+        else:
+            need = growth_count(lengths[c], wall_spacing, constants.GRID_MAX_GROWTH)
+        if counts[c] < need:
+            out.append((c, int(counts[c]), need))
+    return out
+
+
+def _check_valid(grid: MultiBlockGrid, topo: Topology | None = None, counts: np.ndarray | None = None,
+                 wall_spacing: float | None = None) -> None:
+    """Raise GridError naming the first block with an inverted or degenerate cell (and, given
+    the topology and counts, the block's wall-normal sides too short of cells for the wall
+    spacing)."""
     from .quality import corner_jacobians
 
     for b, x in enumerate(grid.blocks):
@@ -166,8 +193,15 @@ def _check_valid(grid: MultiBlockGrid) -> None:
         worst = jac.min(-1)
         if worst.min() <= 0:
             i, j = np.unravel_index(int(np.argmin(worst)), worst.shape)
+            why = "the block's curves cross or fold (check the topology with `mbtopo check`)"
+            short = [] if topo is None or counts is None else _short_wall_normal_sides(topo, counts, b, wall_spacing)
+            if short:
+                sides = ", ".join(f"curve {c} has {n} cells, {need} needed" for c, n, need in short)
+                why = (f"its wall-normal sides have too few cells to grow from the wall spacing "
+                       f"{wall_spacing:g} at ratio {constants.GRID_MAX_GROWTH} ({sides}): the cell "
+                       "budget cannot carry this wall spacing on this topology; give a larger "
+                       "max_cells (or spacing=) or a larger wall_spacing")
             raise GridError(
                 f"block {b}: {int((worst <= 0).sum())} of {worst.size} cells are inverted or "
                 f"degenerate (smallest corner Jacobian {worst.min():.3g} at cell ({i}, {j}), near "
-                f"{x[i, j].tolist()}); the block's curves cross or fold (check the topology with "
-                "`mbtopo check`)")
+                f"{x[i, j].tolist()}); {why}")
