@@ -32,14 +32,12 @@ HAND_MADE = {
 }
 
 # The Williams starts (12 blocks; docs/gallery.md) and what the gallery's optimisers make of them
-# (300 trials per curve, seed 0). After annealing the grids fold: measured 1 cell of block 5
-# near (1.370, -0.201) (A, least corner Jacobian -6.9e-5) and 1 cell of block 4 near
-# (1.009, -0.004) (B, -1.4e-7), with the corner-by-corner tangled-grid guard of
-# cpp/src/elliptic.cpp (before it: 1 cell of block 2 at the main TE, -1.1e-11, and 5 cells of
-# block 4 above the flap TE, -5.6e-6). Not fixed.
+# (300 trials per curve, seed 0). The annealed ones folded: 1 cell of block 2 at the main TE
+# (A, least corner Jacobian -1.1e-11) and 5 cells of block 4 above the flap TE (B, -5.6e-6);
+# their TFI grids fold over many cells, and with every wall line anchored the smoother could not
+# unfold them. smooth_grid now untangles with only the first layer anchored (docs/grid.md).
 WILLIAMS = {"williams_A": lambda: shapes.williams("A"), "williams_B": lambda: shapes.williams("B")}
 PROCESSED = {f"williams_{v}_{m}": (v, m) for v in "AB" for m in ("random", "lbfgs", "anneal")}
-FOLDS_AFTER_PROCESSING = {"williams_A_anneal", "williams_B_anneal"}
 
 
 def _processed(variant: str, method: str) -> mt.topology.Topology:
@@ -63,9 +61,7 @@ def min_jacobian(g: mt.grid.MultiBlockGrid) -> tuple[float, float]:
 SLOW = {"auto_cylinder", "auto_cavity", "auto_nozzle"}  # 8-14 s each; auto_naca0012 is the fast sample
 CASES = [pytest.param(n, marks=pytest.mark.slow) if n in SLOW else n for n in list(HAND_MADE) + list(AUTOMATIC)]
 CASES += list(WILLIAMS)
-CASES += [pytest.param(n, marks=pytest.mark.xfail(strict=True, raises=mt.errors.GridError,
-                                                  reason="annealed Williams folds, measured"))
-          if n in FOLDS_AFTER_PROCESSING else n for n in PROCESSED]
+CASES += list(PROCESSED)
 
 
 @pytest.mark.parametrize("name", CASES)
@@ -107,16 +103,10 @@ def test_30p30n_automatic_positive_jacobian_at_20000_cells() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, raises=mt.errors.GridError,
-                   reason="measured: block 576 (2 x 5 cells, a corner on the main element's lower "
-                   "surface near (0.314, -0.054), both sides there wall-normal with 2 and 5 cells) "
-                   "folds in TFI (least corner Jacobian -7e-5) and stays folded (-1.3e-6); generate "
-                   "refuses it naming the short wall-normal sides")
 def test_30p30n_automatic_positive_jacobian_at_8000_cells() -> None:
-    try:
-        g = mt.grid.generate(_auto_30p30n(), wall_spacing=WALL, max_cells=8000)
-    except mt.errors.GridError as exc:
-        assert "wall-normal sides have too few cells" in str(exc), str(exc)
-        raise
+    """At 8000 cells the growth minima do not fit and 2-cell wall-normal lines remain; block 576
+    (2 x 5 cells, a corner on the main element's lower surface) folded in TFI (-7e-5) and stayed
+    folded until the smoother untangled with only the first layer anchored."""
+    g = mt.grid.generate(_auto_30p30n(), wall_spacing=WALL, max_cells=8000)
     jmin, smin = min_jacobian(g)
-    assert jmin > 0.0 and smin > 0.0
+    assert jmin > 0.0 and smin > 0.0, (jmin, smin)

@@ -85,7 +85,7 @@ def test_minimum_jacobians_never_decrease_and_wall_spacing_kept(grids, name: str
 
 # Williams B (straight-sided start): its slot-inlet block's TFI folds at F_l (least corner
 # Jacobian -0.0104) and after smoothing the worst cell there is all but degenerate (least corner
-# sine 3e-11); its worst orthogonality, over the moved nodes and over all, grows from 89.991 to
+# sine 6.5e-7, 3e-11 before the corner-by-corner tangled-grid guard); its worst orthogonality, over the moved nodes and over all, grows from 89.991 to
 # 89.994 deg at a moved node next to F_l (measured at 8000 cells). Not fixed.
 B_FOLDED = "williams_B"
 
@@ -149,3 +149,32 @@ def test_irregular_vertices_move_and_stay_fixed_without_relaxation(grids) -> Non
     assert quality(g1)["min_scaled_jacobian"] >= quality(g0)["min_scaled_jacobian"]
     g2 = smooth_grid(g0, relax_irregular=False)[0]
     assert np.array_equal(g2.nodes()[irr], g0.nodes()[irr])
+
+
+@pytest.mark.slow  # the annealing takes a few seconds; williams_A_anneal in test_grid_jacobian is the fast sample
+def test_untangling_fallback_keeps_the_first_layer_and_positive_corners() -> None:
+    """The annealed Williams A folds where whole wall lines are anchored; smooth_grid then
+    untangles again from the TFI grid with only the first layer anchored: the result is valid,
+    no corner positive before smoothing is negative after, and the first-cell heights are those
+    of the TFI grid (to 1e-9 relative)."""
+    from mbtopo.process import Weights, optimise
+
+    t = optimise(shapes.williams("A"), Weights(), "anneal", seed=0, trials_per_curve=300).topology
+    n = assign_intervals(t, max_cells=8000, wall_spacing=WALL)
+    g0 = enforce_wall_spacing(algebraic_grid(t, n, WALL), WALL)
+    g1, rep = smooth_grid(g0)
+    before = np.concatenate([corner_jacobians(x)[0].ravel() for x in g0.blocks])
+    after = np.concatenate([corner_jacobians(x)[0].ravel() for x in g1.blocks])
+    assert before.min() < 0 < after.min()
+    assert np.all(after[before > 0] > 0)
+    np.testing.assert_allclose(first_layer_heights(g1), first_layer_heights(g0), rtol=1e-9)
+    # the first attempt alone (whole wall lines anchored from the TFI grid) stays folded
+    from mbtopo.grid.smooth import smooth_nodes, wall_layer_anchors
+
+    fixed = np.zeros(g0.n_nodes, dtype=bool)
+    fixed[g0.boundary_nodes()] = True
+    anchor = wall_layer_anchors(g0)
+    anchor[fixed] = -1
+    xy, _ = smooth_nodes(g0.nodes(), g0.cells(), fixed, anchor=anchor, sweeps=500, omega=1.5)
+    assert min(float(corner_jacobians(x)[0].min()) for x in g0.with_nodes(xy).blocks) < 0
+    assert rep.sweeps == 500

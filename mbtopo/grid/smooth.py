@@ -302,10 +302,49 @@ def smooth_grid(grid: MultiBlockGrid, layers: str = "line",
     """
     fixed = np.zeros(grid.n_nodes, dtype=bool)
     fixed[grid.boundary_nodes()] = True
-    anchor = wall_layer_anchors(grid, layers=layers)
-    anchor[fixed] = -1
-    kwargs.setdefault("anchor", anchor)
     kwargs.setdefault("sweeps", 500)
     kwargs.setdefault("omega", 1.5)
-    xy, rep = smooth_nodes(grid.nodes(), grid.cells(), fixed, **kwargs)  # type: ignore[arg-type]
-    return grid.with_nodes(xy), rep
+    xy0, cells = grid.nodes(), grid.cells()
+    anchor = wall_layer_anchors(grid, layers=layers)
+    anchor[fixed] = -1
+    xy, rep = smooth_nodes(xy0, cells, fixed, **{"anchor": anchor, **kwargs})  # type: ignore[arg-type]
+    out = grid.with_nodes(xy)
+    if "anchor" in kwargs or not kwargs.get("guard", True) or layers == "first" or not _tangled(out):
+        return out, rep
+    # Still tangled: again from the start, untangling with only the first layer anchored. The
+    # whole-line anchors keep every segment of a wall line at its TFI length, and a folded TFI
+    # line cannot unfold by turning alone (annealed Williams A and B, the automatic 30P-30N at
+    # 8000 cells stayed folded). Then the rest of the sweeps with the chosen anchors, their
+    # lengths taken from the untangled grid.
+    first_layer = wall_layer_anchors(grid, layers="first")
+    first_layer[fixed] = -1
+    total = int(kwargs["sweeps"])  # type: ignore[call-overload]
+    xy2, done, runs = xy0, 0, []
+    while done < total:
+        step = min(UNTANGLE_SWEEPS, total - done)
+        xy2, r = smooth_nodes(xy2, cells, fixed, **{**kwargs, "anchor": first_layer, "sweeps": step})  # type: ignore[arg-type]
+        runs.append(r)
+        done += step
+        if not _tangled(grid.with_nodes(xy2)):
+            break
+    if done < total:
+        xy2, r = smooth_nodes(xy2, cells, fixed, **{**kwargs, "anchor": anchor, "sweeps": total - done})  # type: ignore[arg-type]
+        runs.append(r)
+    out2 = grid.with_nodes(xy2)
+    if _tangled(out2):
+        return out, rep
+    last = runs[-1]
+    return out2, SmoothReport(sum(r.sweeps for r in runs), last.converged, last.last_change,
+                              sum(r.rejected for r in runs), sum(r.halved for r in runs), last.n_free,
+                              last.n_irregular, runs[0].floor_jacobian, runs[0].floor_scaled)
+
+
+#: Sweeps per round of the untangling phase of :func:`smooth_grid` (first layer anchored only).
+UNTANGLE_SWEEPS = 50
+
+
+def _tangled(grid: MultiBlockGrid) -> bool:
+    """Has any cell a corner Jacobian <= 0?"""
+    from .quality import corner_jacobians
+
+    return any(float(corner_jacobians(x)[0].min()) <= 0 for x in grid.blocks)
