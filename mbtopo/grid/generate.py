@@ -198,9 +198,10 @@ def _check_valid(grid: MultiBlockGrid, topo: Topology | None = None, counts: np.
             if short:
                 sides = ", ".join(f"curve {c} has {n} cells, {need} needed" for c, n, need in short)
                 why = (f"its wall-normal sides have too few cells to grow from the wall spacing "
-                       f"{wall_spacing:g} at ratio {constants.GRID_MAX_GROWTH} ({sides}): the cell "
-                       "budget cannot carry this wall spacing on this topology; give a larger "
-                       "max_cells (or spacing=) or a larger wall_spacing")
+                       f"{wall_spacing:g} at ratio {constants.GRID_MAX_GROWTH} ({sides}), so the "
+                       "cell budget may not carry this wall spacing on this topology; try a larger "
+                       "max_cells (or spacing=) or a larger wall_spacing, else check the topology "
+                       "with `mbtopo check`")
             raise GridError(
                 f"block {b}: {int((worst <= 0).sum())} of {worst.size} cells are inverted or "
                 f"degenerate (smallest corner Jacobian {worst.min():.3g} at cell ({i}, {j}), near "
