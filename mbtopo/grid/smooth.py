@@ -157,8 +157,9 @@ class _IrregularRing:
 
     A vertex moves toward the mean of the centroids of its cells (1, 1/2, 1/4 of the step);
     the first step that raises the least corner sine of those cells is taken, if it also keeps
-    every corner cross product of them at or above ``floor`` (> 0) or, on a tangled grid,
-    inverts none. So neither the grid's least corner sine nor its least Jacobian can decrease.
+    every corner cross product of them at or above ``floor`` (> 0) or, on a tangled grid
+    (``floor <= 0``), inverts none and deepens no fold of them. So neither the grid's least
+    corner sine nor its least Jacobian can decrease.
 
     Examples
     --------
@@ -202,7 +203,7 @@ class _IrregularRing:
                     continue
                 if floor > 0 and j1.min() < floor:
                     continue
-                if floor <= 0 and np.any((j0 > 0) & (j1 <= 0)):
+                if floor <= 0 and (np.any((j0 > 0) & (j1 <= 0)) or j1.min() < min(j0.min(), 0.0)):
                     continue
                 xy[v] = p[at][0]
                 moved += 1
@@ -290,6 +291,11 @@ def smooth_grid(grid: MultiBlockGrid, layers: str = "line",
 
     Keyword arguments are those of :func:`smooth_nodes`; here ``sweeps`` defaults to 500 and
     ``omega`` to 1.5 (as in :func:`mbtopo.grid.generate`).
+
+    If the grid is still folded afterwards (default anchors, guard on), it is smoothed again
+    from the start, untangling in rounds of ``UNTANGLE_SWEEPS`` with only the first wall layer
+    anchored, then the remaining sweeps with the chosen anchors; that result is returned if it
+    is valid, the first one otherwise (docs/grid.md, "Untangling fallback").
 
     Examples
     --------
