@@ -32,12 +32,12 @@ HAND_MADE = {
 }
 
 # The Williams starts (12 blocks; docs/gallery.md) and what the gallery's optimisers make of them
-# (300 trials per curve, seed 0). After annealing the grids fold: measured 1 cell of block 2 at
-# the main TE (A, least corner Jacobian -1.1e-11) and 5 cells of block 4, the slot strip, near
-# (1.34, -0.117) above the flap TE (B, -5.6e-6). Not fixed.
+# (300 trials per curve, seed 0). The annealed ones folded: 1 cell of block 2 at the main TE
+# (A, least corner Jacobian -1.1e-11) and 5 cells of block 4 above the flap TE (B, -5.6e-6);
+# their TFI grids fold over many cells, and with every wall line anchored the smoother could not
+# unfold them. smooth_grid now untangles with only the first layer anchored (docs/grid.md).
 WILLIAMS = {"williams_A": lambda: shapes.williams("A"), "williams_B": lambda: shapes.williams("B")}
 PROCESSED = {f"williams_{v}_{m}": (v, m) for v in "AB" for m in ("random", "lbfgs", "anneal")}
-FOLDS_AFTER_PROCESSING = {"williams_A_anneal", "williams_B_anneal"}
 
 
 def _processed(variant: str, method: str) -> mt.topology.Topology:
@@ -61,9 +61,7 @@ def min_jacobian(g: mt.grid.MultiBlockGrid) -> tuple[float, float]:
 SLOW = {"auto_cylinder", "auto_cavity", "auto_nozzle"}  # 8-14 s each; auto_naca0012 is the fast sample
 CASES = [pytest.param(n, marks=pytest.mark.slow) if n in SLOW else n for n in list(HAND_MADE) + list(AUTOMATIC)]
 CASES += list(WILLIAMS)
-CASES += [pytest.param(n, marks=pytest.mark.xfail(strict=True, raises=mt.errors.GridError,
-                                                  reason="annealed Williams folds, measured"))
-          if n in FOLDS_AFTER_PROCESSING else n for n in PROCESSED]
+CASES += list(PROCESSED)
 
 
 @pytest.mark.parametrize("name", CASES)
@@ -72,3 +70,43 @@ def test_positive_jacobian_at_wall_spacing_1e5(name: str) -> None:
     g = mt.grid.generate(topo, wall_spacing=WALL, max_cells=8000)
     jmin, smin = min_jacobian(g)
     assert jmin > 0.0 and smin > 0.0, f"{name}: min corner Jacobian {jmin:.3g}, min sine {smin:.3g}"
+
+
+def _auto_30p30n() -> mt.topology.Topology:
+    from mbtopo.demo import bundled_30p30n
+    from mbtopo.geometry import box
+
+    dom = Domain.from_files(bundled_30p30n(), farfield=box(chords=20), names=["slat", "main", "flap"])
+    return autotopo(dom, p=10)
+
+
+@pytest.mark.slow
+def test_30p30n_automatic_positive_jacobian_at_20000_cells() -> None:
+    """The automatic 30P-30N topology (697 blocks) at 20 000 cells: its TFI grid folds in 5
+    blocks; smoothing untangles them and inverts no corner that was valid (before the
+    corner-by-corner tangled-grid guard, block 211 came out folded, corner Jacobian -2.9e-12)."""
+    from mbtopo.grid import algebraic_grid, assign_intervals, smooth_grid
+    from mbtopo.grid.walllayer import enforce_wall_spacing
+
+    topo = _auto_30p30n()
+    g = mt.grid.generate(topo, wall_spacing=WALL, max_cells=20_000)
+    jmin, smin = min_jacobian(g)
+    assert jmin > 0.0 and smin > 0.0, (jmin, smin)
+    n = assign_intervals(topo, max_cells=20_000, wall_spacing=WALL)
+    g0 = enforce_wall_spacing(algebraic_grid(topo, n, WALL), WALL)
+    g1 = smooth_grid(g0)[0]
+    before = np.concatenate([corner_jacobians(x)[0].ravel() for x in g0.blocks])
+    after = np.concatenate([corner_jacobians(x)[0].ravel() for x in g1.blocks])
+    assert before.min() < 0 < after.min()
+    assert np.all(after[before > 0] > 0)
+    assert np.array_equal(g1.nodes(), g.nodes())  # generate smooths the same way
+
+
+@pytest.mark.slow
+def test_30p30n_automatic_positive_jacobian_at_8000_cells() -> None:
+    """At 8000 cells the growth minima do not fit and 2-cell wall-normal lines remain; block 576
+    (2 x 5 cells, a corner on the main element's lower surface) folded in TFI (-7e-5) and stayed
+    folded until the smoother untangled with only the first layer anchored."""
+    g = mt.grid.generate(_auto_30p30n(), wall_spacing=WALL, max_cells=8000)
+    jmin, smin = min_jacobian(g)
+    assert jmin > 0.0 and smin > 0.0, (jmin, smin)

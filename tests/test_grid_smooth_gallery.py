@@ -12,7 +12,7 @@ from mbtopo import _core
 from mbtopo.gallery import shapes
 from mbtopo.grid import algebraic_grid, assign_intervals, smooth_grid
 from mbtopo.grid.multiblock import MultiBlockGrid
-from mbtopo.grid.quality import first_layer_heights, node_orthogonality, quality
+from mbtopo.grid.quality import corner_jacobians, first_layer_heights, node_orthogonality, quality
 from mbtopo.grid.walllayer import enforce_wall_spacing
 from mbtopo.topology.examples import c3_naca0012, o8_naca0012, two_block_shape
 
@@ -85,7 +85,7 @@ def test_minimum_jacobians_never_decrease_and_wall_spacing_kept(grids, name: str
 
 # Williams B (straight-sided start): its slot-inlet block's TFI folds at F_l (least corner
 # Jacobian -0.0104) and after smoothing the worst cell there is all but degenerate (least corner
-# sine 3e-11); its worst orthogonality, over the moved nodes and over all, grows from 89.991 to
+# sine 6.5e-7, 3e-11 before the corner-by-corner tangled-grid guard); its worst orthogonality, over the moved nodes and over all, grows from 89.991 to
 # 89.994 deg at a moved node next to F_l (measured at 8000 cells). Not fixed.
 B_FOLDED = "williams_B"
 
@@ -110,13 +110,71 @@ def test_where_the_overall_worst_does_not_improve_smoothing_cannot_move_it(grids
         assert not _movable(g0)[node], (w0, w1, node)
 
 
-# marine_hull: the overall worst grows, 80.03 -> 81.05 deg, at the valence-3 free vertex
-# (-1.6 b, -2.2 draft) = (-1.6, -1.76), which the smoother keeps fixed while it moves the
-# nodes next to it (measured at 8000 cells; docs/grid.md). Not fixed.
-GROWS = {"marine_hull", B_FOLDED}
+# marine_hull: the overall worst grew, 80.03 -> 81.05 deg, at the valence-3 free vertex
+# (-1.6, -1.76) while the smoother kept it fixed and moved the nodes next to it; now that
+# irregular vertices move too (mbtopo.grid.smooth._IrregularRing) it goes 80.03 -> 75.58
+# (measured at 8000 cells; docs/grid.md).
+GROWS = {B_FOLDED}
 
 
 @pytest.mark.parametrize("name", _xfail_for(GROWS, "measured, see GROWS and B_FOLDED"))
 def test_overall_worst_orthogonality_does_not_grow(grids, name: str) -> None:  # type: ignore[no-untyped-def]
     g0, g1 = grids(name)
     assert _worst(g1)[0] <= _worst(g0)[0]
+
+
+@pytest.mark.parametrize("name", ["williams_A", "williams_B"])
+def test_untangling_never_inverts_a_valid_corner(grids, name: str) -> None:  # type: ignore[no-untyped-def]
+    """The Williams TFI grids fold; smoothing untangles them, and every cell corner that was
+    positive before smoothing is still positive after it (the tangled-grid guard checks corner
+    by corner, then the valid-grid guard takes over)."""
+    g0, g1 = grids(name)
+    before = np.concatenate([corner_jacobians(x)[0].ravel() for x in g0.blocks])
+    after = np.concatenate([corner_jacobians(x)[0].ravel() for x in g1.blocks])
+    assert before.min() < 0  # the TFI grid is tangled
+    assert after.min() > 0
+    assert np.all(after[before > 0] > 0)
+
+
+def test_irregular_vertices_move_and_stay_fixed_without_relaxation(grids) -> None:  # type: ignore[no-untyped-def]
+    """marine_hull's two free valence-3 vertices: smoothing moves them (and the least corner
+    sine does not drop); with ``relax_irregular=False`` they keep their TFI position exactly."""
+    g0, g1 = grids("marine_hull")
+    fixed = np.zeros(g0.n_nodes, dtype=bool)
+    fixed[g0.boundary_nodes()] = True
+    st = _core.build_stencil(np.ascontiguousarray(g0.cells(), dtype=np.int64), g0.n_nodes, fixed.astype(np.uint8))
+    irr = np.asarray(st.irregular)
+    assert len(irr) == 2
+    assert np.all(np.hypot(*(g1.nodes()[irr] - g0.nodes()[irr]).T) > 0)
+    assert quality(g1)["min_scaled_jacobian"] >= quality(g0)["min_scaled_jacobian"]
+    g2 = smooth_grid(g0, relax_irregular=False)[0]
+    assert np.array_equal(g2.nodes()[irr], g0.nodes()[irr])
+
+
+@pytest.mark.slow  # the annealing takes a few seconds; williams_A_anneal in test_grid_jacobian is the fast sample
+def test_untangling_fallback_keeps_the_first_layer_and_positive_corners() -> None:
+    """The annealed Williams A folds where whole wall lines are anchored; smooth_grid then
+    untangles again from the TFI grid with only the first layer anchored: the result is valid,
+    no corner positive before smoothing is negative after, and the first-cell heights are those
+    of the TFI grid (to 1e-9 relative)."""
+    from mbtopo.process import Weights, optimise
+
+    t = optimise(shapes.williams("A"), Weights(), "anneal", seed=0, trials_per_curve=300).topology
+    n = assign_intervals(t, max_cells=8000, wall_spacing=WALL)
+    g0 = enforce_wall_spacing(algebraic_grid(t, n, WALL), WALL)
+    g1, rep = smooth_grid(g0)
+    before = np.concatenate([corner_jacobians(x)[0].ravel() for x in g0.blocks])
+    after = np.concatenate([corner_jacobians(x)[0].ravel() for x in g1.blocks])
+    assert before.min() < 0 < after.min()
+    assert np.all(after[before > 0] > 0)
+    np.testing.assert_allclose(first_layer_heights(g1), first_layer_heights(g0), rtol=1e-9)
+    # the first attempt alone (whole wall lines anchored from the TFI grid) stays folded
+    from mbtopo.grid.smooth import smooth_nodes, wall_layer_anchors
+
+    fixed = np.zeros(g0.n_nodes, dtype=bool)
+    fixed[g0.boundary_nodes()] = True
+    anchor = wall_layer_anchors(g0)
+    anchor[fixed] = -1
+    xy, _ = smooth_nodes(g0.nodes(), g0.cells(), fixed, anchor=anchor, sweeps=500, omega=1.5)
+    assert min(float(corner_jacobians(x)[0].min()) for x in g0.with_nodes(xy).blocks) < 0
+    assert rep.sweeps == 500

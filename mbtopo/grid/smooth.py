@@ -46,7 +46,8 @@ class SmoothReport:
 
 def smooth_nodes(xy: np.ndarray, cells: np.ndarray, fixed: np.ndarray, *, control: bool = True,
                  sweeps: int = 200, omega: float = 1.0, tol: float = constants.SMOOTH_TOL,
-                 guard: bool = True, anchor: np.ndarray | None = None) -> tuple[np.ndarray, SmoothReport]:
+                 guard: bool = True, anchor: np.ndarray | None = None,
+                 relax_irregular: bool = True) -> tuple[np.ndarray, SmoothReport]:
     """Smooth a quad mesh given by node coordinates and counter-clockwise cells.
 
     Parameters
@@ -66,6 +67,11 @@ def smooth_nodes(xy: np.ndarray, cells: np.ndarray, fixed: np.ndarray, *, contro
         Per node, a node id it must keep its starting distance from (it may only turn about
         it), or -1. :func:`smooth_grid` anchors every first-layer node to the wall node below
         it, which keeps the first-cell height exactly.
+    relax_irregular : bool
+        With the guard: move the free nodes that are not regular (block vertices of valence
+        other than 4, not anchored) between ``IRREGULAR_ROUNDS`` rounds of the regular
+        smoother, toward the mean of their cells' centroids, only where that raises the least
+        corner sine of their cells (:class:`_IrregularRing`). ``False``: they stay fixed.
 
     Returns
     -------
@@ -113,10 +119,96 @@ def smooth_nodes(xy: np.ndarray, cells: np.ndarray, fixed: np.ndarray, *, contro
         if anchor.shape != (len(xy),) or anchor.max(initial=-1) >= len(xy) or anchor.min(initial=-1) < -1:
             raise GridError(f"anchor must hold one node id (or -1) per node ({len(xy)})")
         anc = anchor[st.free_nodes]
-    out, r = _core.smooth(xy, st, phi, psi, anc, int(sweeps), float(omega), float(tol), bool(guard))
-    rep = SmoothReport(r.sweeps, r.converged, r.last_change, r.rejected, r.halved,
-                       len(st.free_nodes), len(st.irregular), r.floor_jacobian, r.floor_scaled)
-    return out, rep
+    irregular = np.asarray(st.irregular, dtype=np.int64)
+    if anchor is not None:
+        irregular = irregular[anchor[irregular] < 0]
+    if not (guard and relax_irregular and len(irregular)):
+        out, r = _core.smooth(xy, st, phi, psi, anc, int(sweeps), float(omega), float(tol), bool(guard))
+        return out, SmoothReport(r.sweeps, r.converged, r.last_change, r.rejected, r.halved,
+                                 len(st.free_nodes), len(st.irregular), r.floor_jacobian, r.floor_scaled)
+    # Irregular vertices (valence other than 4) between rounds of the regular smoother: without
+    # this the smoother moves their neighbours while they stay put (the automatic 30P-30N
+    # grid's worst cell, corner sine 0.075 and OpenFOAM skewness 6.96, sat at one).
+    ring = _IrregularRing(cells, irregular)
+    out, done, first = xy, 0, None
+    total = [0, 0]
+    chunk = max(1, -(-int(sweeps) // IRREGULAR_ROUNDS))
+    while done < int(sweeps):
+        n = min(chunk, int(sweeps) - done)
+        out, r = _core.smooth(out, st, phi, psi, anc, n, float(omega), float(tol), True)
+        first = first or r
+        total[0] += r.rejected
+        total[1] += r.halved
+        done += r.sweeps
+        moved = ring.relax(out, first.floor_jacobian)
+        if r.converged and not moved:
+            break
+    assert first is not None
+    return out, SmoothReport(done, r.converged, r.last_change, total[0], total[1], len(st.free_nodes),
+                             len(st.irregular), first.floor_jacobian, first.floor_scaled)
+
+
+#: Rounds of the regular smoother between which the irregular vertices move.
+IRREGULAR_ROUNDS = 10
+
+
+class _IrregularRing:
+    """The cells around each irregular vertex, and a guarded move of the vertex.
+
+    A vertex moves toward the mean of the centroids of its cells (1, 1/2, 1/4 of the step);
+    the first step that raises the least corner sine of those cells is taken, if it also keeps
+    every corner cross product of them at or above ``floor`` (> 0) or, on a tangled grid
+    (``floor <= 0``), inverts none and deepens no fold of them. So neither the grid's least
+    corner sine nor its least Jacobian can decrease.
+
+    Examples
+    --------
+    >>> xy = np.array([[0., 0], [1, 0], [2, 0], [0, 1], [1.4, 1.2], [2, 1], [0, 2], [1, 2], [2, 2]])
+    >>> cells = np.array([[0, 1, 4, 3], [1, 2, 5, 4], [3, 4, 7, 6], [4, 5, 8, 7]])
+    >>> r = _IrregularRing(cells, np.array([4]))
+    >>> r.relax(xy, 1e-3), bool(np.hypot(*(xy[4] - [1.0, 1.0])) < 0.45)
+    (1, True)
+    """
+
+    def __init__(self, cells: np.ndarray, nodes: np.ndarray) -> None:
+        self.cells = cells
+        flat = cells.ravel()
+        order = np.argsort(flat, kind="stable")
+        start = np.searchsorted(flat[order], nodes)
+        stop = np.searchsorted(flat[order], nodes, side="right")
+        self.nodes = nodes
+        self.rings = [order[a:b] // 4 for a, b in zip(start, stop)]
+
+    @staticmethod
+    def _corners(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        nxt = np.roll(p, -1, axis=1) - p
+        prv = np.roll(p, 1, axis=1) - p
+        j = nxt[..., 0] * prv[..., 1] - nxt[..., 1] * prv[..., 0]
+        return j, j / (np.hypot(*nxt.transpose(2, 0, 1)) * np.hypot(*prv.transpose(2, 0, 1)))
+
+    def relax(self, xy: np.ndarray, floor: float) -> int:
+        """Move the vertices in ``xy`` (in place); the number moved."""
+        moved = 0
+        for v, ring in zip(self.nodes, self.rings):
+            cell = self.cells[ring]
+            p = xy[cell]
+            j0, s0 = self._corners(p)
+            target = p.mean(axis=1).mean(axis=0)
+            x0 = xy[v].copy()
+            at = cell == v
+            for f in (1.0, 0.5, 0.25):
+                p[at] = x0 + f * (target - x0)
+                j1, s1 = self._corners(p)
+                if s1.min() <= s0.min():
+                    continue
+                if floor > 0 and j1.min() < floor:
+                    continue
+                if floor <= 0 and (np.any((j0 > 0) & (j1 <= 0)) or j1.min() < min(j0.min(), 0.0)):
+                    continue
+                xy[v] = p[at][0]
+                moved += 1
+                break
+        return moved
 
 
 def wall_layer_anchors(grid: MultiBlockGrid, layers: str = "line") -> np.ndarray:
@@ -200,6 +292,11 @@ def smooth_grid(grid: MultiBlockGrid, layers: str = "line",
     Keyword arguments are those of :func:`smooth_nodes`; here ``sweeps`` defaults to 500 and
     ``omega`` to 1.5 (as in :func:`mbtopo.grid.generate`).
 
+    If the grid is still folded afterwards (default anchors, guard on), it is smoothed again
+    from the start, untangling in rounds of ``UNTANGLE_SWEEPS`` with only the first wall layer
+    anchored, then the remaining sweeps with the chosen anchors; that result is returned if it
+    is valid, the first one otherwise (docs/grid.md, "Untangling fallback").
+
     Examples
     --------
     >>> from mbtopo.topology.examples import two_block_shape
@@ -211,10 +308,49 @@ def smooth_grid(grid: MultiBlockGrid, layers: str = "line",
     """
     fixed = np.zeros(grid.n_nodes, dtype=bool)
     fixed[grid.boundary_nodes()] = True
-    anchor = wall_layer_anchors(grid, layers=layers)
-    anchor[fixed] = -1
-    kwargs.setdefault("anchor", anchor)
     kwargs.setdefault("sweeps", 500)
     kwargs.setdefault("omega", 1.5)
-    xy, rep = smooth_nodes(grid.nodes(), grid.cells(), fixed, **kwargs)  # type: ignore[arg-type]
-    return grid.with_nodes(xy), rep
+    xy0, cells = grid.nodes(), grid.cells()
+    anchor = wall_layer_anchors(grid, layers=layers)
+    anchor[fixed] = -1
+    xy, rep = smooth_nodes(xy0, cells, fixed, **{"anchor": anchor, **kwargs})  # type: ignore[arg-type]
+    out = grid.with_nodes(xy)
+    if "anchor" in kwargs or not kwargs.get("guard", True) or layers == "first" or not _tangled(out):
+        return out, rep
+    # Still tangled: again from the start, untangling with only the first layer anchored. The
+    # whole-line anchors keep every segment of a wall line at its TFI length, and a folded TFI
+    # line cannot unfold by turning alone (annealed Williams A and B, the automatic 30P-30N at
+    # 8000 cells stayed folded). Then the rest of the sweeps with the chosen anchors, their
+    # lengths taken from the untangled grid.
+    first_layer = wall_layer_anchors(grid, layers="first")
+    first_layer[fixed] = -1
+    total = int(kwargs["sweeps"])  # type: ignore[call-overload]
+    xy2, done, runs = xy0, 0, []
+    while done < total:
+        step = min(UNTANGLE_SWEEPS, total - done)
+        xy2, r = smooth_nodes(xy2, cells, fixed, **{**kwargs, "anchor": first_layer, "sweeps": step})  # type: ignore[arg-type]
+        runs.append(r)
+        done += step
+        if not _tangled(grid.with_nodes(xy2)):
+            break
+    if done < total:
+        xy2, r = smooth_nodes(xy2, cells, fixed, **{**kwargs, "anchor": anchor, "sweeps": total - done})  # type: ignore[arg-type]
+        runs.append(r)
+    out2 = grid.with_nodes(xy2)
+    if _tangled(out2):
+        return out, rep
+    last = runs[-1]
+    return out2, SmoothReport(sum(r.sweeps for r in runs), last.converged, last.last_change,
+                              sum(r.rejected for r in runs), sum(r.halved for r in runs), last.n_free,
+                              last.n_irregular, runs[0].floor_jacobian, runs[0].floor_scaled)
+
+
+#: Sweeps per round of the untangling phase of :func:`smooth_grid` (first layer anchored only).
+UNTANGLE_SWEEPS = 50
+
+
+def _tangled(grid: MultiBlockGrid) -> bool:
+    """Has any cell a corner Jacobian <= 0?"""
+    from .quality import corner_jacobians
+
+    return any(float(corner_jacobians(x)[0].min()) <= 0 for x in grid.blocks)
