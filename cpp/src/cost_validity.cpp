@@ -58,72 +58,156 @@ double strip_min_area(const CostModel& m, const double* x, int64_t b, int pair, 
 }
 
 namespace {
+// A uniform grid over a set of segments: cell -> the segments whose bounding box touches it.
+// Cell indices are clamped to the grid, which keeps them monotone in the coordinate, so the
+// pair rule below stays exact for segments outside the grid's box.
+struct SegmentGrid {
+  double lo[2], hx, hy;
+  int64_t nx, ny;
+  std::vector<int64_t> start, segs, range;  // range: 4 cell indices per listed segment
+  int64_t cell(double v, int a) const {
+    double r = (v - lo[a]) / (a ? hy : hx);
+    return std::clamp<int64_t>(int64_t(r), 0, (a ? ny : nx) - 1);
+  }
+};
+
+// Segment sg (curve sg / (p-1), its segment sg % (p-1)) starts at the returned point.
+inline const double* seg_at(const double* x, int64_t p, int64_t sg) { return x + ((sg / (p - 1)) * p + sg % (p - 1)) * 2; }
+
+// The grid of `list` (segment ids) over box lo..hi with cells of about h, at most 4096 a side.
+SegmentGrid build_grid(const double* x, int64_t p, const std::vector<int64_t>& list, const double* lo,
+                       const double* hi, double h) {
+  SegmentGrid g;
+  g.lo[0] = lo[0];
+  g.lo[1] = lo[1];
+  g.nx = std::clamp<int64_t>(int64_t((hi[0] - lo[0]) / h) + 1, 1, 4096);
+  g.ny = std::clamp<int64_t>(int64_t((hi[1] - lo[1]) / h) + 1, 1, 4096);
+  g.hx = (hi[0] - lo[0]) / double(g.nx) + 1e-300;
+  g.hy = (hi[1] - lo[1]) / double(g.ny) + 1e-300;
+  const size_t n = list.size();
+  g.start.assign(size_t(g.nx * g.ny + 1), 0);
+  g.range.resize(4 * n);
+  for (size_t k = 0; k < n; ++k) {
+    const double* a = seg_at(x, p, list[k]);
+    int64_t* r = &g.range[4 * k];
+    r[0] = g.cell(std::min(a[0], a[2]), 0);
+    r[1] = g.cell(std::max(a[0], a[2]), 0);
+    r[2] = g.cell(std::min(a[1], a[3]), 1);
+    r[3] = g.cell(std::max(a[1], a[3]), 1);
+    for (int64_t ii = r[0]; ii <= r[1]; ++ii)
+      for (int64_t jj = r[2]; jj <= r[3]; ++jj) ++g.start[ii * g.ny + jj + 1];
+  }
+  for (size_t k = 1; k < g.start.size(); ++k) g.start[k] += g.start[k - 1];
+  std::vector<int64_t> fill(g.start.begin(), g.start.end() - 1);
+  g.segs.resize(size_t(g.start.back()));
+  for (size_t k = 0; k < n; ++k) {
+    const int64_t* r = &g.range[4 * k];
+    for (int64_t ii = r[0]; ii <= r[1]; ++ii)
+      for (int64_t jj = r[2]; jj <= r[3]; ++jj) g.segs[fill[ii * g.ny + jj]++] = int64_t(k);
+  }
+  return g;
+}
+
+// Calls visit(k1, k2) (indices into the grid's list) once for every pair of listed segments
+// whose boxes share a cell and of which at least one is `wanted` (all, without a filter), in
+// the cell holding the low corner of their boxes' overlap (cell() is monotone, so that cell is
+// the larger of the two low cells in each direction). visit returns false to stop.
+template <class Visit>
+bool visit_pairs(const SegmentGrid& g, const std::vector<char>* wanted, Visit visit) {
+  const int64_t* rg = g.range.data();
+  auto here = [&](int64_t k1, int64_t k2, int64_t ci, int64_t cj) {
+    return std::max(rg[4 * k1], rg[4 * k2]) == ci && std::max(rg[4 * k1 + 2], rg[4 * k2 + 2]) == cj;
+  };
+  for (int64_t key = 0; key < g.nx * g.ny; ++key) {
+    const int64_t ci = key / g.ny, cj = key % g.ny, b = g.start[key], e = g.start[key + 1];
+    for (int64_t u = b; u < e; ++u) {
+      const int64_t k1 = g.segs[u];
+      if (wanted == nullptr) {
+        for (int64_t v = u + 1; v < e; ++v)
+          if (here(k1, g.segs[v], ci, cj) && !visit(k1, g.segs[v])) return false;
+      } else if ((*wanted)[k1]) {
+        // pairs of two wanted segments once (v after u), a wanted one with any other always
+        for (int64_t v = b; v < e; ++v) {
+          const int64_t k2 = g.segs[v];
+          if (v == u || ((*wanted)[k2] && v < u)) continue;
+          if (here(k1, k2, ci, cj) && !visit(k1, k2)) return false;
+        }
+      }
+    }
+  }
+  return true;
+}
+
 // With `curves`, every crossing is counted and both curves of each are appended to it.
+// Two grids, so that a far field many times the size of the elements does not put thousands of
+// the short segments near the walls into one cell: the short segments (box side at most 4 times
+// the fine cell) in a fine grid, every segment in a coarse one where only the pairs with a long
+// segment are tested. Every pair of segments whose boxes overlap is tested exactly once.
 int64_t count_crossings(const CostModel& m, const double* x, bool stop_at_first, std::vector<int64_t>* curves = nullptr) {
   const int64_t nc = m.nc(), p = m.p(), ns = nc * (p - 1);
+  if (ns <= 0) return 0;
+  std::vector<double> ext(static_cast<size_t>(ns));
   double lo[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   double hi[2] = {-lo[0], -lo[1]};
   double total_len = 0.0;
-  for (int64_t k = 0; k < nc * p; ++k)
-    for (int a = 0; a < 2; ++a) {
-      lo[a] = std::min(lo[a], x[2 * k + a]);
-      hi[a] = std::max(hi[a], x[2 * k + a]);
+  for (int64_t sg = 0; sg < ns; ++sg) {
+    const double* a = seg_at(x, p, sg);
+    ext[sg] = std::max(std::fabs(a[2] - a[0]), std::fabs(a[3] - a[1]));
+    total_len += std::hypot(a[2] - a[0], a[3] - a[1]);
+    for (int k = 0; k < 2; ++k) {
+      lo[k] = std::min({lo[k], a[k], a[k + 2]});
+      hi[k] = std::max({hi[k], a[k], a[k + 2]});
     }
-  for (int64_t c = 0; c < nc; ++c) total_len += m.length(x, c);
-  // about one cell per segment, cells no smaller than the mean segment length
-  double area = std::max((hi[0] - lo[0]) * (hi[1] - lo[1]), 1e-300);
-  double h = std::max({std::sqrt(area / double(ns)), total_len / double(ns), 1e-300});
-  int64_t nx = std::clamp<int64_t>(int64_t((hi[0] - lo[0]) / h) + 1, 1, 4096);
-  int64_t ny = std::clamp<int64_t>(int64_t((hi[1] - lo[1]) / h) + 1, 1, 4096);
-  double hx = (hi[0] - lo[0]) / double(nx) + 1e-300, hy = (hi[1] - lo[1]) / double(ny) + 1e-300;
-  auto cell = [&](double v, int a) {
-    double r = (v - lo[a]) / (a ? hy : hx);
-    return std::clamp<int64_t>(int64_t(r), 0, (a ? ny : nx) - 1);
-  };
-  // uniform grid as compressed rows: cell -> segments whose bounding box touches it
-  auto cells_of = [&](int64_t sg, int64_t* r) {
-    const double* a = x + ((sg / (p - 1)) * p + sg % (p - 1)) * 2;
-    r[0] = cell(std::min(a[0], a[2]), 0);
-    r[1] = cell(std::max(a[0], a[2]), 0);
-    r[2] = cell(std::min(a[1], a[3]), 1);
-    r[3] = cell(std::max(a[1], a[3]), 1);
-  };
-  std::vector<int64_t> start(size_t(nx * ny + 1), 0), range(size_t(4 * ns));
-  for (int64_t sg = 0; sg < ns; ++sg) {
-    int64_t* r = &range[4 * sg];
-    cells_of(sg, r);
-    for (int64_t ii = r[0]; ii <= r[1]; ++ii)
-      for (int64_t jj = r[2]; jj <= r[3]; ++jj) ++start[ii * ny + jj + 1];
   }
-  for (size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
-  std::vector<int64_t> fill(start.begin(), start.end() - 1), segs(size_t(start.back()));
+  std::vector<double> sorted_ext(ext);
+  std::nth_element(sorted_ext.begin(), sorted_ext.begin() + ns / 2, sorted_ext.end());
+  const double h_med = std::max(sorted_ext[size_t(ns / 2)], 1e-300);
+  // fine grid: the short segments' box, about 1/4 cell per short segment at most
+  std::vector<int64_t> shorts, all(static_cast<size_t>(ns));
+  double slo[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  double shi[2] = {-slo[0], -slo[1]};
   for (int64_t sg = 0; sg < ns; ++sg) {
-    const int64_t* r = &range[4 * sg];
-    for (int64_t ii = r[0]; ii <= r[1]; ++ii)
-      for (int64_t jj = r[2]; jj <= r[3]; ++jj) segs[fill[ii * ny + jj]++] = sg;
+    all[sg] = sg;
+    if (ext[sg] > 4.0 * h_med) continue;
+    const double* a = seg_at(x, p, sg);
+    for (int k = 0; k < 2; ++k) {
+      slo[k] = std::min({slo[k], a[k], a[k + 2]});
+      shi[k] = std::max({shi[k], a[k], a[k + 2]});
+    }
   }
+  const double sarea = std::max((shi[0] - slo[0]) * (shi[1] - slo[1]), 0.0);
+  double hf = std::max(h_med, std::sqrt(sarea / (4.0 * double(ns))));
+  hf = std::max(hf, std::max(shi[0] - slo[0], shi[1] - slo[1]) / 4096.0);
+  std::vector<char> is_short(size_t(ns), 0);
+  for (int64_t sg = 0; sg < ns; ++sg)
+    if (ext[sg] <= 4.0 * hf) {
+      is_short[sg] = 1;
+      shorts.push_back(sg);
+    }
   int64_t count = 0;
-  for (int64_t key = 0; key < nx * ny; ++key) {
-    int64_t ci = key / ny, cj = key % ny;
-    for (int64_t u = start[key]; u < start[key + 1]; ++u)
-      for (int64_t v = u + 1; v < start[key + 1]; ++v) {
-        int64_t s1 = segs[u], s2 = segs[v];
-        const double* a = x + ((s1 / (p - 1)) * p + s1 % (p - 1)) * 2;
-        const double* c = x + ((s2 / (p - 1)) * p + s2 % (p - 1)) * 2;
-        // count each pair once: in the cell holding the low corner of the bbox overlap (cell()
-        // is monotone, so that cell is the larger of the two low cells in each direction)
-        if (std::max(range[4 * s1], range[4 * s2]) != ci || std::max(range[4 * s1 + 2], range[4 * s2 + 2]) != cj)
-          continue;
-        if (segments_cross(a, a + 2, c, c + 2)) {
-          ++count;
-          if (curves != nullptr) {
-            curves->push_back(s1 / (p - 1));
-            curves->push_back(s2 / (p - 1));
-          } else if (stop_at_first) {
-            return count;
-          }
-        }
-      }
+  auto test = [&](int64_t s1, int64_t s2) {
+    const double* a = seg_at(x, p, s1);
+    const double* c = seg_at(x, p, s2);
+    if (!segments_cross(a, a + 2, c, c + 2)) return true;
+    ++count;
+    if (curves != nullptr) {
+      curves->push_back(s1 / (p - 1));
+      curves->push_back(s2 / (p - 1));
+    }
+    return curves != nullptr || !stop_at_first;
+  };
+  if (!shorts.empty()) {
+    const SegmentGrid fine = build_grid(x, p, shorts, slo, shi, hf);
+    if (!visit_pairs(fine, nullptr, [&](int64_t k1, int64_t k2) { return test(shorts[k1], shorts[k2]); })) return count;
+  }
+  if (int64_t(shorts.size()) < ns) {
+    // coarse grid as before: about one cell per segment, cells no smaller than the mean length
+    const double area = std::max((hi[0] - lo[0]) * (hi[1] - lo[1]), 1e-300);
+    const double h = std::max({std::sqrt(area / double(ns)), total_len / double(ns), 1e-300});
+    const SegmentGrid coarse = build_grid(x, p, all, lo, hi, h);
+    std::vector<char> is_long(static_cast<size_t>(ns));
+    for (int64_t sg = 0; sg < ns; ++sg) is_long[sg] = !is_short[sg];
+    visit_pairs(coarse, &is_long, [&](int64_t k1, int64_t k2) { return test(k1, k2); });
   }
   return count;
 }

@@ -121,8 +121,39 @@ static void test_invalid_curves() {
   CHECK((mbtopo::invalid_curves(m, x.data()) == std::vector<int64_t>{0, 2}));
 }
 
+// The grid crossing count equals the count over every pair of segments, on a patch whose
+// interior points are scattered (many crossings) and whose outer curves are stretched far
+// out (long segments: the two-level search).
+static void test_crossing_count_against_all_pairs() {
+  const int64_t p = 6, n = 8;
+  mbtopo::CostModel m(patch(n, p));
+  std::vector<double> x = m.arrays().points;
+  mbtopo::Rng rng(11);
+  for (int64_t c = 0; c < m.nc(); ++c)
+    for (int64_t j = 0; j < p; ++j) {
+      double* q = &x[(c * p + j) * 2];
+      if (m.interior(c) && j > 0 && j + 1 < p) {
+        q[0] += 0.6 * rng.symmetric();
+        q[1] += 0.6 * rng.symmetric();
+      } else if (!m.interior(c)) {
+        q[0] = 4.0 + 60.0 * (q[0] - 4.0);
+        q[1] = 4.0 + 60.0 * (q[1] - 4.0);
+      }
+    }
+  const int64_t ns = m.nc() * (p - 1);
+  int64_t brute = 0;
+  auto at = [&](int64_t sg) { return &x[((sg / (p - 1)) * p + sg % (p - 1)) * 2]; };
+  for (int64_t s1 = 0; s1 < ns; ++s1)
+    for (int64_t s2 = s1 + 1; s2 < ns; ++s2)
+      if (mbtopo::segments_cross(at(s1), at(s1) + 2, at(s2), at(s2) + 2)) ++brute;
+  CHECK(brute > 20);
+  CHECK(mbtopo::diagnose(m, x.data()).crossings == brute);
+  CHECK(!mbtopo::is_valid(m, x.data()));
+}
+
 int main() {
   mbtopo::CostWeights w{1e-2, 1.0, 1e-2, false};
+  test_crossing_count_against_all_pairs();
   test_segments_cross();
   test_invalid_curves();
   {
