@@ -4,7 +4,7 @@ For each case of ``tests/test_autotopo_generate.py``: ``generate(p)``, then
 ``optimise(Weights(), method="lbfgs", slide_boundary=True)`` (the settings of
 ``tests/test_autotopo_targets.py``); prints a markdown table (blocks, free-vertex valences,
 corner angles at non-singular vertices before -> after, mean abs(theta - 90) at 4-valent
-vertices, C_t, times) and, with ``--figures``, writes ``docs/figures/autotopo_<case>.png``
+vertices, C_t, CPU times) and, with ``--figures``, writes ``docs/figures/autotopo_<case>.png``
 (before | after). Run with ``python benchmarks/measure_autotopo.py`` (never by the tests).
 """
 
@@ -36,17 +36,18 @@ def main() -> None:
     ap.add_argument("-p", type=int, default=6)
     ap.add_argument("--cases", default=",".join(sorted(CASES)))
     ap.add_argument("--figures", action="store_true")
+    ap.add_argument("--no-cleanup", action="store_true", help="generate(cleanup=False): the layout before the clean-up")
     a = ap.parse_args()
     print("| case | blocks | free valences | generate | corners before: min / max / outside [30,150] / mean4 "
           "| after | C_t before -> after | processing |")
     print("|---|---|---|---|---|---|---|---|")
     for name in a.cases.split(","):
         dom = CASES[name]()
-        t0 = time.perf_counter()
-        topo = generate(dom, p=a.p)
-        t1 = time.perf_counter()
+        t0 = time.process_time()
+        topo = generate(dom, p=a.p, cleanup=not a.no_cleanup)
+        t1 = time.process_time()
         res = process(topo)
-        t2 = time.perf_counter()
+        t2 = time.process_time()
         f0, f1 = corner_figures(topo), corner_figures(res.topology)
         val = valence_histogram(topo, "free")
         print(f"| {name} | {topo.n_blocks} | {val} | {t1 - t0:.2f} s | {_fmt(f0)} | {_fmt(f1)} "

@@ -236,6 +236,17 @@ AUTOTOPO_CHORD_PULL = 0.25
 #: mean moved per sweep (a move that would make a convex block non-convex is undone).
 AUTOTOPO_SMOOTH_ITERATIONS = 20
 AUTOTOPO_SMOOTH_RELAX = 0.5
+#: After the Laplacian sweeps, as many angle-based sweeps (Zhou & Shimada 2000).
+AUTOTOPO_SMOOTH_ANGLE = True
+#: Valence clean-up of the block layout (mbtopo.topology.generate.cleanup): a doublet removal,
+#: diamond collapse or edge swap is taken only if every new or moved block keeps its corners
+#: within these (degrees, on straight sides, before smoothing). Wider than the dissolving bounds:
+#: the Laplacian smoothing that follows evens the corners out.
+AUTOTOPO_CLEANUP_MIN_DEG = 20.0
+AUTOTOPO_CLEANUP_MAX_DEG = 160.0
+#: Laplacian smoothings of the layout between clean-up passes (an operation blocked by the corner
+#: bounds is tried again after each), stopping early when a pass changes nothing.
+AUTOTOPO_CLEANUP_SMOOTH_PASSES = 3
 #: Rounds of boundary recovery (splitting a missing wall or wake edge) before giving up.
 AUTOTOPO_RECOVERY_ROUNDS = 30
 

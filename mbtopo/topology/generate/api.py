@@ -12,6 +12,7 @@ from ...medial import medial_axis
 from ..build import from_blocks
 from ..model import Topology
 from .boundary import place_on_loop, size_at
+from .cleanup import cleanup_layout
 from .olayer import o_layer_rings
 from .dissolve import dissolve_lines
 from .quads import chord_split, pair_triangles, split_faces
@@ -37,7 +38,8 @@ def _wake_points(w_start: np.ndarray, w_end: np.ndarray, bpts: np.ndarray, bh: n
 
 
 def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = False,
-             min_gap_blocks: int = 1, density: float = 1.0, dissolve: bool = True) -> Topology:
+             min_gap_blocks: int = 1, density: float = 1.0, dissolve: bool = True,
+             cleanup: bool = True) -> Topology:
     """Automatic, valid, conforming all-quad block topology of ``domain``.
 
     The medial axis gives the local feature size and the gap widths; wall vertices are placed
@@ -64,6 +66,10 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
         Merge rows of blocks across lines of edges through 4-valent vertices while the merged
         blocks keep good corners (ALGORITHMS.md §4.2 rule 7). Not done when
         ``min_gap_blocks > 1``: it would merge the layers asked for across the gaps.
+    cleanup : bool
+        Remove doublets, collapse diamonds and swap edges while that lowers the number of
+        singular vertices (``cleanup.cleanup_layout``), before smoothing. Not done when
+        ``min_gap_blocks > 1``.
 
     Returns
     -------
@@ -170,13 +176,18 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
         if made is None:
             continue
         vx, blocks = made
-        keep = _protected(domain, xy, vl, vs, vx, cset, walls)
-        for smoothed in (True, False):
+        layouts = [(vx, blocks, _protected(domain, xy, vl, vs, vx, cset, walls))]
+        if cleanup and min_gap_blocks == 1:  # the clean-up would also thin the layers asked for
+            vc, bc, renum = cleanup_layout(*layouts[0])
+            layouts.insert(0, (vc, bc, {int(renum[v]) for v in layouts[0][2]}))
+        for (vx, blocks, keep), smoothed in ((lay, sm) for lay in layouts for sm in (True, False)):
             vb = vx
             if smoothed:
                 fixed = np.zeros(len(vx), dtype=bool)
                 fixed[list(keep | _boundary_vertices(blocks))] = True
                 vb = smooth_vertices(vx, blocks, fixed)
+                if constants.AUTOTOPO_SMOOTH_ANGLE:
+                    vb = smooth_vertices(vb, blocks, fixed, method="angle")
             curves: dict[tuple[int, int], np.ndarray] = {}
             vd, bd = vb, blocks
             if merge:

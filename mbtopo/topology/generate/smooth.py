@@ -1,4 +1,4 @@
-"""Laplacian smoothing of the free vertices of a quad block layout, keeping every block convex."""
+"""Smoothing of the free vertices of a quad block layout (Laplacian or angle-based), keeping every block convex."""
 
 from __future__ import annotations
 
@@ -17,13 +17,60 @@ def _convex(xy: np.ndarray, blocks: np.ndarray) -> np.ndarray:
     return ((a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]) > 0).all(axis=1)
 
 
-def smooth_vertices(xy: np.ndarray, blocks: np.ndarray, fixed: np.ndarray,
-                    iterations: int | None = None) -> np.ndarray:
-    """Move every free vertex towards the mean of its edge neighbours, block by block safely.
+def _worst_dev(xy: np.ndarray, blocks: np.ndarray) -> np.ndarray:
+    """Per block: the largest abs(corner - 90) in degrees (on straight sides)."""
+    q = xy[blocks]
+    a = np.roll(q, -1, axis=1) - q
+    b = np.roll(q, 1, axis=1) - q
+    ang = np.degrees(np.mod(np.arctan2(a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0], (a * b).sum(axis=-1)), 2 * np.pi))
+    return np.abs(ang - 90.0).max(axis=1)
 
-    ``AUTOTOPO_SMOOTH_ITERATIONS`` sweeps, each moving a vertex ``AUTOTOPO_SMOOTH_RELAX`` of the
-    way; a move is undone where it would make a block that was convex non-convex. Vertices
-    with ``fixed`` (walls, wakes, far field) never move.
+
+def _angle_rows(blocks: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """For every edge ``n-m`` seen from ``n`` and both of its blocks: (n, m, a), ``a`` the other
+    neighbour of ``m`` in that block; sorted so that the two rows of an edge are adjacent."""
+    rows = []
+    for k in range(4):
+        n, a = blocks[:, k], blocks[:, (k + 2) % 4]
+        rows.append(np.column_stack([n, blocks[:, (k + 1) % 4], a]))
+        rows.append(np.column_stack([n, blocks[:, (k + 3) % 4], a]))
+    r = np.vstack(rows)
+    r = r[np.lexsort((r[:, 1], r[:, 0]))]
+    pair = (r[:-1, 0] == r[1:, 0]) & (r[:-1, 1] == r[1:, 1])
+    i = np.flatnonzero(pair)
+    return r[i, 0], r[i, 1], np.column_stack([r[i, 2], r[i + 1, 2]])
+
+
+def _angle_targets(xy: np.ndarray, n: np.ndarray, m: np.ndarray, ab: np.ndarray) -> np.ndarray:
+    """Zhou & Shimada (2000): each edge ``n-m`` turned about ``m`` onto the bisector of the angle
+    at ``m`` between its two other block edges (``ab``), its length kept; the mean per ``n``."""
+    ua = xy[ab[:, 0]] - xy[m]
+    ub = xy[ab[:, 1]] - xy[m]
+    d = xy[n] - xy[m]
+    length = np.hypot(*d.T)
+    t0 = np.arctan2(ua[:, 1], ua[:, 0])
+    tb = np.mod(np.arctan2(ub[:, 1], ub[:, 0]) - t0, 2 * np.pi)
+    td = np.mod(np.arctan2(d[:, 1], d[:, 0]) - t0, 2 * np.pi)
+    # the bisector of the one of the two angles between the other edges that holds n
+    t = t0 + 0.5 * tb + np.where(td < tb, 0.0, np.pi)
+    bis = np.column_stack([np.cos(t), np.sin(t)])
+    s = np.zeros_like(xy)
+    c = np.zeros(len(xy))
+    np.add.at(s, n, xy[m] + length[:, None] * bis)
+    np.add.at(c, n, 1.0)
+    return s / np.maximum(c, 1.0)[:, None]
+
+
+def smooth_vertices(xy: np.ndarray, blocks: np.ndarray, fixed: np.ndarray,
+                    iterations: int | None = None, method: str = "laplacian") -> np.ndarray:
+    """Move every free vertex towards a target position, block by block safely.
+
+    ``method="laplacian"``: the target is the mean of the vertex's edge neighbours;
+    ``"angle"``: the angle-based target of Zhou & Shimada (2000), which evens out the corner
+    angles instead of the edge lengths (each edge turned onto the bisector of the angle at
+    its other end). ``AUTOTOPO_SMOOTH_ITERATIONS`` sweeps, each moving a vertex
+    ``AUTOTOPO_SMOOTH_RELAX`` of the way; a move is undone where it would make a block that
+    was convex non-convex. Vertices with ``fixed`` (walls, wakes, far field) never move.
 
     Examples
     --------
@@ -33,7 +80,11 @@ def smooth_vertices(xy: np.ndarray, blocks: np.ndarray, fixed: np.ndarray,
     >>> fixed = np.ones(9, bool); fixed[4] = False
     >>> bool(np.hypot(*(smooth_vertices(xy, blk, fixed)[4] - [1, 1])) < 0.05)
     True
+    >>> bool(np.hypot(*(smooth_vertices(xy, blk, fixed, method="angle")[4] - [1, 1])) < 0.05)
+    True
     """
+    if method not in ("laplacian", "angle"):
+        raise ValueError(f"smooth_vertices: method must be 'laplacian' or 'angle', not {method!r}")
     n_it = constants.AUTOTOPO_SMOOTH_ITERATIONS if iterations is None else iterations
     out = xy.copy()
     e = np.vstack([blocks[:, [0, 1]], blocks[:, [1, 2]], blocks[:, [2, 3]], blocks[:, [3, 0]]])
@@ -43,16 +94,23 @@ def smooth_vertices(xy: np.ndarray, blocks: np.ndarray, fixed: np.ndarray,
     # blocks at each vertex, for undoing a move
     vb = np.repeat(np.arange(len(blocks)), 4)
     vv = blocks.ravel()
+    rows = _angle_rows(blocks) if method == "angle" else None
     for _ in range(n_it):
-        s = np.zeros_like(out)
-        np.add.at(s, e[:, 0], out[e[:, 1]])
-        np.add.at(s, e[:, 1], out[e[:, 0]])
-        target = s / np.maximum(deg, 1.0)[:, None]
+        if rows is not None:
+            target = _angle_targets(out, *rows)
+        else:
+            s = np.zeros_like(out)
+            np.add.at(s, e[:, 0], out[e[:, 1]])
+            np.add.at(s, e[:, 1], out[e[:, 0]])
+            target = s / np.maximum(deg, 1.0)[:, None]
         was = _convex(out, blocks)
+        dev = _worst_dev(out, blocks) if rows is not None else None
         new = out.copy()
         new[free] += constants.AUTOTOPO_SMOOTH_RELAX * (target[free] - out[free])
         for _ in range(8):
             bad = was & ~_convex(new, blocks)
+            if dev is not None:  # angle-based: no block's worst corner may get worse
+                bad |= _worst_dev(new, blocks) > dev + 1e-9
             if not bad.any():
                 break
             undo = np.zeros(len(xy), dtype=bool)
