@@ -236,14 +236,24 @@ AUTOTOPO_CHORD_PULL = 0.25
 #: mean moved per sweep (a move that would make a convex block non-convex is undone).
 AUTOTOPO_SMOOTH_ITERATIONS = 20
 AUTOTOPO_SMOOTH_RELAX = 0.5
-#: After the Laplacian sweeps, as many angle-based sweeps (Zhou & Shimada 2000).
-AUTOTOPO_SMOOTH_ANGLE = True
+#: ... then this many gradient steps on the corner energy (sum of (corner - goal)^2, method
+#: "corners"), each of this fraction of (shortest edge)^2 times the gradient: measured on the
+#: issue 5 cases, 50 steps of 0.1 gave the best corners after processing (30 and 100 steps or a
+#: step of 0.3 were no better; the Zhou & Shimada angle-based target was worse,
+#: docs/automatic-topology.md).
+AUTOTOPO_SMOOTH_CORNER_ITERATIONS = 50
+AUTOTOPO_SMOOTH_CORNER_STEP = 0.1
 #: Valence clean-up of the block layout (mbtopo.topology.generate.cleanup): a doublet removal,
 #: diamond collapse or edge swap is taken only if every new or moved block keeps its corners
 #: within these (degrees, on straight sides, before smoothing). Wider than the dissolving bounds:
 #: the Laplacian smoothing that follows evens the corners out.
 AUTOTOPO_CLEANUP_MIN_DEG = 20.0
 AUTOTOPO_CLEANUP_MAX_DEG = 160.0
+#: A diamond collapse that keeps the irregularity (it moves two 3-valent vertices onto the
+#: block's other two corners, one block fewer) is taken only if every changed block keeps its
+#: corners within these: the processing targets' range.
+AUTOTOPO_CLEANUP_NEUTRAL_MIN_DEG = 30.0
+AUTOTOPO_CLEANUP_NEUTRAL_MAX_DEG = 150.0
 #: Laplacian smoothings of the layout between clean-up passes (an operation blocked by the corner
 #: bounds is tried again after each), stopping early when a pass changes nothing.
 AUTOTOPO_CLEANUP_SMOOTH_PASSES = 3

@@ -186,8 +186,7 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
                 fixed = np.zeros(len(vx), dtype=bool)
                 fixed[list(keep | _boundary_vertices(blocks))] = True
                 vb = smooth_vertices(vx, blocks, fixed)
-                if constants.AUTOTOPO_SMOOTH_ANGLE:
-                    vb = smooth_vertices(vb, blocks, fixed, method="angle")
+                vb = smooth_vertices(vb, blocks, fixed, method="corners")
             curves: dict[tuple[int, int], np.ndarray] = {}
             vd, bd = vb, blocks
             if merge:

@@ -107,7 +107,7 @@ class _Layout:
         pts = self.xy if xy is None else xy
         lo, hi = constants.AUTOTOPO_CLEANUP_MIN_DEG, constants.AUTOTOPO_CLEANUP_MAX_DEG
         if strict:
-            lo, hi = NEUTRAL_LO, NEUTRAL_HI
+            lo, hi = constants.AUTOTOPO_CLEANUP_NEUTRAL_MIN_DEG, constants.AUTOTOPO_CLEANUP_NEUTRAL_MAX_DEG
         for q in quads:
             if len(set(q)) != 4:
                 return False
@@ -132,8 +132,6 @@ class _Layout:
 
 
 Gain = tuple[int, int]
-NEUTRAL = True
-NEUTRAL_LO, NEUTRAL_HI = 30.0, 150.0
 
 
 def _better(g: Gain, offset: Gain = (0, 0)) -> bool:
@@ -164,8 +162,12 @@ def _doublet(lay: _Layout, v: int, offset: Gain = (0, 0)) -> Gain | None:
     return g
 
 
-def _diamond(lay: _Layout, b: int, offset: Gain = (0, 0)) -> Gain | None:
-    """Collapse block ``b`` along a diagonal joining a 3-valent free corner to its opposite corner."""
+def _diamond(lay: _Layout, b: int, offset: Gain = (0, 0), neutral: bool = False) -> Gain | None:
+    """Collapse block ``b`` along a diagonal joining a 3-valent free corner to its opposite corner.
+
+    Only if that lowers the irregularity, or with ``neutral`` if it keeps it (and the sum of
+    squares) and the changed blocks keep their corners in the narrower neutral bounds.
+    """
     q = lay.blocks[b]
     if q is None:
         return None
@@ -182,8 +184,8 @@ def _diamond(lay: _Layout, b: int, offset: Gain = (0, 0)) -> Gain | None:
         others = sorted((lay.vblocks[a] | lay.vblocks[c]) - {b})
         new = [[a if v == c else v for v in lay.blocks[o]] for o in others]  # type: ignore[union-attr]
         g = lay.gain([b, *others], new, {c})
-        neutral = not _better(g, offset)
-        if neutral and not (NEUTRAL and g[0] + offset[0] <= 0 and g[1] + offset[1] <= 0):
+        strict = not _better(g, offset)
+        if strict and not (neutral and g[0] + offset[0] <= 0 and g[1] + offset[1] <= 0):
             continue
         moved = a not in lay.fixed
         changed = new if moved else [n for n, o in zip(new, others) if c in lay.blocks[o]]  # type: ignore[operator]
@@ -194,7 +196,7 @@ def _diamond(lay: _Layout, b: int, offset: Gain = (0, 0)) -> Gain | None:
         for pos in spots:
             xy = lay.xy.copy()
             xy[a] = pos
-            if lay.good(changed, xy, neutral) and abs(sum(_angles(xy[n])[n.index(a)] for n in new) - full) < 1e-6:
+            if lay.good(changed, xy, strict) and abs(sum(_angles(xy[n])[n.index(a)] for n in new) - full) < 1e-6:
                 lay.xy[a] = pos
                 lay.replace([b, *others], new)
                 return g
@@ -258,7 +260,7 @@ def _swap_then(lay: _Layout, u: int, v: int) -> Gain | None:
 
 
 def cleanup_layout(xy: np.ndarray, blocks: np.ndarray, fixed: set[int], max_rounds: int = 50,
-                   lookahead: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                   lookahead: bool = True, neutral: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Doublet removal, diamond collapse and edge swaps while they lower the irregularity.
 
     Parameters
@@ -310,6 +312,9 @@ def cleanup_layout(xy: np.ndarray, blocks: np.ndarray, fixed: set[int], max_roun
                 for u, v in edges:
                     if u in lay.vblocks and v in lay.vblocks and v in lay.nbrs(u):
                         changed += _swap_then(lay, u, v) is not None
+            if neutral:  # one block fewer, same irregularity: after the operations that lower it
+                for b in range(len(lay.blocks)):
+                    changed += _diamond(lay, b, neutral=True) is not None
             total += changed
             if not changed:
                 break

@@ -1,4 +1,4 @@
-"""Smoothing of the free vertices of a quad block layout (Laplacian or angle-based), keeping every block convex."""
+"""Smoothing of the free vertices of a quad block layout (Laplacian, angle-based, corner energy), keeping every block convex."""
 
 from __future__ import annotations
 
@@ -17,13 +17,47 @@ def _convex(xy: np.ndarray, blocks: np.ndarray) -> np.ndarray:
     return ((a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]) > 0).all(axis=1)
 
 
-def _worst_dev(xy: np.ndarray, blocks: np.ndarray) -> np.ndarray:
-    """Per block: the largest abs(corner - 90) in degrees (on straight sides)."""
+def _corners(xy: np.ndarray, blocks: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per block corner: the angle (radians, CCW interior) and the vectors to the next and previous corner."""
     q = xy[blocks]
     a = np.roll(q, -1, axis=1) - q
     b = np.roll(q, 1, axis=1) - q
-    ang = np.degrees(np.mod(np.arctan2(a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0], (a * b).sum(axis=-1)), 2 * np.pi))
-    return np.abs(ang - 90.0).max(axis=1)
+    return np.mod(np.arctan2(a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0], (a * b).sum(axis=-1)), 2 * np.pi), a, b
+
+
+def _worst_dev(xy: np.ndarray, blocks: np.ndarray) -> np.ndarray:
+    """Per block: the largest abs(corner - 90) in degrees (on straight sides)."""
+    return np.abs(np.degrees(_corners(xy, blocks)[0]) - 90.0).max(axis=1)
+
+
+def _corner_goal(xy: np.ndarray, blocks: np.ndarray, fixed: np.ndarray) -> np.ndarray:
+    """Per block corner, the angle it should have: its vertex's full angle (2 pi at a free vertex,
+    the corners' present sum at a fixed one) shared equally by the blocks there."""
+    ang = _corners(xy, blocks)[0]
+    tot = np.zeros(len(xy))
+    cnt = np.zeros(len(xy))
+    np.add.at(tot, blocks.ravel(), ang.ravel())
+    np.add.at(cnt, blocks.ravel(), 1.0)
+    return (np.where(fixed, tot, 2 * np.pi) / np.maximum(cnt, 1.0))[blocks]
+
+
+def _corner_step(xy: np.ndarray, blocks: np.ndarray, goal: np.ndarray) -> np.ndarray:
+    """A gradient step on sum (corner - goal)^2, per vertex scaled by its shortest edge squared
+    (the gradient of an angle goes as 1 / length) and at most a fifth of that edge long."""
+    ang, a, b = _corners(xy, blocks)
+    r = 2.0 * (ang - goal)[..., None]
+    la, lb = (a * a).sum(axis=-1), (b * b).sum(axis=-1)
+    ga = np.stack([a[..., 1], -a[..., 0]], axis=-1) / la[..., None]  # d angle / d (next corner)
+    gb = np.stack([-b[..., 1], b[..., 0]], axis=-1) / lb[..., None]  # d angle / d (previous corner)
+    g = np.zeros_like(xy)
+    np.add.at(g, np.roll(blocks, -1, axis=1).ravel(), (r * ga).reshape(-1, 2))
+    np.add.at(g, np.roll(blocks, 1, axis=1).ravel(), (r * gb).reshape(-1, 2))
+    np.add.at(g, blocks.ravel(), (-r * (ga + gb)).reshape(-1, 2))
+    short = np.full(len(xy), np.inf)
+    np.minimum.at(short, blocks.ravel(), np.minimum(la, lb).ravel())
+    short[~np.isfinite(short)] = 0.0
+    step = -constants.AUTOTOPO_SMOOTH_CORNER_STEP * short[:, None] * g
+    return step / np.maximum(1.0, np.hypot(*step.T) / (0.2 * np.sqrt(short) + 1e-300))[:, None]
 
 
 def _angle_rows(blocks: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -68,9 +102,13 @@ def smooth_vertices(xy: np.ndarray, blocks: np.ndarray, fixed: np.ndarray,
     ``method="laplacian"``: the target is the mean of the vertex's edge neighbours;
     ``"angle"``: the angle-based target of Zhou & Shimada (2000), which evens out the corner
     angles instead of the edge lengths (each edge turned onto the bisector of the angle at
-    its other end). ``AUTOTOPO_SMOOTH_ITERATIONS`` sweeps, each moving a vertex
-    ``AUTOTOPO_SMOOTH_RELAX`` of the way; a move is undone where it would make a block that
-    was convex non-convex. Vertices with ``fixed`` (walls, wakes, far field) never move.
+    its other end), a move kept only where no block's worst corner gets worse;
+    ``AUTOTOPO_SMOOTH_ITERATIONS`` sweeps, each moving a vertex ``AUTOTOPO_SMOOTH_RELAX`` of
+    the way. ``"corners"``: ``AUTOTOPO_SMOOTH_CORNER_ITERATIONS`` gradient steps on the sum
+    over block corners of (corner - goal)^2, the goal of a corner being its vertex's full angle
+    (360 deg inside, the wall's angle on it) over the number of blocks there. A move is undone
+    where it would make a block that was convex non-convex. Vertices with ``fixed`` (walls,
+    wakes, far field) never move.
 
     Examples
     --------
@@ -82,10 +120,13 @@ def smooth_vertices(xy: np.ndarray, blocks: np.ndarray, fixed: np.ndarray,
     True
     >>> bool(np.hypot(*(smooth_vertices(xy, blk, fixed, method="angle")[4] - [1, 1])) < 0.05)
     True
+    >>> bool(np.hypot(*(smooth_vertices(xy, blk, fixed, method="corners")[4] - [1, 1])) < 0.05)
+    True
     """
-    if method not in ("laplacian", "angle"):
-        raise ValueError(f"smooth_vertices: method must be 'laplacian' or 'angle', not {method!r}")
-    n_it = constants.AUTOTOPO_SMOOTH_ITERATIONS if iterations is None else iterations
+    if method not in ("laplacian", "angle", "corners"):
+        raise ValueError(f"smooth_vertices: method must be 'laplacian', 'angle' or 'corners', not {method!r}")
+    default = constants.AUTOTOPO_SMOOTH_CORNER_ITERATIONS if method == "corners" else constants.AUTOTOPO_SMOOTH_ITERATIONS
+    n_it = default if iterations is None else iterations
     out = xy.copy()
     e = np.vstack([blocks[:, [0, 1]], blocks[:, [1, 2]], blocks[:, [2, 3]], blocks[:, [3, 0]]])
     e = np.unique(np.sort(e, axis=1), axis=0)
@@ -95,18 +136,23 @@ def smooth_vertices(xy: np.ndarray, blocks: np.ndarray, fixed: np.ndarray,
     vb = np.repeat(np.arange(len(blocks)), 4)
     vv = blocks.ravel()
     rows = _angle_rows(blocks) if method == "angle" else None
+    goal = _corner_goal(xy, blocks, ~free) if method == "corners" else None
     for _ in range(n_it):
-        if rows is not None:
-            target = _angle_targets(out, *rows)
+        if goal is not None:
+            move = _corner_step(out, blocks, goal)
         else:
-            s = np.zeros_like(out)
-            np.add.at(s, e[:, 0], out[e[:, 1]])
-            np.add.at(s, e[:, 1], out[e[:, 0]])
-            target = s / np.maximum(deg, 1.0)[:, None]
+            if rows is not None:
+                target = _angle_targets(out, *rows)
+            else:
+                s = np.zeros_like(out)
+                np.add.at(s, e[:, 0], out[e[:, 1]])
+                np.add.at(s, e[:, 1], out[e[:, 0]])
+                target = s / np.maximum(deg, 1.0)[:, None]
+            move = constants.AUTOTOPO_SMOOTH_RELAX * (target - out)
         was = _convex(out, blocks)
         dev = _worst_dev(out, blocks) if rows is not None else None
         new = out.copy()
-        new[free] += constants.AUTOTOPO_SMOOTH_RELAX * (target[free] - out[free])
+        new[free] += move[free]
         for _ in range(8):
             bad = was & ~_convex(new, blocks)
             if dev is not None:  # angle-based: no block's worst corner may get worse
