@@ -241,7 +241,7 @@ AUTOTOPO_SMOOTH_RELAX = 0.5
 #: issue 5 cases, 50 steps of 0.1 gave the best corners after processing (30 and 100 steps or a
 #: step of 0.3 were no better; the Zhou & Shimada angle-based target was worse,
 #: docs/automatic-topology.md).
-AUTOTOPO_SMOOTH_CORNER_ITERATIONS = 50
+AUTOTOPO_SMOOTH_CORNER_ITERATIONS = 150
 AUTOTOPO_SMOOTH_CORNER_STEP = 0.1
 #: Valence clean-up of the block layout (mbtopo.topology.generate.cleanup): a doublet removal,
 #: diamond collapse or edge swap is taken only if every new or moved block keeps its corners

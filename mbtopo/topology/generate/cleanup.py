@@ -18,6 +18,15 @@ vertices it touches (ties broken by the sum of squares): ideal is 4 at an interi
 convex with corners in ``[AUTOTOPO_CLEANUP_MIN_DEG, AUTOTOPO_CLEANUP_MAX_DEG]``. Boundary edges
 and edges between two fixed vertices (wake lines) are never removed, and fixed vertices (walls,
 far field, features, wakes) never move, so the boundary discretisation is the generator's.
+
+Two more moves get past local minima: an edge swap that keeps the irregularity is kept if an
+operation next to it then lowers it (one step of lookahead), and a diamond collapse that keeps
+it (two 3-valent vertices moved onto the block's other two corners, one block fewer) is taken
+after the operations that lower it, if the changed blocks keep their corners in
+``[AUTOTOPO_CLEANUP_NEUTRAL_MIN_DEG, AUTOTOPO_CLEANUP_NEUTRAL_MAX_DEG]``: the moved 3-valent
+vertices then meet 5-valent ones and cancel. Between passes the layout is smoothed
+(Laplacian), up to ``AUTOTOPO_CLEANUP_SMOOTH_PASSES`` times, so that an operation refused for
+its corners is tried again.
 """
 
 from __future__ import annotations
@@ -277,15 +286,13 @@ def cleanup_layout(xy: np.ndarray, blocks: np.ndarray, fixed: set[int], max_roun
 
     Examples
     --------
-    A 3 x 3 grid of unit blocks whose centre block is a diamond between two 3-valent vertices
-    (the centre block cut by its diagonal and each half made a pair of quads would be the
-    opposite: here the four middle vertices of a 4 x 4 grid are 4-valent and nothing happens):
+    A unit square cut in two blocks through a free vertex ``4`` of valence 2 (a doublet): the
+    vertex is removed and the square is one block again.
 
-    >>> g = np.array([[x, y] for y in range(4) for x in range(4)], float)
-    >>> blk = np.array([[i + 4 * j, i + 1 + 4 * j, i + 5 + 4 * j, i + 4 + 4 * j] for j in range(3) for i in range(3)])
-    >>> v, b, new = cleanup_layout(g, blk, set())
-    >>> len(b), len(v)
-    (9, 16)
+    >>> xy = np.array([[0, 0], [1, 0], [1, 1], [0, 1], [0.6, 0.4]])
+    >>> v, b, new = cleanup_layout(xy, np.array([[4, 0, 1, 2], [4, 2, 3, 0]]), set())
+    >>> b.tolist(), new.tolist()
+    ([[0, 1, 2, 3]], [0, 1, 2, 3, -1])
     """
     lay = _Layout(xy, blocks, fixed)
     for sweep in range(constants.AUTOTOPO_CLEANUP_SMOOTH_PASSES + 1):
