@@ -31,13 +31,28 @@ its corners is tried again.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ... import constants
-from .quads import _angles
 from .smooth import smooth_vertices
 
 __all__ = ["cleanup_layout"]
+
+
+def _quad_angles(xy: np.ndarray, q: list[int]) -> list[float]:
+    """Interior corner angles (degrees, CCW, in [0, 360)) of the polygon ``q`` on straight sides.
+
+    Plain floats: called for a few quads at a time, where numpy's overhead would dominate.
+    """
+    pts = [(float(xy[v, 0]), float(xy[v, 1])) for v in q]
+    out = []
+    for k in range(4):
+        (x0, y0), (x1, y1), (x2, y2) = pts[k - 1], pts[k], pts[(k + 1) % 4]
+        ax, ay, bx, by = x2 - x1, y2 - y1, x0 - x1, y0 - y1
+        out.append(math.degrees(math.atan2(ax * by - ay * bx, ax * bx + ay * by)) % 360.0)
+    return out
 
 
 class _Layout:
@@ -47,6 +62,7 @@ class _Layout:
         self.xy = np.array(xy, dtype=np.float64)
         self.blocks: list[list[int] | None] = [list(map(int, q)) for q in blocks]
         self.vblocks: dict[int, set[int]] = {}
+        self._nbrs: dict[int, set[int]] = {}  # cache of nbrs(v), dropped for the vertices replace() touches
         for b, q in enumerate(self.blocks):
             for v in q:
                 self.vblocks.setdefault(v, set()).add(b)
@@ -66,15 +82,19 @@ class _Layout:
         """Corner angle (degrees) of block ``b`` at its vertex ``v``."""
         q = self.blocks[b]
         assert q is not None
-        return float(_angles(self.xy[q])[q.index(v)])
+        return _quad_angles(self.xy, q)[q.index(v)]
 
     def nbrs(self, v: int, quads: list[list[int]] | None = None) -> set[int]:
         """Edge neighbours of ``v`` in ``quads`` (default: the blocks at ``v`` now)."""
+        if quads is None and v in self._nbrs:
+            return self._nbrs[v]
         out: set[int] = set()
         for q in [self.blocks[b] for b in self.vblocks[v]] if quads is None else quads:
             k = q.index(v)  # type: ignore[union-attr]
             out.add(q[k - 1])  # type: ignore[index]
             out.add(q[(k + 1) % 4])  # type: ignore[index]
+        if quads is None:
+            self._nbrs[v] = out
         return out
 
     def edge_blocks(self, u: int, v: int) -> list[int]:
@@ -91,21 +111,13 @@ class _Layout:
         d = valence - self.ideal[v]
         return abs(d), d * d
 
-    def gain(self, remove: list[int], add: list[list[int]], gone: set[int]) -> tuple[int, int]:
-        """Change of (irregularity, sum of squares) over the touched vertices if ``remove`` -> ``add``.
-
-        ``add`` lists corners by their ids after the operation; ``gone`` are vertices that
-        disappear (their cost after is 0).
-        """
-        touched = {v for b in remove for v in self.blocks[b]} | {v for q in add for v in q}  # type: ignore[union-attr]
-        rem = set(remove)
+    def gain(self, valences: dict[int, int | None]) -> tuple[int, int]:
+        """Change of (irregularity, sum of squares) if the vertices of ``valences`` get those
+        valences (``None``: the vertex disappears, its cost after is 0)."""
         d_abs = d_sq = 0
-        for v in touched:
-            before = self.cost(v, len(self.nbrs(v))) if v in self.vblocks else (0, 0)
-            after = (0, 0)
-            if v not in gone:
-                quads = [self.blocks[b] for b in self.vblocks.get(v, set()) - rem] + [q for q in add if v in q]
-                after = self.cost(v, len(self.nbrs(v, quads)))  # type: ignore[arg-type]
+        for v, val in valences.items():
+            before = self.cost(v, len(self.nbrs(v)))
+            after = (0, 0) if val is None else self.cost(v, val)
             d_abs += after[0] - before[0]
             d_sq += after[1] - before[1]
         return d_abs, d_sq
@@ -120,23 +132,28 @@ class _Layout:
         for q in quads:
             if len(set(q)) != 4:
                 return False
-            a = _angles(pts[q])
-            if not ((a >= lo) & (a <= hi)).all() or abs(a.sum() - 360.0) > 1e-6:
+            a = _quad_angles(pts, q)
+            if min(a) < lo or max(a) > hi or abs(sum(a) - 360.0) > 1e-6:
                 return False
         return True
 
     def replace(self, remove: list[int], add: list[list[int]]) -> list[int]:
         """Remove blocks ``remove``, add ``add``; returns the ids of the added blocks."""
+        emptied = set()
         for b in remove:
             for v in self.blocks[b]:  # type: ignore[union-attr]
                 self.vblocks[v].discard(b)
+                emptied.add(v)
+                self._nbrs.pop(v, None)
             self.blocks[b] = None
         for q in add:
             self.blocks.append(q)
             for v in q:
                 self.vblocks.setdefault(v, set()).add(len(self.blocks) - 1)
-        for v in [v for v, bs in self.vblocks.items() if not bs]:
-            del self.vblocks[v]
+                self._nbrs.pop(v, None)
+        for v in emptied:
+            if not self.vblocks[v]:
+                del self.vblocks[v]
         return list(range(len(self.blocks) - len(add), len(self.blocks)))
 
 
@@ -164,7 +181,7 @@ def _doublet(lay: _Layout, v: int, offset: Gain = (0, 0)) -> Gain | None:
     if q1[3] != q2[1] or q1[1] != q2[3]:
         return None
     merged = [q1[1], q1[2], q1[3], q2[2]]
-    g = lay.gain(bs, [merged], {v})
+    g = lay.gain({v: None, q1[1]: len(lay.nbrs(q1[1])) - 1, q1[3]: len(lay.nbrs(q1[3])) - 1})
     if not lay.good([merged]) or not _better(g, offset):
         return None
     lay.replace(bs, [merged])
@@ -184,15 +201,18 @@ def _diamond(lay: _Layout, b: int, offset: Gain = (0, 0), neutral: bool = False)
         a, c = q[k], q[k + 2]
         if a in lay.fixed and c in lay.fixed:
             continue
-        if a in lay.fixed or (c not in lay.fixed and len(lay.nbrs(c)) == 3 and len(lay.nbrs(a)) != 3):
-            a, c = c, a  # a is the vertex that stays (fixed, or the 4+-valent one)
-        if len(lay.nbrs(c)) != 3 and len(lay.nbrs(a)) != 3:
+        na, nc = lay.nbrs(a), lay.nbrs(c)
+        if a in lay.fixed or (c not in lay.fixed and len(nc) == 3 and len(na) != 3):
+            a, c, na, nc = c, a, nc, na  # a is the vertex that stays (fixed, or the 4+-valent one)
+        if len(nc) != 3 and len(na) != 3:
             continue
-        if c in lay.nbrs(a) or len(lay.nbrs(a) & lay.nbrs(c)) != 2 or len(lay.vblocks[a] & lay.vblocks[c]) != 1:
+        if c in na or len(na & nc) != 2 or len(lay.vblocks[a] & lay.vblocks[c]) != 1:
             continue  # an edge a-c, or a shared neighbour besides b and d, would make a double edge
         others = sorted((lay.vblocks[a] | lay.vblocks[c]) - {b})
         new = [[a if v == c else v for v in lay.blocks[o]] for o in others]  # type: ignore[union-attr]
-        g = lay.gain([b, *others], new, {c})
+        # c goes; a takes its edges but the two to b and d; b and d lose one each
+        g = lay.gain({c: None, a: len(na) + len(nc) - 2,
+                      **{w: len(lay.nbrs(w)) - 1 for w in q if w not in (a, c)}})
         strict = not _better(g, offset)
         if strict and not (neutral and g[0] + offset[0] <= 0 and g[1] + offset[1] <= 0):
             continue
@@ -205,7 +225,7 @@ def _diamond(lay: _Layout, b: int, offset: Gain = (0, 0), neutral: bool = False)
         for pos in spots:
             xy = lay.xy.copy()
             xy[a] = pos
-            if lay.good(changed, xy, strict) and abs(sum(_angles(xy[n])[n.index(a)] for n in new) - full) < 1e-6:
+            if lay.good(changed, xy, strict) and abs(sum(_quad_angles(xy, n)[n.index(a)] for n in new) - full) < 1e-6:
                 lay.xy[a] = pos
                 lay.replace([b, *others], new)
                 return g
@@ -213,7 +233,8 @@ def _diamond(lay: _Layout, b: int, offset: Gain = (0, 0), neutral: bool = False)
 
 
 def _swaps(lay: _Layout, u: int, v: int) -> list[tuple[Gain, list[int], list[list[int]]]]:
-    """The edge swaps of ``u-v`` whose blocks are good: (gain, the two blocks, the two new blocks)."""
+    """The edge swaps of ``u-v`` that do not raise the irregularity and whose blocks are good:
+    (gain, the two blocks, the two new blocks), best first."""
     if u in lay.fixed and v in lay.fixed:
         return []  # a boundary edge, a wake edge or a block across a gap: kept
     bs = lay.edge_blocks(u, v)
@@ -232,8 +253,9 @@ def _swaps(lay: _Layout, u: int, v: int) -> list[tuple[Gain, list[int], list[lis
         if s == t or t in lay.nbrs(s):
             continue
         new = [[h[i], h[i + 1], h[i + 2], h[i + 3]], [h[i + 3], h[(i + 4) % 6], h[(i + 5) % 6], h[i]]]
-        if lay.good(new):
-            out.append((lay.gain(bs, new, set()), bs, new))
+        g = lay.gain({u: len(lay.nbrs(u)) - 1, v: len(lay.nbrs(v)) - 1, s: len(lay.nbrs(s)) + 1, t: len(lay.nbrs(t)) + 1})
+        if g[0] <= 0 and lay.good(new):  # a swap that raises the irregularity is never taken
+            out.append((g, bs, new))
     return sorted(out, key=lambda z: z[0])
 
 
