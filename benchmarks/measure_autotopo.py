@@ -36,7 +36,7 @@ def main() -> None:
     ap.add_argument("-p", type=int, default=6)
     ap.add_argument("--cases", default=",".join(sorted(CASES)))
     ap.add_argument("--figures", action="store_true")
-    ap.add_argument("--no-cleanup", action="store_true", help="generate(cleanup=False): the layout before the clean-up")
+    ap.add_argument("--cleanup", default="valence", choices=["valence", "blocks", "none"], help="generate(cleanup=...)")
     a = ap.parse_args()
     print("| case | blocks | free valences | generate | corners before: min / max / outside [30,150] / mean4 "
           "| after | C_t before -> after | processing |")
@@ -44,7 +44,7 @@ def main() -> None:
     for name in a.cases.split(","):
         dom = CASES[name]()
         t0 = time.process_time()
-        topo = generate(dom, p=a.p, cleanup=not a.no_cleanup)
+        topo = generate(dom, p=a.p, cleanup=a.cleanup)
         t1 = time.process_time()
         res = process(topo)
         t2 = time.process_time()

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from mbtopo.errors import TopologyError
 from mbtopo.topology import generate
 from mbtopo.topology.generate.cleanup import cleanup_layout
 from mbtopo.topology.generate.report import singular_vertices
@@ -93,7 +94,7 @@ def test_diamond_collapse_is_invariant_under_similarity(angle: float, scale: flo
 
 def test_protected_diamond_is_kept() -> None:
     xy, blocks, (a, c) = _diamond_grid()
-    v, b, renum = cleanup_layout(xy, blocks, {a, c}, neutral=False)
+    v, b, renum = cleanup_layout(xy, blocks, {a, c})
     assert _by_old_ids(b, renum) == {frozenset(int(x) for x in q) for q in blocks}
     np.testing.assert_array_equal(v[renum[[a, c]]], xy[[a, c]])
 
@@ -169,7 +170,7 @@ def test_corner_smoothing_keeps_a_graded_grid() -> None:
 @pytest.mark.parametrize("name", ["naca0012", "cavity", "nozzle"])
 def test_cleanup_keeps_boundary_and_lowers_counts(name: str) -> None:
     dom = CASES[name]()
-    on, off = generate(dom, p=3), generate(dom, p=3, cleanup=False)
+    on, off = generate(dom, p=3), generate(dom, p=3, cleanup="none")
     assert on.errors() == []
 
     def walls(t) -> set:
@@ -177,7 +178,19 @@ def test_cleanup_keeps_boundary_and_lowers_counts(name: str) -> None:
 
     # walls, far field and features: the same vertices before dissolving (the clean-up never
     # moves or removes them); dissolving then removes line ends, never adds a vertex
-    assert walls(generate(dom, p=3, dissolve=False)) == walls(generate(dom, p=3, cleanup=False, dissolve=False))
+    assert walls(generate(dom, p=3, dissolve=False)) == walls(generate(dom, p=3, cleanup="none", dissolve=False))
     assert walls(on) <= walls(off) | walls(generate(dom, p=3, dissolve=False))
     assert on.n_blocks < off.n_blocks
     assert singular_vertices(on).sum() < singular_vertices(off).sum()
+
+
+def test_neutral_collapses_give_fewer_blocks() -> None:
+    dom = CASES["naca0012"]()
+    valence, blocks = generate(dom, p=3), generate(dom, p=3, cleanup="blocks")
+    assert blocks.errors() == []
+    assert blocks.n_blocks < valence.n_blocks
+
+
+def test_bad_cleanup_option() -> None:
+    with pytest.raises(TopologyError, match="cleanup must be 'valence', 'blocks' or 'none', got 'yes'"):
+        generate(CASES["cavity"](), p=3, cleanup="yes")

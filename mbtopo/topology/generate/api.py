@@ -39,7 +39,7 @@ def _wake_points(w_start: np.ndarray, w_end: np.ndarray, bpts: np.ndarray, bh: n
 
 def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = False,
              min_gap_blocks: int = 1, density: float = 1.0, dissolve: bool = True,
-             cleanup: bool = True) -> Topology:
+             cleanup: str = "valence") -> Topology:
     """Automatic, valid, conforming all-quad block topology of ``domain``.
 
     The medial axis gives the local feature size and the gap widths; wall vertices are placed
@@ -66,10 +66,11 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
         Merge rows of blocks across lines of edges through 4-valent vertices while the merged
         blocks keep good corners (ALGORITHMS.md §4.2 rule 7). Not done when
         ``min_gap_blocks > 1``: it would merge the layers asked for across the gaps.
-    cleanup : bool
-        Remove doublets, collapse diamonds and swap edges while that lowers the number of
-        singular vertices (``cleanup.cleanup_layout``), before smoothing. Not done when
-        ``min_gap_blocks > 1``.
+    cleanup : {"valence", "blocks", "none"}
+        ``"valence"``: remove doublets, collapse diamonds and swap edges while that lowers the
+        number of singular vertices (``cleanup.cleanup_layout``), before smoothing;
+        ``"blocks"``: also collapse diamonds that keep it (fewer blocks, worse corners:
+        docs/automatic-topology.md); ``"none"``: neither. Not done when ``min_gap_blocks > 1``.
 
     Returns
     -------
@@ -94,6 +95,8 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
         raise TopologyError(f"generate: p must be an integer of at least 2, got {p!r}")
     if isinstance(min_gap_blocks, bool) or not isinstance(min_gap_blocks, (int, np.integer)) or not 1 <= min_gap_blocks <= 16:
         raise TopologyError(f"generate: min_gap_blocks must be an integer in 1..16, got {min_gap_blocks!r}")
+    if cleanup not in ("valence", "blocks", "none"):
+        raise TopologyError(f"generate: cleanup must be 'valence', 'blocks' or 'none', got {cleanup!r}")
     if not isinstance(density, (int, float)) or not (0.05 <= float(density) <= 20.0):
         raise TopologyError(f"generate: density must be a number in [0.05, 20], got {density!r}")
     try:
@@ -177,8 +180,8 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
             continue
         vx, blocks = made
         layouts = [(vx, blocks, _protected(domain, xy, vl, vs, vx, cset, walls))]
-        if cleanup and min_gap_blocks == 1:  # the clean-up would also thin the layers asked for
-            vc, bc, renum = cleanup_layout(*layouts[0])
+        if cleanup != "none" and min_gap_blocks == 1:  # the clean-up would also thin the layers asked for
+            vc, bc, renum = cleanup_layout(*layouts[0], neutral=cleanup == "blocks")
             layouts.insert(0, (vc, bc, {int(renum[v]) for v in layouts[0][2]}))
         for (vx, blocks, keep), smoothed in ((lay, sm) for lay in layouts for sm in (True, False)):
             vb = vx

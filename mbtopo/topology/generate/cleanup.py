@@ -291,7 +291,7 @@ def _swap_then(lay: _Layout, u: int, v: int) -> Gain | None:
 
 
 def cleanup_layout(xy: np.ndarray, blocks: np.ndarray, fixed: set[int], max_rounds: int = 50,
-                   lookahead: bool = True, neutral: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                   lookahead: bool = True, neutral: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Doublet removal, diamond collapse and edge swaps while they lower the irregularity.
 
     Parameters
@@ -300,6 +300,8 @@ def cleanup_layout(xy: np.ndarray, blocks: np.ndarray, fixed: set[int], max_roun
     fixed : vertices that never move or disappear (features, wake vertices); the vertices on
         the layout's boundary are added.
     max_rounds : sweeps over all blocks and edges at most.
+    lookahead : also swaps that keep the irregularity when an operation next to them lowers it.
+    neutral : also diamond collapses that keep it (one block fewer each).
 
     Returns
     -------
