@@ -31,15 +31,15 @@ def _run(name: str):
 # Measured misses (p = 6): corners outside [30, 150] at non-singular vertices (count, min, max),
 # and the mean abs(theta - 90) at free 4-valent vertices; None = target met.
 MISSED: dict[str, tuple[str | None, str | None]] = {
-    "30p30n": ("19 corners outside [30, 150], min 4.6, max 167.3", "mean abs(theta - 90) at 4-valent vertices 13.6 deg"),
-    "cavity": ("1 corner outside, min 26.3", "12.1 deg"),
-    "circle_channel": ("2 corners outside, min 11.2", None),
-    "naca0012": ("1 corner outside, min 29.1", "13.8 deg"),
-    "naca0012_circle": ("1 corner outside, min 26.8", "13.5 deg"),
-    "nlr7301": ("2 corners outside, min 17.1, max 153.0", "12.4 deg"),
-    "nozzle": ("5 corners outside, min 0.0 (a far-field vertex where 5 blocks meet)", "12.9 deg"),
-    "rae2822": ("2 corners outside, min 17.0, max 155.3", "11.3 deg"),
-    "williams": ("4 corners outside, min 22.6", "14.8 deg"),
+    "30p30n": ("14 corners outside [30, 150], min 3.1, max 167.3", "mean abs(theta - 90) at 4-valent vertices 14.5 deg"),
+    "cavity": ("1 corner outside, min 22.2", None),
+    "circle_channel": ("5 corners outside, min 5.5", "10.8 deg"),
+    "naca0012": (None, None),
+    "naca0012_circle": ("1 corner outside, min 25.9", "11.4 deg"),
+    "nlr7301": ("5 corners outside, min 18.6", "13.0 deg"),
+    "nozzle": ("2 corners outside, min 16.8", "11.4 deg"),
+    "rae2822": ("1 corner outside, min 27.1", "11.1 deg"),
+    "williams": ("2 corners outside, min 17.6", "14.9 deg"),
 }
 
 
