@@ -237,10 +237,10 @@ AUTOTOPO_CHORD_PULL = 0.25
 AUTOTOPO_SMOOTH_ITERATIONS = 20
 AUTOTOPO_SMOOTH_RELAX = 0.5
 #: ... then this many gradient steps on the corner energy (sum of (corner - goal)^2, method
-#: "corners"), each of this fraction of (shortest edge)^2 times the gradient: measured on the
-#: issue 5 cases, 50 steps of 0.1 gave the best corners after processing (30 and 100 steps or a
-#: step of 0.3 were no better; the Zhou & Shimada angle-based target was worse,
-#: docs/automatic-topology.md).
+#: "corners"), each of this fraction of (shortest edge)^2 times the gradient. Measured on the
+#: issue 5 cases (docs/automatic-topology.md): a step of 0.1 did better than 0.3 after
+#: processing; 150 steps left 8 and 4 corners outside [30, 150] on NLR 7301 and Williams before
+#: processing where 50 left 13 and 11. The Zhou & Shimada angle-based target was worse.
 AUTOTOPO_SMOOTH_CORNER_ITERATIONS = 150
 AUTOTOPO_SMOOTH_CORNER_STEP = 0.1
 #: Valence clean-up of the block layout (mbtopo.topology.generate.cleanup): a doublet removal,
