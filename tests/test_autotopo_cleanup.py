@@ -15,6 +15,7 @@ import pytest
 from mbtopo.errors import TopologyError
 from mbtopo.topology import generate
 from mbtopo.topology.generate.cleanup import cleanup_layout
+from mbtopo.topology.generate.wake import cast_wakes
 from mbtopo.topology.generate.report import singular_vertices
 from mbtopo.topology.generate.smooth import smooth_vertices
 
@@ -194,3 +195,23 @@ def test_neutral_collapses_give_fewer_blocks() -> None:
 def test_bad_cleanup_option() -> None:
     with pytest.raises(TopologyError, match="cleanup must be 'valence', 'blocks' or 'none', got 'yes'"):
         generate(CASES["cavity"](), p=3, cleanup="yes")
+
+
+def test_cleanup_keeps_the_wake_line() -> None:
+    """The wake of the NACA0012 (its trailing edge straight downstream to the box) keeps its
+    vertices and stays a line of block edges: the clean-up never moves or removes a wake vertex."""
+    dom = CASES["naca0012"]()
+    (w,) = cast_wakes(dom)
+    d = (w.end - w.start) / np.hypot(*(w.end - w.start))
+
+    def on_wake(t) -> set:
+        rel = t.vertices - w.start
+        off = np.abs(rel[:, 0] * d[1] - rel[:, 1] * d[0])
+        along = rel @ d
+        pick = (off < 1e-9) & (along > 1e-9)
+        return {tuple(np.round(x, 12)) for x in t.vertices[pick]}
+
+    on = generate(dom, p=3, dissolve=False)
+    off = generate(dom, p=3, cleanup="none", dissolve=False)
+    assert len(on_wake(off)) >= 2
+    assert on_wake(on) == on_wake(off)

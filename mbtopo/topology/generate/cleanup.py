@@ -202,8 +202,8 @@ def _diamond(lay: _Layout, b: int, offset: Gain = (0, 0), neutral: bool = False)
         if a in lay.fixed and c in lay.fixed:
             continue
         na, nc = lay.nbrs(a), lay.nbrs(c)
-        if a in lay.fixed or (c not in lay.fixed and len(nc) == 3 and len(na) != 3):
-            a, c, na, nc = c, a, nc, na  # a is the vertex that stays (fixed, or the 4+-valent one)
+        if c in lay.fixed:
+            a, c, na, nc = c, a, nc, na  # a stays (a fixed one never moves); c goes
         if len(nc) != 3 and len(na) != 3:
             continue
         if c in na or len(na & nc) != 2 or len(lay.vblocks[a] & lay.vblocks[c]) != 1:
