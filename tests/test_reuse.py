@@ -58,16 +58,19 @@ def test_mapping_is_exact_for_a_rigid_motion_of_the_whole_domain(processed):
 # Measured on the chord-paired automatic topology (213 blocks): L-BFGS leaves a sliver block at
 # the flap (area 3.9e-5, a 1.6 deg corner) with a curve point within round-off of the next curve's
 # segment; the validity guard has no margin, so the 1e-15 round-off of the rotation turns that
-# into a crossing (curves 433/444) and map_topology refuses the exactly moved topology.
+# into a crossing (curves 433/444) and map_topology refuses the exactly moved topology. With the
+# valence clean-up (195 blocks) the same kind of round-off refusal: block 8 "has a folded sub-quad
+# (area -4.44e-16)" after the rotation.
 @pytest.mark.xfail(strict=True, raises=TopologyError, reason="measured: sliver left by L-BFGS, see above")
 def test_rigidly_moved_topology_stays_valid(processed):
     mapped = map_topology(processed, _rigid(processed.domain)[0])
     assert mapped.errors() == []
 
 
-# Measured after the chord pairing merged: reused 8.77e-3 per block against 4.90e-3 from scratch
-# (the mapped start keeps the sliver above); before it, +2.3 % with the earlier generator.
-@pytest.mark.xfail(strict=True, reason="measured: reused 8.77e-3 vs scratch 4.90e-3 per block (+79 %)")
+# Measured with the valence clean-up of the automatic layout (195 blocks): reused 3.61e-3 per
+# block against 4.28e-3 from scratch (-16 %), 15 L-BFGS trials against 106. Before it, with the
+# chord pairing alone, +79 % (8.77e-3 against 4.90e-3: the mapped start kept the sliver above);
+# with the earlier generator +2.3 %.
 def test_reused_topology_is_valid_and_processes_to_a_cost_no_worse_than_scratch(processed):
     # C_t is a sum over blocks and the two structures differ, so the cost is compared per block.
     # Measured (p = 4) with the earlier generator: +2.3 %, in 93 L-BFGS iterations against 585;
@@ -83,7 +86,9 @@ def test_reused_topology_is_valid_and_processes_to_a_cost_no_worse_than_scratch(
 
 
 def test_large_change_falls_back_to_a_new_topology(processed):
-    d1 = _domain(45.0, 0.1)
+    # 60 deg and a 0.1 gap: the 45 deg flap of before maps validly onto the cleaned-up layout
+    # (measured), 60 deg folds a block
+    d1 = _domain(60.0, 0.1)
     with pytest.raises(TopologyError, match="not valid on the new domain"):
         map_topology(processed, d1)
     topo, source, why = reuse_or_generate(processed, d1, p=P, density=0.5)
