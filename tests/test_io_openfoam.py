@@ -184,10 +184,11 @@ def test_polymesh_round_trip_and_order(tmp_path: Path) -> None:
 
 @needs_foam
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured on the chord-paired topology (697 blocks at p = 10): "
-                   "blockMeshDict 19,730 cells, max aspect ratio 3024 (7 cells) and skewness 4.84 (2 faces): "
-                   "Failed 2 mesh checks; the direct grid raises GridError (block 211 folds at the wall "
-                   "spacing, corner Jacobian -2.9e-12 near (0.909, 0.020))")
+@pytest.mark.xfail(strict=True, reason="measured on the cleaned-up topology (616 blocks at p = 10): "
+                   "blockMeshDict 19,935 cells, max aspect ratio 3171 (6 cells) and skewness 9.50 (8 faces): "
+                   "Failed 2 mesh checks; the direct grid raises GridError (block 414 folds at the wall "
+                   "spacing, corner Jacobian -3.2e-8 near (0.341, -0.066)); before the clean-up (697 "
+                   "blocks) 19,730 cells, aspect ratio 3024 (7 cells), skewness 4.84 (2 faces)")
 def test_30p30n_automatic_mesh_ok(tmp_path: Path) -> None:
     """Issue 7 on the automatic 30P-30N topology (not processed)."""
     from mbtopo.demo import bundled_30p30n
