@@ -20,11 +20,12 @@ and edges between two fixed vertices (wake lines) are never removed, and fixed v
 far field, features, wakes) never move, so the boundary discretisation is the generator's.
 
 Two more moves get past local minima: an edge swap that keeps the irregularity is kept if an
-operation next to it then lowers it (one step of lookahead), and a diamond collapse that keeps
-it (two 3-valent vertices moved onto the block's other two corners, one block fewer) is taken
-after the operations that lower it, if the changed blocks keep their corners in
-``[AUTOTOPO_CLEANUP_NEUTRAL_MIN_DEG, AUTOTOPO_CLEANUP_NEUTRAL_MAX_DEG]``: the moved 3-valent
-vertices then meet 5-valent ones and cancel. Between passes the layout is smoothed
+operation next to it then lowers it (one step of lookahead), and (with ``neutral=True``,
+``generate(cleanup="blocks")``) a diamond collapse that keeps it (two 3-valent vertices moved
+onto the block's other two corners, one block fewer) is taken after the operations that lower
+it, if the changed blocks keep their corners in ``[AUTOTOPO_CLEANUP_NEUTRAL_MIN_DEG,
+AUTOTOPO_CLEANUP_NEUTRAL_MAX_DEG]``: the moved 3-valent vertices then meet 5-valent ones and
+cancel. Between passes the layout is smoothed
 (Laplacian), up to ``AUTOTOPO_CLEANUP_SMOOTH_PASSES`` times, so that an operation refused for
 its corners is tried again.
 """
