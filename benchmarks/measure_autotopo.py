@@ -4,10 +4,11 @@ For each case of ``tests/test_autotopo_generate.py``: ``generate(p)``, then
 ``optimise(Weights(), method="lbfgs", slide_boundary=True)`` (the settings of
 ``tests/test_autotopo_targets.py``); prints a markdown table (blocks, free-vertex valences,
 corner angles at non-singular vertices before -> after, mean abs(theta - 90) at 4-valent
-vertices, C_t, times) and, with ``--figures``, writes ``docs/figures/autotopo_<case>.png``
-(before | after). ``--o-layer`` generates with ``o_layer=True``; ``--grid`` also tries
+vertices, C_t, CPU times) and, with ``--figures``, writes ``docs/figures/autotopo_<case>.png``
+(before | after). ``--o-layer`` generates with ``o_layer=True``, ``--cleanup`` chooses
+``generate(cleanup=...)``; ``--grid`` also tries
 ``mbtopo.grid.generate(wall_spacing=1e-5, max_cells=20000)`` on the generated and the processed
-topology (``ok`` or the start of the ``GridError``; times are CPU seconds). Run with
+topology (``ok`` or the start of the ``GridError``). Run with
 ``python benchmarks/measure_autotopo.py`` (never by the tests).
 """
 
@@ -53,6 +54,7 @@ def main() -> None:
     ap.add_argument("--cases", default=",".join(sorted(CASES)))
     ap.add_argument("--figures", action="store_true")
     ap.add_argument("--o-layer", action="store_true", help="generate(o_layer=True)")
+    ap.add_argument("--cleanup", default="valence", choices=["valence", "blocks", "none"], help="generate(cleanup=...)")
     ap.add_argument("--grid", action="store_true", help="also the 1e-5 wall-spacing grid before and after")
     a = ap.parse_args()
     extra = " grid before | grid after |" if a.grid else ""
@@ -61,11 +63,11 @@ def main() -> None:
     print("|---|---|---|---|---|---|---|---|" + ("---|---|" if a.grid else ""))
     for name in a.cases.split(","):
         dom = CASES[name]()
-        t0 = time.perf_counter()
-        topo = generate(dom, p=a.p, o_layer=a.o_layer)
-        t1 = time.perf_counter()
+        t0 = time.process_time()
+        topo = generate(dom, p=a.p, o_layer=a.o_layer, cleanup=a.cleanup)
+        t1 = time.process_time()
         res = process(topo)
-        t2 = time.perf_counter()
+        t2 = time.process_time()
         f0, f1 = corner_figures(topo), corner_figures(res.topology)
         val = valence_histogram(topo, "free")
         print(f"| {name} | {topo.n_blocks} | {val} | {t1 - t0:.2f} s | {_fmt(f0)} | {_fmt(f1)} "

@@ -91,7 +91,9 @@ def test_lbfgs_is_not_stopped_by_one_blocked_region():
 
 
 def test_large_change_falls_back_to_a_new_topology(processed):
-    d1 = _domain(45.0, 0.1)
+    # 60 deg and a 0.1 gap: the 45 deg flap of before maps validly onto the cleaned-up layout
+    # (measured), 60 deg folds a block
+    d1 = _domain(60.0, 0.1)
     with pytest.raises(TopologyError, match="not valid on the new domain"):
         map_topology(processed, d1)
     topo, source, why = reuse_or_generate(processed, d1, p=P, density=0.5)
