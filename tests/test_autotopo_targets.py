@@ -31,15 +31,15 @@ def _run(name: str):
 # Measured misses (p = 6): corners outside [30, 150] at non-singular vertices (count, min, max),
 # and the mean abs(theta - 90) at free 4-valent vertices; None = target met.
 MISSED: dict[str, tuple[str | None, str | None]] = {
-    "30p30n": ("9 corners outside [30, 150], min 3.1, max 167.3", "mean abs(theta - 90) at 4-valent vertices 13.6 deg"),
+    "30p30n": ("9 corners outside [30, 150], min 0.0, max 166.8", "mean abs(theta - 90) at 4-valent vertices 10.8 deg"),
     "cavity": ("1 corner outside, min 22.2", None),
     "circle_channel": ("3 corners outside, min 14.6", "13.7 deg"),
-    "naca0012": ("1 corner outside, min 29.1", "10.4 deg"),
-    "naca0012_circle": ("2 corners outside, min 19.7", "12.6 deg"),
-    "nlr7301": ("5 corners outside, min 12.5", "13.6 deg"),
-    "nozzle": ("1 corner outside, min 16.2", "11.0 deg"),
-    "rae2822": ("1 corner outside, min 25.1", "11.6 deg"),
-    "williams": ("3 corners outside, min 17.6", "14.7 deg"),
+    "naca0012": (None, None),
+    "naca0012_circle": ("4 corners outside, min 4.3", "10.1 deg"),
+    "nlr7301": ("7 corners outside, min 15.6, max 174.2", "12.1 deg"),
+    "nozzle": ("1 corner outside, min 15.5", "10.6 deg"),
+    "rae2822": ("1 corner outside, min 26.8", None),
+    "williams": ("4 corners outside, min 17.6, max 153.5", "13.1 deg"),
 }
 
 

@@ -66,8 +66,8 @@ def test_rigidly_moved_topology_stays_valid(processed):
 
 def test_reused_topology_is_valid_and_processes_to_a_cost_no_worse_than_scratch(processed):
     # C_t is a sum over blocks and the two structures differ, so the cost is compared per block.
-    # Measured (p = 4): reused 3.352e-3 per block against 3.391e-3 from scratch, in 20 L-BFGS
-    # iterations against 1076; the criterion allows 5 %.
+    # Measured (p = 4, the valence clean-up's 195 blocks): reused 2.354e-3 per block against
+    # 3.024e-3 from scratch, in 18 L-BFGS iterations against 623; the criterion allows 5 %.
     d1 = _domain(20.5, 0.031)
     reused = optimise(map_topology(processed, d1))
     scratch = optimise(generate(d1, p=P, density=0.5))
@@ -80,9 +80,10 @@ def test_reused_topology_is_valid_and_processes_to_a_cost_no_worse_than_scratch(
 
 def test_lbfgs_is_not_stopped_by_one_blocked_region():
     # A line search blocked by one block closing up used to stop L-BFGS for the whole topology:
-    # it "converged" at C_t 1.869 here, 3.1 times what random search reaches with 500 trials per
-    # curve (0.596). Holding the dofs of the offending curves: 0.714, 1.20 times. The criterion
-    # allows 1.25 (a stuck run is far beyond it).
+    # on the 213-block layout of the time it "converged" at C_t 1.869, 3.1 times what random
+    # search reached with 500 trials per curve (0.596); holding the dofs of the offending curves
+    # gave 0.714 (1.20 times). On the cleaned-up 195-block layout: 0.4588 against 0.4516 (1.02
+    # times). The criterion allows 1.25 (a stuck run is far beyond it).
     start = generate(_domain(), p=P, density=0.5)
     lb = optimise(start)
     rs = optimise(start, method="random", trials_per_curve=500, seed=0)
@@ -91,9 +92,9 @@ def test_lbfgs_is_not_stopped_by_one_blocked_region():
 
 
 def test_large_change_falls_back_to_a_new_topology(processed):
-    # 60 deg and a 0.1 gap: the 45 deg flap of before maps validly onto the cleaned-up layout
-    # (measured), 60 deg folds a block
-    d1 = _domain(60.0, 0.1)
+    # 90 deg and a 0.1 gap: measured, the processed layout maps validly onto a 60 deg flap (and,
+    # before the valence clean-up, onto 45 deg), 75 deg and beyond fold a block
+    d1 = _domain(90.0, 0.1)
     with pytest.raises(TopologyError, match="not valid on the new domain"):
         map_topology(processed, d1)
     topo, source, why = reuse_or_generate(processed, d1, p=P, density=0.5)

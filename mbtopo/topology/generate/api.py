@@ -70,7 +70,8 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
         ``"valence"``: remove doublets, collapse diamonds and swap edges while that lowers the
         number of singular vertices (``cleanup.cleanup_layout``), before smoothing;
         ``"blocks"``: also collapse diamonds that keep it (fewer blocks, worse corners:
-        docs/automatic-topology.md); ``"none"``: neither. Not done when ``min_gap_blocks > 1``.
+        docs/automatic-topology.md); ``"none"``: neither. Not done when ``min_gap_blocks > 1``
+        or ``o_layer=True`` (its edge swaps would re-connect the layer blocks).
 
     Returns
     -------
@@ -180,7 +181,9 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
             continue
         vx, blocks = made
         layouts = [(vx, blocks, _protected(domain, xy, vl, vs, vx, cset, walls))]
-        if cleanup != "none" and min_gap_blocks == 1:  # the clean-up would also thin the layers asked for
+        # the clean-up would also thin the layers asked for across gaps, and its edge swaps would
+        # re-connect the O-layer's blocks (their wall and ring vertices are kept, their sides not)
+        if cleanup != "none" and min_gap_blocks == 1 and not layers:
             vc, bc, renum = cleanup_layout(*layouts[0], neutral=cleanup == "blocks")
             layouts.insert(0, (vc, bc, {int(renum[v]) for v in layouts[0][2]}))
         for (vx, blocks, keep), smoothed in ((lay, sm) for lay in layouts for sm in (True, False)):
