@@ -1,13 +1,11 @@
-"""The main job behind ``make demo``: the bundled 30P-30N section, then a processed grid.
+"""The main job behind ``make demo``: the bundled 30P-30N section from files to an OpenFOAM case.
 
-1. 30P-30N (bundled): read the three elements, build and validate the domain in a box far
-   field, compute its exact medial axis and the automatic block topology, and draw them.
-2. The paper's 8-block O-type NACA0012 topology (Fig. 11) through the rest of the pipeline
-   (``mbtopo run``): topology processing with the paper's weights, the multiblock grid with a
-   1e-5 chord wall spacing, and an OpenFOAM case (polyMesh and blockMeshDict).
-
-The automatic 30P-30N topology is not processed here: at p = 30 it has about 2,000 blocks and
-processing takes minutes (docs/automatic-topology.md).
+1. Read the three elements, build and validate the domain in a box far field, compute its exact
+   medial axis and draw it.
+2. The whole pipeline (``mbtopo run``) on the same files: the automatic block topology, topology
+   processing with the paper's weights (L-BFGS), the multiblock grid with a 1e-5 chord wall
+   spacing and elliptic smoothing, and the exports: an OpenFOAM case (polyMesh written directly,
+   and a blockMeshDict) and a VTK multiblock file for ParaView.
 """
 
 from __future__ import annotations
@@ -21,17 +19,20 @@ from typing import Any
 from . import plot
 from ._atomic import atomic_write_text
 from .geometry import Domain, box
-from .topology.report import check_report
 
 __all__ = ["bundled_30p30n", "run_demo"]
 
 _DATA = Path(__file__).parent / "data" / "30p30n"
 
-_O8_CASE = """\
-# The demo's second part: the paper's 8-block O-type NACA0012 topology, processed and gridded.
+_CASE = """\
+# The demo's pipeline: 30P-30N from geometry alone (written by mbtopo.demo).
+[geometry]
+elements = [{files}]
+names = ["slat", "main", "flap"]
+farfield = "box:{chords:g}"
 [topology]
-source = "example:o8_naca0012"
-p = 20
+source = "auto"
+p = {p}
 [process]
 method = "lbfgs"
 [grid]
@@ -53,10 +54,9 @@ def bundled_30p30n() -> list[Path]:
     return [_DATA / f"30P-30N-{part}-raw.dat" for part in ("Slat", "Main", "Flap")]
 
 
-def _high_lift(folder: Path, chords: float, p: int, echo: Any) -> dict[str, Any]:
+def _medial(folder: Path, chords: float, echo: Any) -> dict[str, Any]:
     from .medial import medial_axis
     from .medial import plot as medial_plot
-    from .topology import generate
 
     dom = Domain.from_files(bundled_30p30n(), farfield=box(chords=chords), names=["slat", "main", "flap"])
     echo(f"30P-30N: {len(dom.elements)} elements, {sum(len(e) for e in dom.elements)} points, "
@@ -64,58 +64,50 @@ def _high_lift(folder: Path, chords: float, p: int, echo: Any) -> dict[str, Any]
     t = time.perf_counter()
     graph = medial_axis(dom)
     t_medial = time.perf_counter() - t
-    t = time.perf_counter()
-    topo = generate(dom, p=p)
-    t_topo = time.perf_counter() - t
-    report = check_report(topo)
-    topo.save(folder / "30p30n_topology.json")
-    view = (-0.15, -0.35, 1.25, 0.25)
     fig = plot.domain(dom)
     ax = fig.axes[0]
     medial_plot(graph, dom, ax=ax)
-    ax.set_xlim(view[0], view[2])
-    ax.set_ylim(view[1], view[3])
+    ax.set_xlim(-0.15, 1.25)
+    ax.set_ylim(-0.35, 0.25)
     ax.set_title(f"30P-30N: medial axis ({graph.n_chains} chains, {t_medial * 1e3:.0f} ms)")
-    medial_png = plot.save(fig, folder / "30p30n_medial.png")
-    fig = plot.topology(topo)
-    ax = fig.axes[0]
-    ax.set_xlim(view[0], view[2])
-    ax.set_ylim(view[1], view[3])
-    ax.set_title(f"30P-30N: automatic topology, {topo.n_blocks} blocks (close up)")
-    topo_png = plot.save(fig, folder / "30p30n_topology.png")
-    echo(f"  medial axis {graph.n_nodes} nodes in {t_medial * 1e3:.0f} ms; automatic topology "
-         f"{topo.n_blocks} blocks, valid={report['valid']}, in {t_topo:.1f} s")
+    png = plot.save(fig, folder / "30p30n_medial.png")
+    echo(f"  medial axis: {graph.n_nodes} nodes in {t_medial * 1e3:.0f} ms")
     return {"elements": [e.name for e in dom.elements], "farfield": f"box:{chords:g}",
-            "medial_nodes": graph.n_nodes, "medial_seconds": t_medial, "topology_blocks": topo.n_blocks,
-            "topology_valid": report["valid"], "topology_seconds": t_topo,
-            "figures": [medial_png.name, topo_png.name], "topology": "30p30n_topology.json"}
+            "medial_nodes": graph.n_nodes, "medial_seconds": t_medial, "figure": png.name}
 
 
 def run_demo(out: str | os.PathLike[str] = "out", *, chords: float = 20.0, p: int = 10, echo: Any = print,
              progress: bool = True) -> dict:
     """Run the main job into folder ``out`` and return its summary (also ``summary.json``).
 
+    The pipeline's own files (case.toml, topology.json, processed.json, grid.npz, figures and
+    exports) are in ``out/30p30n``.
+
     Examples
     --------
     >>> import tempfile
     >>> with tempfile.TemporaryDirectory() as d:
     ...     s = run_demo(d, echo=lambda *a: None, progress=False)
-    >>> s["high_lift"]["topology_valid"], s["o8"]["after"]["total"] < s["o8"]["before"]["total"]
-    (True, True)
+    >>> r = s["pipeline"]
+    >>> r["after"]["total"] < r["before"]["total"], r["min_jacobian"] > 0, sorted(r["exports"])
+    (True, True, ['blockmesh', 'openfoam', 'vtk'])
     """
     from .pipeline import run_case
 
     t0 = time.perf_counter()
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
-    high_lift = _high_lift(folder, chords, p, echo)
-    case = folder / "o8" / "case.toml"
+    medial = _medial(folder, chords, echo)
+    case = folder / "30p30n" / "case.toml"
     case.parent.mkdir(parents=True, exist_ok=True)
-    atomic_write_text(case, _O8_CASE)
-    echo("NACA0012, hand-made 8-block O-type topology: processing, grid, exports")
-    o8 = run_case(case, folder / "o8", progress=progress, echo=echo)
-    summary = {"high_lift": high_lift, "o8": o8, "seconds": time.perf_counter() - t0}
+    files = ", ".join(json.dumps(str(f)) for f in bundled_30p30n())
+    atomic_write_text(case, _CASE.format(files=files, chords=chords, p=p))
+    echo(f"30P-30N from geometry alone: automatic topology (p = {p}), processing, grid, exports")
+    run = run_case(case, case.parent, progress=progress, echo=echo)
+    summary = {"medial": medial, "pipeline": run, "seconds": time.perf_counter() - t0}
     atomic_write_text(folder / "summary.json", json.dumps(summary, indent=2, default=str) + "\n")
-    echo(f"figures: {folder}/30p30n_medial.png, {folder}/30p30n_topology.png, {folder}/o8/processed.png")
-    echo(f"OpenFOAM case: {folder}/o8/openfoam (polyMesh), {folder}/o8/blockmesh (blockMeshDict)")
+    sub = case.parent
+    echo(f"figures: {folder}/30p30n_medial.png, {sub}/topology.png, {sub}/processed.png")
+    echo(f"OpenFOAM case: {sub}/openfoam (polyMesh, run checkMesh there), {sub}/blockmesh (blockMeshDict)")
+    echo(f"ParaView: {sub}/grid.vtm; everything in {time.perf_counter() - t0:.0f} s")
     return summary
