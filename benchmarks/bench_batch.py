@@ -37,7 +37,7 @@ def base_case(p: int, grid: bool, max_cells: int) -> dict:
                      "names": ["main", "flap"], "farfield": "box:5",
                      "deploy": {"flap": {"relative_to": "main", **NOMINAL}}},
         "topology": {"source": "auto", "p": p},
-        "grid": {"enabled": grid, "max_cells": max_cells, "smooth": False},
+        "grid": {"enabled": grid, "max_cells": max_cells, "smooth": True},
         "export": {"plots": False},
     }
 
@@ -150,7 +150,7 @@ def main() -> int:
         "- Stage times are medians over the cases of each run, wall time inside the worker.",
     ]
     if g:
-        lines.append(f"- Grid (max_cells 4000, no smoothing), {g['n']} cases serial: median "
+        lines.append(f"- Grid (max_cells 4000, wall spacing 1e-5, elliptic smoothing), {g['n']} cases serial: median "
                      f"{med(g['rows'], 'timing.grid'):.2f} s per case, against {med(g['rows'], 'timing.topology'):.2f} s "
                      f"topology and {med(g['rows'], 'timing.process'):.2f} s processing in the same cases.")
     text = "\n".join(lines) + "\n"
