@@ -171,7 +171,7 @@ def test_corner_smoothing_keeps_a_graded_grid() -> None:
 @pytest.mark.parametrize("name", ["naca0012", "cavity", "nozzle"])
 def test_cleanup_keeps_boundary_and_lowers_counts(name: str) -> None:
     dom = CASES[name]()
-    on, off = generate(dom, p=3), generate(dom, p=3, cleanup="none")
+    on, off = generate(dom, p=3, cleanup="valence"), generate(dom, p=3, cleanup="none")
     assert on.errors() == []
 
     def walls(t) -> set:
@@ -179,15 +179,15 @@ def test_cleanup_keeps_boundary_and_lowers_counts(name: str) -> None:
 
     # walls, far field and features: the same vertices before dissolving (the clean-up never
     # moves or removes them); dissolving then removes line ends, never adds a vertex
-    assert walls(generate(dom, p=3, dissolve=False)) == walls(generate(dom, p=3, cleanup="none", dissolve=False))
-    assert walls(on) <= walls(off) | walls(generate(dom, p=3, dissolve=False))
+    assert walls(generate(dom, p=3, cleanup="valence", dissolve=False)) == walls(generate(dom, p=3, cleanup="none", dissolve=False))
+    assert walls(on) <= walls(off) | walls(generate(dom, p=3, cleanup="valence", dissolve=False))
     assert on.n_blocks < off.n_blocks
     assert singular_vertices(on).sum() < singular_vertices(off).sum()
 
 
 def test_neutral_collapses_give_fewer_blocks() -> None:
     dom = CASES["naca0012"]()
-    valence, blocks = generate(dom, p=3), generate(dom, p=3, cleanup="blocks")
+    valence, blocks = generate(dom, p=3, cleanup="valence"), generate(dom, p=3, cleanup="blocks")
     assert blocks.errors() == []
     assert blocks.n_blocks < valence.n_blocks
 
@@ -211,7 +211,7 @@ def test_cleanup_keeps_the_wake_line() -> None:
         pick = (off < 1e-9) & (along > 1e-9)
         return {tuple(np.round(x, 12)) for x in t.vertices[pick]}
 
-    on = generate(dom, p=3, dissolve=False)
+    on = generate(dom, p=3, cleanup="valence", dissolve=False)
     off = generate(dom, p=3, cleanup="none", dissolve=False)
     assert len(on_wake(off)) >= 2
     assert on_wake(on) == on_wake(off)

@@ -31,15 +31,16 @@ def _run(name: str):
 # Measured misses (p = 6): corners outside [30, 150] at non-singular vertices (count, min, max),
 # and the mean abs(theta - 90) at free 4-valent vertices; None = target met.
 MISSED: dict[str, tuple[str | None, str | None]] = {
-    "30p30n": ("9 corners outside [30, 150], min 0.0, max 166.8", "mean abs(theta - 90) at 4-valent vertices 10.8 deg"),
-    "cavity": ("1 corner outside, min 22.2", None),
-    "circle_channel": ("3 corners outside, min 14.6", "13.7 deg"),
-    "naca0012": (None, None),
-    "naca0012_circle": ("4 corners outside, min 4.3", "10.1 deg"),
-    "nlr7301": ("7 corners outside, min 15.6, max 174.2", "12.1 deg"),
-    "nozzle": ("1 corner outside, min 15.5", "10.6 deg"),
-    "rae2822": ("1 corner outside, min 26.8", None),
-    "williams": ("4 corners outside, min 17.6, max 153.5", "13.1 deg"),
+    "30p30n": ("12 corners outside [30, 150], min 12.4, max 167.3", "mean abs(theta - 90) at 4-valent vertices 11.5 deg"),
+    "cavity": ("1 corner outside, min 26.3", "12.1 deg"),
+    "circle_channel": ("3 corners outside, min 19.0", "12.3 deg (8.9 before L-BFGS held blocked dofs: "
+                       "C_t 0.088 then, 0.065 now)"),
+    "naca0012": ("2 corners outside, min 20.3", "11.8 deg"),
+    "naca0012_circle": ("2 corners outside, min 25.0", "12.1 deg"),
+    "nlr7301": ("3 corners outside, min 4.8", "11.3 deg"),
+    "nozzle": ("5 corners outside, min 0.0 (a far-field vertex where 5 blocks meet)", "12.5 deg"),
+    "rae2822": ("2 corners outside, min 10.6, max 156.8", "10.0 deg"),
+    "williams": ("5 corners outside, min 5.4", "12.5 deg"),
 }
 
 

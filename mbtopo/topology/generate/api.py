@@ -39,7 +39,7 @@ def _wake_points(w_start: np.ndarray, w_end: np.ndarray, bpts: np.ndarray, bh: n
 
 def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = False,
              min_gap_blocks: int = 1, density: float = 1.0, dissolve: bool = True,
-             cleanup: str = "valence") -> Topology:
+             cleanup: str = "none") -> Topology:
     """Automatic, valid, conforming all-quad block topology of ``domain``.
 
     The medial axis gives the local feature size and the gap widths; wall vertices are placed
@@ -66,11 +66,14 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
         Merge rows of blocks across lines of edges through 4-valent vertices while the merged
         blocks keep good corners (ALGORITHMS.md §4.2 rule 7). Not done when
         ``min_gap_blocks > 1``: it would merge the layers asked for across the gaps.
-    cleanup : {"valence", "blocks", "none"}
+    cleanup : {"none", "valence", "blocks"}
         ``"valence"``: remove doublets, collapse diamonds and swap edges while that lowers the
         number of singular vertices (``cleanup.cleanup_layout``), before smoothing;
         ``"blocks"``: also collapse diamonds that keep it (fewer blocks, worse corners:
-        docs/automatic-topology.md); ``"none"``: neither. Not done when ``min_gap_blocks > 1``
+        docs/automatic-topology.md); both are followed by corner-energy smoothing of the layout.
+        ``"none"`` (default): neither, Laplacian smoothing only. Not the default because the
+        1e-5 grids of the unprocessed 30P-30N (after either) and cylinder (after the clean-up)
+        fold (docs/automatic-topology.md). Not done when ``min_gap_blocks > 1``
         or ``o_layer=True`` (its edge swaps would re-connect the layer blocks).
 
     Returns
@@ -192,7 +195,8 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
                 fixed = np.zeros(len(vx), dtype=bool)
                 fixed[list(keep | _boundary_vertices(blocks))] = True
                 vb = smooth_vertices(vx, blocks, fixed)
-                vb = smooth_vertices(vb, blocks, fixed, method="corners")
+                if cleanup != "none":  # see the docstring: the 30P-30N 1e-5 grid folds after it
+                    vb = smooth_vertices(vb, blocks, fixed, method="corners")
             curves: dict[tuple[int, int], np.ndarray] = {}
             vd, bd = vb, blocks
             if merge:
