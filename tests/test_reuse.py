@@ -64,16 +64,11 @@ def test_rigidly_moved_topology_stays_valid(processed):
     assert mapped.errors() == []
 
 
-# Measured on the default layout (213 blocks, no clean-up) after L-BFGS stopped halting at blocked
-# line searches: the processed layout has curves in near contact, and the mapping onto the 20.5 deg,
-# 0.031 gap flap crosses curves 28/294 and 172/173, so map_topology refuses it (with the valence
-# clean-up's 195 blocks the same change mapped, and the reused start ended at 2.354e-3 per block
-# against 3.024e-3 from scratch in 18 L-BFGS iterations against 623). Batch figures: 53 of 99
-# mapped topologies refused (docs/benchmarks.md).
-@pytest.mark.xfail(strict=True, raises=TopologyError, reason="measured: the mapped topology has crossings, see above")
 def test_reused_topology_is_valid_and_processes_to_a_cost_no_worse_than_scratch(processed):
     # C_t is a sum over blocks and the two structures differ, so the cost is compared per block.
-    # The criterion allows 5 %.
+    # Measured (p = 4, 213 blocks): reused 3.352e-3 per block against 3.391e-3 from scratch, in
+    # 20 L-BFGS iterations against 1076; the criterion allows 5 %. (On a layout with the
+    # corner-energy smoothing and no clean-up this change did not map: curves crossed.)
     d1 = _domain(20.5, 0.031)
     reused = optimise(map_topology(processed, d1))
     scratch = optimise(generate(d1, p=P, density=0.5))
@@ -88,8 +83,8 @@ def test_lbfgs_is_not_stopped_by_one_blocked_region():
     # A line search blocked by one block closing up used to stop L-BFGS for the whole topology:
     # on the 213-block layout of the time it "converged" at C_t 1.869, 3.1 times what random
     # search reached with 500 trials per curve (0.596); holding the dofs of the offending curves
-    # gave 0.714 (1.20 times). On the cleaned-up 195-block layout: 0.4588 against 0.4516 (1.02
-    # times). The criterion allows 1.25 (a stuck run is far beyond it).
+    # gave 0.714 (1.20 times); on the cleaned-up 195-block layout (cleanup="valence") 0.4588
+    # against 0.4516 (1.02 times). The criterion allows 1.25 (a stuck run is far beyond it).
     start = generate(_domain(), p=P, density=0.5)
     lb = optimise(start)
     rs = optimise(start, method="random", trials_per_curve=500, seed=0)
@@ -98,8 +93,9 @@ def test_lbfgs_is_not_stopped_by_one_blocked_region():
 
 
 def test_large_change_falls_back_to_a_new_topology(processed):
-    # 90 deg and a 0.1 gap: measured, the processed layout maps validly onto a 60 deg flap (and,
-    # before the valence clean-up, onto 45 deg), 75 deg and beyond fold a block
+    # 90 deg and a 0.1 gap: a change far beyond what the mapping can carry (measured: the
+    # processed layout of cleanup="valence" still mapped onto a 60 deg flap; this default one
+    # is refused from 60 deg on)
     d1 = _domain(90.0, 0.1)
     with pytest.raises(TopologyError, match="not valid on the new domain"):
         map_topology(processed, d1)
