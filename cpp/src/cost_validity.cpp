@@ -178,12 +178,11 @@ int64_t count_crossings(const CostModel& m, const double* x, bool stop_at_first,
   const double sarea = std::max((shi[0] - slo[0]) * (shi[1] - slo[1]), 0.0);
   double hf = std::max(h_med, std::sqrt(sarea / (4.0 * double(ns))));
   hf = std::max(hf, std::max(shi[0] - slo[0], shi[1] - slo[1]) / 4096.0);
-  std::vector<char> is_short(size_t(ns), 0);
-  for (int64_t sg = 0; sg < ns; ++sg)
-    if (ext[sg] <= 4.0 * hf) {
-      is_short[sg] = 1;
-      shorts.push_back(sg);
-    }
+  std::vector<char> is_long(static_cast<size_t>(ns), 0);
+  for (int64_t sg = 0; sg < ns; ++sg) {
+    is_long[sg] = ext[sg] > 4.0 * hf;
+    if (!is_long[sg]) shorts.push_back(sg);
+  }
   int64_t count = 0;
   auto test = [&](int64_t s1, int64_t s2) {
     const double* a = seg_at(x, p, s1);
@@ -205,8 +204,6 @@ int64_t count_crossings(const CostModel& m, const double* x, bool stop_at_first,
     const double area = std::max((hi[0] - lo[0]) * (hi[1] - lo[1]), 1e-300);
     const double h = std::max({std::sqrt(area / double(ns)), total_len / double(ns), 1e-300});
     const SegmentGrid coarse = build_grid(x, p, all, lo, hi, h);
-    std::vector<char> is_long(static_cast<size_t>(ns));
-    for (int64_t sg = 0; sg < ns; ++sg) is_long[sg] = !is_short[sg];
     visit_pairs(coarse, &is_long, [&](int64_t k1, int64_t k2) { return test(k1, k2); });
   }
   return count;
@@ -217,14 +214,7 @@ Diagnostics diagnose(const CostModel& m, const double* x) {
   Diagnostics d;
   const int64_t p = m.p();
   d.crossings = count_crossings(m, x, false);
-  for (int64_t c = 0; c < m.nc(); ++c) {
-    const double* q = x + c * p * 2;
-    for (int64_t j = 1; j + 1 < p; ++j) {
-      double ax = q[2 * j] - q[2 * j - 2], ay = q[2 * j + 1] - q[2 * j - 1];
-      double bx = q[2 * j + 2] - q[2 * j], by = q[2 * j + 3] - q[2 * j + 1];
-      if (ax * bx + ay * by < 0.0) ++d.hairpins;
-    }
-  }
+  for (int64_t c = 0; c < m.nc(); ++c) d.hairpins += curve_hairpins(m, x, c);
   d.min_block_area = std::numeric_limits<double>::infinity();
   d.min_subquad_area = std::numeric_limits<double>::infinity();
   for (int64_t b = 0; b < m.arrays().nb; ++b) {
@@ -245,17 +235,21 @@ Diagnostics diagnose(const CostModel& m, const double* x) {
   return d;
 }
 
-int64_t interior_hairpins(const CostModel& m, const double* x) {
+int64_t curve_hairpins(const CostModel& m, const double* x, int64_t c) {
   const int64_t p = m.p();
+  const double* q = x + c * p * 2;
   int64_t n = 0;
-  for (int64_t c : m.interior_curves()) {
-    const double* q = x + c * p * 2;
-    for (int64_t j = 1; j + 1 < p; ++j) {
-      double ax = q[2 * j] - q[2 * j - 2], ay = q[2 * j + 1] - q[2 * j - 1];
-      double bx = q[2 * j + 2] - q[2 * j], by = q[2 * j + 3] - q[2 * j + 1];
-      if (ax * bx + ay * by < 0.0) ++n;
-    }
+  for (int64_t j = 1; j + 1 < p; ++j) {
+    double ax = q[2 * j] - q[2 * j - 2], ay = q[2 * j + 1] - q[2 * j - 1];
+    double bx = q[2 * j + 2] - q[2 * j], by = q[2 * j + 3] - q[2 * j + 1];
+    if (ax * bx + ay * by < 0.0) ++n;
   }
+  return n;
+}
+
+int64_t interior_hairpins(const CostModel& m, const double* x) {
+  int64_t n = 0;
+  for (int64_t c : m.interior_curves()) n += curve_hairpins(m, x, c);
   return n;
 }
 

@@ -217,19 +217,6 @@ struct Dofs {
   }
 };
 
-// Hairpins (consecutive segments with a negative dot product) of curve c.
-int64_t curve_hairpins(const CostModel& m, const double* x, int64_t c) {
-  const int64_t p = m.p();
-  const double* q = x + c * p * 2;
-  int64_t n = 0;
-  for (int64_t j = 1; j + 1 < p; ++j) {
-    double ax = q[2 * j] - q[2 * j - 2], ay = q[2 * j + 1] - q[2 * j - 1];
-    double bx = q[2 * j + 2] - q[2 * j], by = q[2 * j + 3] - q[2 * j + 1];
-    if (ax * bx + ay * by < 0.0) ++n;
-  }
-  return n;
-}
-
 // A line search that needs this many halvings because of invalid trial points is blocked.
 constexpr int kBlockedCuts = 4;
 

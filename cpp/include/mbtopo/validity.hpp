@@ -60,7 +60,7 @@ inline bool segments_cross(const double* a, const double* b, const double* c, co
   return (o1 == 0.0 && within(a, b, c)) || (o2 == 0.0 && within(a, b, d)) || (o3 == 0.0 && within(c, d, a)) ||
          (o4 == 0.0 && within(c, d, b));
 }
-// Whole-topology diagnostics (segment crossings via a uniform grid hash).
+// Whole-topology diagnostics (segment crossings via a two-level uniform grid).
 Diagnostics diagnose(const CostModel& m, const double* x);
 // True iff no crossing, every block area and every sub-quad area is positive.
 bool is_valid(const CostModel& m, const double* x);
@@ -68,6 +68,8 @@ bool is_valid(const CostModel& m, const double* x);
 // block whose area is not positive, the two sides of a strip with a sub-quad whose area is not
 // positive, both curves of every crossing. Empty iff is_valid.
 std::vector<int64_t> invalid_curves(const CostModel& m, const double* x);
+// Consecutive segments of curve c with a negative dot product (a hairpin).
+int64_t curve_hairpins(const CostModel& m, const double* x, int64_t c);
 // Consecutive segments with a negative dot product, on interior curves only (exterior curves
 // never move). Optimisers refuse any step that makes this larger than at the start.
 int64_t interior_hairpins(const CostModel& m, const double* x);
