@@ -12,7 +12,7 @@ from ...medial import medial_axis
 from ..build import from_blocks
 from ..model import Topology
 from .boundary import place_on_loop, size_at
-from .cleanup import cleanup_layout
+from .cleanup import boundary_vertices, cleanup_layout
 from .olayer import attach_layers, o_layer_rings, wakes_through_rings
 from .dissolve import dissolve_lines
 from .quads import chord_split, pair_triangles, split_faces
@@ -193,7 +193,7 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
             vb = vx
             if smoothed:
                 fixed = np.zeros(len(vx), dtype=bool)
-                fixed[list(keep | _boundary_vertices(blocks))] = True
+                fixed[list(keep | boundary_vertices(blocks))] = True
                 vb = smooth_vertices(vx, blocks, fixed)
                 if cleanup != "none":  # see the docstring: the 30P-30N 1e-5 grid folds after it
                     vb = smooth_vertices(vb, blocks, fixed, method="corners")
@@ -206,13 +206,6 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
             if not errs:
                 return topo
     raise TopologyError(f"generate: the automatic topology is invalid ({len(errs)} problems; first: {errs[0]})")
-
-
-def _boundary_vertices(blocks: np.ndarray) -> set[int]:
-    """Vertices on block sides that only one block has."""
-    e = np.sort(np.vstack([blocks[:, [k, (k + 1) % 4]] for k in range(4)]), axis=1)
-    u, c = np.unique(e, axis=0, return_counts=True)
-    return set(u[c == 1].ravel().tolist())
 
 
 def _protected(domain: Domain, xy: np.ndarray, vl: np.ndarray, vs: np.ndarray, vx: np.ndarray,

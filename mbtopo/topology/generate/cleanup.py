@@ -39,7 +39,7 @@ import numpy as np
 from ... import constants
 from .smooth import smooth_vertices
 
-__all__ = ["cleanup_layout"]
+__all__ = ["boundary_vertices", "cleanup_layout"]
 
 
 def _quad_angles(xy: np.ndarray, q: list[int]) -> list[float]:
@@ -56,6 +56,17 @@ def _quad_angles(xy: np.ndarray, q: list[int]) -> list[float]:
     return out
 
 
+def boundary_vertices(blocks: np.ndarray) -> set[int]:
+    """Vertices on block sides that only one block has (the layout's boundary).
+
+    >>> sorted(boundary_vertices(np.array([[0, 1, 4, 3], [1, 2, 5, 4]])))
+    [0, 1, 2, 3, 4, 5]
+    """
+    e = np.sort(np.vstack([blocks[:, [k, (k + 1) % 4]] for k in range(4)]), axis=1)
+    u, c = np.unique(e, axis=0, return_counts=True)
+    return set(u[c == 1].ravel().tolist())
+
+
 class _Layout:
     """A mutable quad layout: blocks (CCW corner lists, ``None`` once removed) and their incidence."""
 
@@ -67,12 +78,7 @@ class _Layout:
         for b, q in enumerate(self.blocks):
             for v in q:
                 self.vblocks.setdefault(v, set()).add(b)
-        count: dict[tuple[int, int], int] = {}
-        for q in self.blocks:
-            for k in range(4):
-                e = (min(q[k], q[(k + 1) % 4]), max(q[k], q[(k + 1) % 4]))
-                count[e] = count.get(e, 0) + 1
-        self.boundary = {v for e, c in count.items() if c == 1 for v in e}
+        self.boundary = boundary_vertices(np.asarray(blocks))
         self.fixed = set(fixed) | self.boundary
         self.ideal = {v: 4 for v in self.vblocks}
         for v in self.boundary:
