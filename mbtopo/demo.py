@@ -4,8 +4,10 @@
    medial axis and draw it.
 2. The whole pipeline (``mbtopo run``) on the same files: the automatic block topology, topology
    processing with the paper's weights (L-BFGS), the multiblock grid with a 1e-5 chord wall
-   spacing and elliptic smoothing, and the exports: an OpenFOAM case (polyMesh written directly,
-   and a blockMeshDict) and a VTK multiblock file for ParaView.
+   spacing and elliptic smoothing, and the exports: an OpenFOAM case (polyMesh written directly)
+   and a VTK multiblock file for ParaView. No blockMeshDict: blockMesh builds each block from its
+   four corners, and processing leaves some blocks valid only through their curved sides, which
+   blockMesh rejects (:func:`mbtopo.io.rejected_blocks`).
 """
 
 from __future__ import annotations
@@ -39,7 +41,7 @@ method = "lbfgs"
 max_cells = 20000
 wall_spacing = 1e-5
 [export]
-formats = ["openfoam", "blockmesh", "vtk"]
+formats = ["openfoam", "vtk"]
 """
 
 
@@ -90,7 +92,7 @@ def run_demo(out: str | os.PathLike[str] = "out", *, chords: float = 20.0, p: in
     ...     s = run_demo(d, echo=lambda *a: None, progress=False)
     >>> r = s["pipeline"]
     >>> r["after"]["total"] < r["before"]["total"], r["min_jacobian"] > 0, sorted(r["exports"])
-    (True, True, ['blockmesh', 'openfoam', 'vtk'])
+    (True, True, ['openfoam', 'vtk'])
     """
     from .pipeline import run_case
 
@@ -108,6 +110,6 @@ def run_demo(out: str | os.PathLike[str] = "out", *, chords: float = 20.0, p: in
     atomic_write_text(folder / "summary.json", json.dumps(summary, indent=2, default=str) + "\n")
     sub = case.parent
     echo(f"figures: {folder}/30p30n_medial.png, {sub}/topology.png, {sub}/processed.png")
-    echo(f"OpenFOAM case: {sub}/openfoam (polyMesh, run checkMesh there), {sub}/blockmesh (blockMeshDict)")
+    echo(f"OpenFOAM case: {sub}/openfoam (polyMesh, run checkMesh there)")
     echo(f"ParaView: {sub}/grid.vtm; everything in {time.perf_counter() - t0:.0f} s")
     return summary

@@ -324,6 +324,14 @@ def run_case(spec: dict[str, Any] | str | os.PathLike[str], out: str | os.PathLi
     timing["grid"] = time.perf_counter() - t2
     for fmt in spec["export"]["formats"]:
         if fmt == "blockmesh":
+            bad = io.rejected_blocks(topo1)
+            if bad:  # a property of the processed layout, not of the case file: say so and go on
+                reason = (f"not written: blockMesh would reject {len(bad)} processed blocks (first {bad[0]}: "
+                          "their corner vertices are too far from a convex quad); the openfoam export "
+                          "(polyMesh) has the grid")
+                summary.setdefault("export_skipped", {})[fmt] = reason
+                echo(f"blockmesh: {reason}")
+                continue
             exports[fmt] = os.path.relpath(str(io.write_blockmeshdict(topo1, folder / "blockmesh", cells=gr["max_cells"],
                                                       wall_spacing=float(gr["wall_spacing"]), overwrite=True)), folder)
             continue

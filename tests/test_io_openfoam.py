@@ -165,6 +165,42 @@ def test_polymesh_checkmesh_metrics_equal_mbtopo_quality(tmp_path: Path) -> None
     assert "Cell volumes OK." in out and "upper triangular" not in out
 
 
+def _dart(c: float) -> mt.topology.Topology:
+    """One valid block whose corner quad has a reflex corner at (c, c)."""
+    from mbtopo.geometry import Domain, Loop
+    from mbtopo.topology.build import from_blocks
+
+    pts = np.array([[0, 0], [2, 0], [c, c], [0, 2]], dtype=float)
+    t = from_blocks(Domain(Loop("dart", pts, kind="outer")), pts, np.array([[0, 1, 2, 3]]), 5)
+    assert t.errors() == []
+    return t
+
+
+def test_blockmeshdict_refuses_a_block_blockmesh_would_reject(tmp_path: Path) -> None:
+    with pytest.raises(ExportError, match=r"blocks 0: blockMesh would reject them \(inward-pointing faces"):
+        write_blockmeshdict(_dart(0.4), tmp_path / "d", cells=100, wall_spacing=None)
+    assert not (tmp_path / "d" / "system" / "blockMeshDict").exists()
+    assert mt.io.rejected_blocks(_dart(0.6)) == [] and mt.io.rejected_blocks(o8_naca0012(p=5)) == []
+
+
+@needs_foam
+@pytest.mark.parametrize("c", [0.6, 0.528, 0.518, 0.4])
+def test_rejected_blocks_is_blockmeshs_own_rule(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, c: float) -> None:
+    """With the check off, blockMesh runs on the darts mbtopo accepts and fails with
+    "inward-pointing faces" on those it refuses; rejected_blocks changes its answer at
+    c = 0.52301, so 0.528 and 0.518 test the rule on both sides of its threshold."""
+    import mbtopo.io.openfoam as of
+
+    topo = _dart(c)
+    monkeypatch.setattr(of, "_check_block_hexes", lambda t: None)
+    write_blockmeshdict(topo, tmp_path / "d", cells=100, wall_spacing=None)
+    r = subprocess.run(["blockMesh", "-case", str(tmp_path / "d")], env=ENV, capture_output=True, text=True, timeout=120)
+    if of.rejected_blocks(topo):
+        assert r.returncode != 0 and "inward-pointing faces" in r.stdout + r.stderr
+    else:
+        assert r.returncode == 0, r.stdout[-1500:]
+
+
 def test_polymesh_round_trip_and_order(tmp_path: Path) -> None:
     g = mt.grid.generate(o8_naca0012(p=10), wall_spacing=1e-4, max_cells=1000)
     write_polymesh(g, tmp_path / "c", thickness=0.5)

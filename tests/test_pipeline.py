@@ -34,6 +34,27 @@ def test_run_from_a_topology_file(tmp_path):
     assert json.loads((out / "summary.json").read_text())["n_blocks"] == 8
 
 
+def test_a_blockmesh_export_blockmesh_would_reject_is_skipped_with_the_reason(tmp_path):
+    """One valid block whose corners are a dart blockMesh refuses: the run goes on and the
+    summary (and the echo) say why there is no blockMeshDict."""
+    import numpy as np
+
+    from mbtopo.geometry import Domain, Loop
+    from mbtopo.topology.build import from_blocks
+
+    pts = np.array([[0, 0], [2, 0], [0.4, 0.4], [0, 2]], dtype=float)
+    from_blocks(Domain(Loop("dart", pts, kind="outer")), pts, np.array([[0, 1, 2, 3]]), 5).save(tmp_path / "t.json")
+    f = _write(tmp_path, '[topology]\nsource = "t.json"\n[process]\nenabled = false\n'
+                         '[grid]\nenabled = false\n[export]\nformats = ["blockmesh"]\n')
+    lines: list[str] = []
+    s = run_case(f, tmp_path / "out", progress=False, echo=lambda *a: lines.append(" ".join(map(str, a))))
+    why = s["export_skipped"]["blockmesh"]
+    assert why.startswith("not written: blockMesh would reject 1 processed blocks (first 0")
+    assert f"blockmesh: {why}" in lines
+    assert s["exports"] == {} and not (tmp_path / "out" / "blockmesh").exists()
+    assert json.loads((tmp_path / "out" / "summary.json").read_text())["export_skipped"] == {"blockmesh": why}
+
+
 @pytest.mark.parametrize("text, msg", [
     ('[topology]\nsource = "example:o8_naca0012"\ncolour = 1\n', "unknown key topology.colour"),
     ('[topology]\nsource = "example:o8_naca0012"\n[process]\nkv = "big"\n', "process.kv = 'big' has the wrong type"),

@@ -19,7 +19,7 @@ from .grading import Section, grading_sections, reverse_sections
 if TYPE_CHECKING:
     from ..topology import Topology
 
-__all__ = ["write_blockmeshdict", "blockmeshdict_text"]
+__all__ = ["write_blockmeshdict", "blockmeshdict_text", "rejected_blocks"]
 
 
 def _num(x: float) -> str:
@@ -63,6 +63,59 @@ def _check_blockmesh_edges(topo: Topology) -> None:
         pairs[key] = c
 
 
+def _fan_centre(q: np.ndarray) -> np.ndarray:
+    """OpenFOAM's ``face::centre`` of a polygon: triangles about the point mean, weighted by area."""
+    c = q.mean(axis=0)
+    r = np.roll(q, -1, axis=0)
+    a = np.abs((q[:, 0] - c[0]) * (r[:, 1] - c[1]) - (q[:, 1] - c[1]) * (r[:, 0] - c[0]))
+    return c if a.sum() <= 1e-300 else (a[:, None] * (q + r + c)).sum(axis=0) / (3.0 * a.sum())
+
+
+def rejected_blocks(topology: Topology) -> list[int]:
+    """The blocks blockMesh would reject for an inward-pointing face ("has inward-pointing faces").
+
+    blockMesh builds each block from its corner hex alone, whatever its curved edges: it takes
+    the hex centre of ``cellModel::centre`` (pyramids from the mean of the 8 corners to the 6
+    faces, each weighted by its signed volume) and refuses the block if any face's normal points
+    towards that centre. For a block extruded in z this is the 2-D test done here: every
+    corner-to-corner side must have the centre strictly on its left. A processed block can be
+    valid through its curved sides while its corners alone fail it; a convex corner quad
+    always passes.
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import o8_naca0012
+    >>> rejected_blocks(o8_naca0012(p=5))
+    []
+    """
+    xy = topology.vertices
+    bad = []
+    for b in range(topology.n_blocks):
+        q = xy[np.asarray(topology.blocks[b], dtype=np.int64)]
+        r = np.roll(q, -1, axis=0)
+        est = q.mean(axis=0)
+        # the 4 side pyramids (volume 2/3 t x the triangle est-q-r, centre 3/4 of the side's
+        # midpoint + 1/4 est) and the 2 end pyramids (volume 1/3 x area x t/2 each, centre
+        # 3/4 of the face centre + 1/4 est); t cancels
+        tri = 0.5 * ((q[:, 0] - est[0]) * (r[:, 1] - est[1]) - (q[:, 1] - est[1]) * (r[:, 0] - est[0]))
+        vol = np.concatenate([2.0 / 3.0 * tri, [tri.sum() / 3.0]])  # signed, as OpenFOAM sums them
+        cen = np.vstack([0.75 * 0.5 * (q + r) + 0.25 * est, 0.75 * _fan_centre(q) + 0.25 * est])
+        centre = (vol[:, None] * cen).sum(axis=0) / max(vol.sum(), 1e-300)
+        e = r - q
+        if not np.all(e[:, 0] * (centre[1] - q[:, 1]) - e[:, 1] * (centre[0] - q[:, 0]) > 0):
+            bad.append(b)
+    return bad
+
+
+def _check_block_hexes(topo: Topology) -> None:
+    bad = rejected_blocks(topo)
+    if bad:
+        shown = ", ".join(str(b) for b in bad[:8]) + (f" (and {len(bad) - 8} more)" if len(bad) > 8 else "")
+        raise ExportError(f"blocks {shown}: blockMesh would reject them (inward-pointing faces: it builds "
+                          "each block from its four corner vertices, and these are too far from a convex "
+                          "quad). Write the smoothed grid as a polyMesh instead (mbtopo.io.write_polymesh)")
+
+
 def blockmeshdict_text(topology: Topology, *, cells: int | None = None, spacing: float | None = None,
                        counts: Mapping[int, int] | None = None, wall_spacing: float | None = 1e-5,
                        thickness: float | None = None, n_min: int = 2) -> str:
@@ -80,6 +133,7 @@ def blockmeshdict_text(topology: Topology, *, cells: int | None = None, spacing:
 
     topo = topology
     _check_blockmesh_edges(topo)
+    _check_block_hexes(topo)
     if spacing is None and cells is None:
         cells = 20_000
     n = assign_intervals(topo, spacing=spacing, max_cells=cells, counts=counts, n_min=n_min,
@@ -197,7 +251,7 @@ def write_blockmeshdict(topology: Topology, case_dir: str | os.PathLike[str], *,
     ExportError
         The dictionary exists and ``overwrite`` is false, the case folder cannot be written,
         or the topology has a closed curve or two curves joining the same vertices (blockMesh
-        cannot name such edges).
+        cannot name such edges), or a block blockMesh would reject (:func:`rejected_blocks`).
     TopologyError
         Interval assignment conflicts.
 
