@@ -219,6 +219,9 @@ AUTOTOPO_DISSOLVE_MAX_KINK_DEG = 30.0
 #: of their random choices (fixed: generate is deterministic).
 AUTOTOPO_MATCH_REPAIRS = 500
 AUTOTOPO_MATCH_SEED = 20241214
+#: Steps (search nodes) of the exhaustive pairing (Algorithm X) tried when the greedy pairing and
+#: the merging of lonely triangles fail, before the midpoint split of every face.
+AUTOTOPO_MATCH_EXACT_STEPS = 200_000
 #: Rounds of merging unpaired (or only wall-cap pairable) triangles with a neighbouring triangle
 #: and pairing again, before the fallback to the midpoint split of every face.
 AUTOTOPO_MATCH_MERGE_ROUNDS = 10

@@ -62,3 +62,55 @@ def test_dissolving_merges_blocks_and_keeps_validity() -> None:
     kept, merged = generate(dom, p=3, dissolve=False), generate(dom, p=3)
     assert kept.errors() == [] and merged.errors() == []
     assert merged.n_blocks < kept.n_blocks
+
+
+def _cover(solution: list, cands: list) -> bool:
+    """Each triangle the end of exactly one chosen chord, each side crossed at most once."""
+    picked = [c for c in cands if c[3] in solution]
+    ends = [t for c in picked for t in [c[1]] + ([] if c[2] is None else [c[2]])]
+    sides = [e for c in picked for e in c[3]]
+    return sorted(ends) == sorted(set(ends)) and len(sides) == len(set(sides))
+
+
+def test_exact_pairing_finds_what_greedy_misses_and_proves_what_does_not_exist() -> None:
+    """Taking the shortest chord 0-1 first leaves triangle 2 nothing (its only chord crosses the
+    same side); the exhaustive search pairs all three, by the other chords. Three triangles
+    that can only pair with each other (an odd cycle) have no pairing at all."""
+    from mbtopo.topology.generate.quads import _exact_match
+
+    s1, s2, s3, s4 = (0, 1), (2, 3), (4, 5), (6, 7)
+    cands = [(1, 0, 1, [s1], 0), (2, 1, None, [s2], 1), (2, 2, None, [s1, s4], 0), (3, 0, None, [s3], 2)]
+    found = _exact_match([0, 1, 2], cands, 1000)
+    assert found is not None and _cover(found, cands)
+    assert sorted(map(tuple, found)) == sorted([(s1, s4), (s2,), (s3,)])
+    odd = [(1, 0, 1, [s1], 0), (1, 1, 2, [s2], 1), (1, 2, 0, [s3], 2)]
+    assert _exact_match([0, 1, 2], odd, 1000) is None
+    assert _exact_match([0, 1, 2], cands, 0) is None  # out of steps: None, never a partial pairing
+
+
+def test_exact_pairing_on_a_real_layout_is_an_exact_cover() -> None:
+    """On the NACA0012 layout's triangles (pairable greedily), the exhaustive search also gives
+    a valid pairing."""
+    import importlib
+
+    q = importlib.import_module("mbtopo.topology.generate.quads")
+    seen = {}
+    orig = q._match
+
+    def spy(tris, both):
+        seen.setdefault("args", (list(tris), list(both)))
+        return orig(tris, both)
+
+    q._match = spy
+    try:
+        generate(Domain.with_farfield([naca("0012", n=60)], "box:5"), p=4)
+    finally:
+        q._match = orig
+    tris, both = seen["args"]
+    found = q._exact_match(tris, both, 200_000)
+    assert found is not None
+    picked = [c for c in both if c[3] in found]
+    ends = [t for c in picked for t in [c[1]] + (list(c[2]) if isinstance(c[2], tuple) else [] if c[2] is None else [c[2]])]
+    assert sorted(ends) == sorted(tris)
+    sides = [e for c in picked for e in c[3]]
+    assert len(sides) == len(set(sides))

@@ -198,6 +198,77 @@ def _match(tris: list[int], cands: list[tuple[int, int, int | None, list[tuple[i
     return [cands[ci][3] for ci in sorted(chosen)]
 
 
+def _exact_match(tris: list[int], cands: list[tuple[int, int, int | None, list[tuple[int, int]], int]],
+                 limit: int) -> list[list[tuple[int, int]]] | None:
+    """Chords pairing every triangle, by exhaustive search, or ``None`` (none exists, or ``limit`` steps).
+
+    The pairing is an exact cover: every triangle is the end of exactly one chosen chord, every
+    side is crossed by at most one. Knuth's Algorithm X (with the sides as secondary columns)
+    branches on the triangle with the fewest chords left, trying its shortest chords first, so
+    it finds a pairing whenever one exists within ``limit`` steps; the greedy search of
+    :func:`_match` can miss one (a lonely triangle whose only chords are taken by chords that
+    have alternatives).
+    """
+    order = sorted(range(len(cands)), key=lambda ci: (cands[ci][0], cands[ci][1], cands[ci][4]))
+    cols: dict[object, set[int]] = {}
+    rows: dict[int, list[object]] = {}
+    for ci in order:
+        c = cands[ci]
+        ends = {c[1]} | (set(c[2]) if isinstance(c[2], tuple) else {c[2]} - {None})
+        rows[ci] = [("t", t) for t in sorted(ends)] + [("s", e) for e in sorted(set(c[3]))]
+        for col in rows[ci]:
+            cols.setdefault(col, set()).add(ci)
+    primary = {("t", t) for t in tris}
+    if any(col not in cols for col in primary):
+        return None
+    rank = {ci: k for k, ci in enumerate(order)}
+    steps = 0
+    solution: list[int] = []
+
+    def select(ci: int) -> list[set[int]]:
+        removed = []
+        for col in rows[ci]:
+            for cj in cols[col]:
+                for other in rows[cj]:
+                    if other != col:
+                        cols[other].discard(cj)
+            removed.append(cols.pop(col))
+        return removed
+
+    def deselect(ci: int, removed: list[set[int]]) -> None:
+        for col in reversed(rows[ci]):
+            cols[col] = removed.pop()
+            for cj in cols[col]:
+                for other in rows[cj]:
+                    if other != col:
+                        cols[other].add(cj)
+
+    def search() -> bool | None:
+        nonlocal steps
+        open_ = [col for col in primary if col in cols]
+        if not open_:
+            return True
+        steps += 1
+        if steps > limit:
+            return None
+        col = min(open_, key=lambda k: (len(cols[k]), k))
+        for ci in sorted(cols[col], key=rank.__getitem__):
+            solution.append(ci)
+            removed = select(ci)
+            found = search()
+            deselect(ci, removed)
+            if found is None:
+                return None
+            if found:
+                return True
+            solution.pop()
+        return False
+
+    if not search():
+        return None
+    return [cands[ci][3] for ci in sorted(solution, key=rank.__getitem__)]
+
+
 def _candidates(faces: list[list[int]]) -> tuple[dict[tuple[int, int], list[tuple[int, int]]], list[int], list[tuple]]:
     """Side -> (face, local side) owners, the triangles, and every triangle's chords."""
     owner: dict[tuple[int, int], list[tuple[int, int]]] = {}
@@ -302,12 +373,18 @@ def chord_split(domain: Domain, xy: np.ndarray, vl: np.ndarray, vs: np.ndarray, 
         if not isinstance(chosen, set):
             break
         # an unpaired triangle is merged with a neighbouring triangle (a convex quad) and the
-        # pairing is tried again
+        # pairing is tried again; if none can be, the exhaustive search may still pair them all
         if not _merge_lonely(xy, faces, owner, chosen, constraints):
-            return None
+            chosen = _exact_match(tris, both, constants.AUTOTOPO_MATCH_EXACT_STEPS)
+            if chosen is None:
+                return None
+            break
         faces = [f for f in faces if f]
     else:
-        return None
+        owner, tris, cands = _candidates(faces)
+        chosen = _exact_match(tris, _with_triples(cands, xy, faces), constants.AUTOTOPO_MATCH_EXACT_STEPS)
+        if chosen is None:
+            return None
     used = {e for crossed in chosen for e in crossed}
     pts = [q for q in xy]
     mids: dict[tuple[int, int], int] = {}
