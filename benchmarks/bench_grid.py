@@ -53,6 +53,19 @@ def mesh(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     return x.reshape(-1, 2), cells, fixed, t_tfi
 
 
+def disturbed_case(n: int) -> tuple[np.ndarray, _core.Stencil, np.ndarray, np.ndarray]:
+    """The timing case: the n x n block's TFI nodes with the free nodes disturbed by 0.1 of the
+    smallest spacing (so that every sweep does real work), its stencil and control functions."""
+    xy, cells, fixed, _ = mesh(n)
+    st = _core.build_stencil(cells, len(xy), fixed)
+    phi, psi = _core.control_functions(xy, st, CONTROL_CLIP)
+    rng = np.random.default_rng(0)
+    xy0 = xy.copy()
+    h = np.hypot(*np.diff(xy.reshape(n, n, 2), axis=1)[:, :, :].reshape(-1, 2).T).min()
+    xy0[st.free_nodes] += 0.1 * h * rng.standard_normal((len(st.free_nodes), 2))
+    return xy0, st, phi, psi
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--n", type=int, default=1001, help="nodes per block side (default 1001)")
@@ -60,17 +73,10 @@ def main() -> None:
     ap.add_argument("--sweeps", type=int, default=20)
     a = ap.parse_args()
     n = a.n
-    xy, cells, fixed, _ = mesh(n)
     b, r, t, l = block_edges(n)
     t_tfi = median_cpu_wall(lambda: tfi(b, r, t, l), a.repeat)
-    st = _core.build_stencil(cells, len(xy), fixed)
-    phi, psi = _core.control_functions(xy, st, CONTROL_CLIP)
+    xy0, st, phi, psi = disturbed_case(n)
     m = len(st.free_nodes)
-    rng = np.random.default_rng(0)
-    # disturb the free nodes a little so that every sweep does real work
-    xy0 = xy.copy()
-    h = np.hypot(*np.diff(xy.reshape(n, n, 2), axis=1)[:, :, :].reshape(-1, 2).T).min()
-    xy0[st.free_nodes] += 0.1 * h * rng.standard_normal((m, 2))
     rows = []
     for guard in (True, False):
         t = median_cpu_wall(lambda: _core.smooth(xy0, st, phi, psi, None, a.sweeps, 1.0, 0.0, guard), a.repeat)

@@ -16,8 +16,6 @@ struct Corner {  // one cell seen from one of its nodes, counter-clockwise: c ->
   int64_t a, d, b;
 };
 
-inline double cross(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
-
 // Derivatives of the point update at one free node, from its 8 neighbours.
 struct Local {
   double xe, ye, xw, yw, xn, yn, xs, ys, xxe, yxe;  // xxe, yxe: cross derivative x_xieta
@@ -55,133 +53,115 @@ inline void target(const Local& l, double phi, double psi, double& tx, double& t
 }
 // From alpha (xe - 2x + xw + phi x_xi) + gamma (xn - 2x + xs + psi x_eta) - 2 beta x_xieta = 0.
 
-// Corner Jacobians of the 4 cells around the free node c that change when c moves: in cell
-// (c, p, q, r) (counter-clockwise) the corners at c, p and r (the corner at q does not use c).
-// Cells: (c,E,NE,N), (c,N,NW,W), (c,W,SW,S), (c,S,SE,E).
-struct CornerCheck {
-  double min_j;      // smallest corner cross product
-  double min_s2sgn;  // smallest signed sin^2 of a corner (sign of the cross product)
+// The guards look at the ring of a free node c in two groups of four: the spoke ends n0 n2 n4 n6
+// (E N W S, with E again as the next spoke of S) and the cell tips n1 n3 n5 n7 (NE NW SW SE);
+// cell k is (c, n2k, n2k+1, n2k+2). A move of c changes 12 corners, 3 per cell (at c, at n2k and
+// at n2k+2; not at the tip), and the cells are the lanes of a loop: with GNU vector extensions
+// two cells per packed SSE2 operation. (Before, the ring was a struct of edge vectors, the
+// corners were taken with rotated indices in scalar code and the ring was spilled to the stack:
+// 616 instructions per guarded node update; now about 455. docs/benchmarks.md.)
+struct RingSoA {
+  double sx[5], sy[5];  // spoke ends E N W S, and E again
+  double tx[4], ty[4];  // cell tips NE NW SW SE
 };
 
-inline void corner(double px, double py, double ax, double ay, double bx, double by,
-                   double& mj, double& ms) {
-  // corner at p between edges p->a and p->b (a is the next node counter-clockwise).
-  const double ux = ax - px, uy = ay - py, vx = bx - px, vy = by - py;
-  const double c = cross(ux, uy, vx, vy);
-  const double q = (ux * ux + uy * uy) * (vx * vx + vy * vy);
-  mj = std::min(mj, c);
-  const double s2 = q > 0 ? (c >= 0 ? c * c / q : -c * c / q) : -1.0;
-  ms = std::min(ms, s2);
+inline void ring_soa(const double* xy, const int64_t* s, RingSoA& r) {
+  for (int k = 0; k < 4; ++k) {
+    r.sx[k] = xy[2 * s[2 * k]];
+    r.sy[k] = xy[2 * s[2 * k] + 1];
+    r.tx[k] = xy[2 * s[2 * k + 1]];
+    r.ty[k] = xy[2 * s[2 * k + 1] + 1];
+  }
+  r.sx[4] = r.sx[0];
+  r.sy[4] = r.sy[0];
 }
 
-inline CornerCheck check(const double* xy, const int64_t* s, double cx, double cy) {
-  double mj = std::numeric_limits<double>::infinity();
-  double ms = std::numeric_limits<double>::infinity();
-  static const int cyc[4][3] = {{0, 1, 2}, {2, 3, 4}, {4, 5, 6}, {6, 7, 0}};
-  for (const auto& k : cyc) {
-    const double px = xy[2 * s[k[0]]], py = xy[2 * s[k[0]] + 1];
-    const double qx = xy[2 * s[k[1]]], qy = xy[2 * s[k[1]] + 1];
-    const double rx = xy[2 * s[k[2]]], ry = xy[2 * s[k[2]] + 1];
-    corner(cx, cy, px, py, rx, ry, mj, ms);  // at c: c->p and c->r
-    corner(px, py, qx, qy, cx, cy, mj, ms);  // at p: p->q and p->c
-    corner(rx, ry, cx, cy, qx, qy, mj, ms);  // at r: r->c and r->q
-  }
-  return {mj, ms};
+inline Local local_of(const RingSoA& r) {
+  Local l;
+  l.xe = r.sx[0];
+  l.ye = r.sy[0];
+  l.xn = r.sx[1];
+  l.yn = r.sy[1];
+  l.xw = r.sx[2];
+  l.yw = r.sy[2];
+  l.xs = r.sx[3];
+  l.ys = r.sy[3];
+  l.xxe = 0.25 * (r.tx[0] - r.tx[3] - r.tx[1] + r.tx[2]);
+  l.yxe = 0.25 * (r.ty[0] - r.ty[3] - r.ty[1] + r.ty[2]);
+  return l;
 }
 
-// The 12 corner cross products of the 4 cells around c that change when c moves, in the
-// order of check() (per cell: the corners at c, p and r).
-inline void corners_of(const double* xy, const int64_t* s, double cx, double cy, double* out) {
-  static const int cyc[4][3] = {{0, 1, 2}, {2, 3, 4}, {4, 5, 6}, {6, 7, 0}};
-  int n = 0;
-  for (const auto& k : cyc) {
-    const double px = xy[2 * s[k[0]]], py = xy[2 * s[k[0]] + 1];
-    const double qx = xy[2 * s[k[1]]], qy = xy[2 * s[k[1]] + 1];
-    const double rx = xy[2 * s[k[2]]], ry = xy[2 * s[k[2]] + 1];
-    out[n++] = cross(px - cx, py - cy, rx - cx, ry - cy);  // at c: c->p and c->r
-    out[n++] = cross(qx - px, qy - py, cx - px, cy - py);  // at p: p->q and p->c
-    out[n++] = cross(cx - rx, cy - ry, qx - rx, qy - ry);  // at r: r->c and r->q
+#if (defined(__GNUC__) || defined(__clang__)) && !defined(MBTOPO_SCALAR_LANES)
+typedef double Lanes __attribute__((vector_size(16)));
+typedef long long Mask __attribute__((vector_size(16)));
+constexpr int kLanes = 2;
+inline Lanes lanes(const double* p) { return Lanes{p[0], p[1]}; }  // from registers, not a wide load
+inline Lanes splat(double v) { return Lanes{v, v}; }
+inline bool all_of(Mask m) { return (m[0] & m[1]) != 0; }
+inline Lanes select(Mask m, Lanes a, Lanes b) {  // m ? a : b, lane by lane (the casts keep the bits)
+  return (Lanes)((m & (Mask)a) | (~m & (Mask)b));
+}
+inline double min_of(Lanes v) { return std::min(v[0], v[1]); }
+#else
+using Lanes = double;
+using Mask = bool;
+constexpr int kLanes = 1;
+inline Lanes lanes(const double* p) { return *p; }
+inline Lanes splat(double v) { return v; }
+inline bool all_of(Mask m) { return m; }
+inline Lanes select(Mask m, Lanes a, Lanes b) { return m ? a : b; }
+inline double min_of(Lanes v) { return v; }
+#endif
+
+// The corners of cells k .. k + kLanes - 1 at c, at p = n2k and at r = n2k+2: cross products j
+// (J = u x v for the corner's edges u, v, counter-clockwise) and products q = |u|^2 |v|^2.
+inline void cell_corners(const RingSoA& r, int k, Lanes cx, Lanes cy, Lanes* j, Lanes* q) {
+  const Lanes sx = lanes(r.sx + k), sy = lanes(r.sy + k);
+  const Lanes sx1 = lanes(r.sx + k + 1), sy1 = lanes(r.sy + k + 1);
+  const Lanes tx = lanes(r.tx + k), ty = lanes(r.ty + k);
+  const Lanes dx = sx - cx, dy = sy - cy, dx1 = sx1 - cx, dy1 = sy1 - cy;  // spokes k, k + 1
+  const Lanes dl = dx * dx + dy * dy, dl1 = dx1 * dx1 + dy1 * dy1;
+  const Lanes ex = tx - sx, ey = ty - sy, fx = tx - sx1, fy = ty - sy1;  // n2k -> tip, n2k+2 -> tip
+  const Lanes el = ex * ex + ey * ey, fl = fx * fx + fy * fy;
+  j[0] = dx * dy1 - dy * dx1;  // at c: c -> p and c -> r
+  q[0] = dl * dl1;
+  j[1] = ey * dx - ex * dy;  // at p: p -> q and p -> c
+  q[1] = el * dl;
+  j[2] = dy1 * fx - dx1 * fy;  // at r: r -> c and r -> q
+  q[2] = dl1 * fl;
+}
+
+// The valid-grid guard: a move is accepted if every corner it changes keeps J >= jmin and
+// sin^2 >= smin (smin >= 0 in a valid grid), i.e. J >= jmin and J^2 >= smin |u|^2 |v|^2.
+inline bool valid_move(const RingSoA& r, double cx, double cy, double jmin, double smin) {
+  const Lanes c_x = splat(cx), c_y = splat(cy), j0 = splat(jmin), s0 = splat(smin);
+  Mask ok = c_x == c_x;  // all true (cx is finite); no early exit: the tests run without branches
+  for (int k = 0; k < 4; k += kLanes) {
+    Lanes j[3], q[3];
+    cell_corners(r, k, c_x, c_y, j, q);
+    for (int t = 0; t < 3; ++t) ok &= (j[t] >= j0) & (j[t] * j[t] >= s0 * q[t]);
   }
+  return all_of(ok);
 }
 
 // The tangled-grid guard: no corner that is positive before the move may become <= 0 (a fold
 // elsewhere in the stencil must not let a valid cell invert), and no corner may end below the
 // smallest corner of the stencil before the move (the worst fold does not deepen).
-inline bool untangle_move(const double* xy, const int64_t* s, double x0, double y0, double px,
-                          double py) {
-  double before[12], after[12];
-  corners_of(xy, s, x0, y0, before);
-  corners_of(xy, s, px, py, after);
-  double floor_j = 0.0;
-  for (double b : before) floor_j = std::min(floor_j, b);
-  bool ok = true;
-  for (int k = 0; k < 12; ++k) ok &= after[k] >= floor_j && (before[k] <= 0 || after[k] > 0);
-  return ok;
-}
-
-// The valid-grid guard as a predicate. Around a free node c the 8 neighbours
-// n0..n7 (E NE N NW W SW S SE) are fixed while c moves; the cells are (c, n2k, n2k+1, n2k+2).
-// A move is accepted if every corner it changes keeps J >= jmin and sin^2 >= smin (smin >= 0
-// in a valid grid), i.e. J >= jmin and J^2 >= smin |u|^2 |v|^2 for the corner's edges u, v.
-struct Ring {  // what does not depend on c: the outer edges of the 4 cells
-  double ex[4], ey[4], el[4];  // n2k -> n2k+1
-  double fx[4], fy[4], fl[4];  // n2k+2 -> n2k+1
-  double nx[8], ny[8];
-};
-
-inline void ring_of(const double* xy, const int64_t* s, Ring& r) {
-  for (int k = 0; k < 8; ++k) {
-    r.nx[k] = xy[2 * s[k]];
-    r.ny[k] = xy[2 * s[k] + 1];
+inline bool untangle_move(const RingSoA& r, double x0, double y0, double px, double py) {
+  Lanes before[4 / kLanes][3], after[4 / kLanes][3], unused[3];
+  const Lanes zero = splat(0.0);
+  Lanes floor_j = zero;
+  for (int k = 0; k < 4; k += kLanes) {
+    cell_corners(r, k, splat(x0), splat(y0), before[k / kLanes], unused);
+    cell_corners(r, k, splat(px), splat(py), after[k / kLanes], unused);
+    for (int t = 0; t < 3; ++t)
+      floor_j = select(before[k / kLanes][t] < floor_j, before[k / kLanes][t], floor_j);
   }
-  for (int k = 0; k < 4; ++k) {
-    const int p = 2 * k, q = 2 * k + 1, t = (2 * k + 2) & 7;
-    r.ex[k] = r.nx[q] - r.nx[p];
-    r.ey[k] = r.ny[q] - r.ny[p];
-    r.el[k] = r.ex[k] * r.ex[k] + r.ey[k] * r.ey[k];
-    r.fx[k] = r.nx[q] - r.nx[t];
-    r.fy[k] = r.ny[q] - r.ny[t];
-    r.fl[k] = r.fx[k] * r.fx[k] + r.fy[k] * r.fy[k];
-  }
-}
-
-inline Local local_of(const Ring& r) {
-  Local l;
-  l.xe = r.nx[0];
-  l.ye = r.ny[0];
-  l.xn = r.nx[2];
-  l.yn = r.ny[2];
-  l.xw = r.nx[4];
-  l.yw = r.ny[4];
-  l.xs = r.nx[6];
-  l.ys = r.ny[6];
-  l.xxe = 0.25 * (r.nx[1] - r.nx[7] - r.nx[3] + r.nx[5]);
-  l.yxe = 0.25 * (r.ny[1] - r.ny[7] - r.ny[3] + r.ny[5]);
-  return l;
-}
-
-inline bool ok_corner(double c, double lu, double lv, double jmin, double smin) {
-  return c >= jmin && c * c >= smin * (lu * lv);
-}
-
-inline bool valid_move(const Ring& r, double cx, double cy, double jmin, double smin) {
-  double dx[4], dy[4], dl[4];  // spokes c -> n0, n2, n4, n6
-  for (int k = 0; k < 4; ++k) {
-    dx[k] = r.nx[2 * k] - cx;
-    dy[k] = r.ny[2 * k] - cy;
-    dl[k] = dx[k] * dx[k] + dy[k] * dy[k];
-  }
-  bool ok = true;  // no early exit: the 12 tests are cheap and vectorise without branches
-  for (int k = 0; k < 4; ++k) {
-    const int m = (k + 1) & 3;
-    // corner at c: c -> p (spoke k) and c -> r (spoke m)
-    ok &= ok_corner(cross(dx[k], dy[k], dx[m], dy[m]), dl[k], dl[m], jmin, smin);
-    // corner at p: p -> q (ring edge e) and p -> c (minus spoke k)
-    ok &= ok_corner(cross(r.ex[k], r.ey[k], -dx[k], -dy[k]), r.el[k], dl[k], jmin, smin);
-    // corner at r: r -> c (minus spoke m) and r -> q (ring edge f)
-    ok &= ok_corner(cross(-dx[m], -dy[m], r.fx[k], r.fy[k]), dl[m], r.fl[k], jmin, smin);
-  }
-  return ok;
+  const Lanes fl = splat(min_of(floor_j));
+  Mask ok = zero == zero;
+  for (int k = 0; k < 4 / kLanes; ++k)
+    for (int t = 0; t < 3; ++t) ok &= (after[k][t] >= fl) & ((before[k][t] <= zero) | (after[k][t] > zero));
+  return all_of(ok);
 }
 
 void check_stencil(const Stencil& st, int64_t n_nodes) {
@@ -195,14 +175,27 @@ void check_stencil(const Stencil& st, int64_t n_nodes) {
 
 // Smallest corner cross product and signed corner sin^2 over the cells around free nodes.
 void stencil_minima(const double* xy, const Stencil& st, double& jmin, double& smin) {
-  jmin = std::numeric_limits<double>::infinity();
-  smin = std::numeric_limits<double>::infinity();
+  const Lanes zero = splat(0.0), minus_one = splat(-1.0);
+  Lanes mj = splat(std::numeric_limits<double>::infinity()), ms = mj;
   for (std::size_t i = 0; i < st.free_nodes.size(); ++i) {
     const int64_t c = st.free_nodes[i];
-    const CornerCheck k = check(xy, st.nbr.data() + 8 * i, xy[2 * c], xy[2 * c + 1]);
-    jmin = std::min(jmin, k.min_j);
-    smin = std::min(smin, k.min_s2sgn);
+    RingSoA ring;
+    ring_soa(xy, st.nbr.data() + 8 * i, ring);
+    const Lanes cx = splat(xy[2 * c]), cy = splat(xy[2 * c + 1]);
+    for (int k = 0; k < 4; k += kLanes) {
+      Lanes j[3], q[3];
+      cell_corners(ring, k, cx, cy, j, q);
+      for (int t = 0; t < 3; ++t) {
+        // signed sin^2 of the corner as in corner(): q > 0 ? (j >= 0 ? j^2/q : -j^2/q) : -1
+        const Lanes s2 = j[t] * j[t] / q[t];
+        const Lanes v = select(q[t] > zero, select(j[t] >= zero, s2, -s2), minus_one);
+        mj = select(j[t] < mj, j[t], mj);
+        ms = select(v < ms, v, ms);
+      }
+    }
   }
+  jmin = min_of(mj);
+  smin = min_of(ms);
 }
 
 }  // namespace
@@ -343,8 +336,8 @@ SmoothResult smooth(double* xy, int64_t n_nodes, const Stencil& st, const double
       const int64_t i = k < (m + 1) / 2 ? 2 * k : 2 * (k - (m + 1) / 2) + 1;
       const int64_t* s = st.nbr.data() + 8 * i;
       const int64_t c = st.free_nodes[i];
-      Ring ring;
-      ring_of(xy, s, ring);
+      RingSoA ring;
+      ring_soa(xy, s, ring);
       const Local l = local_of(ring);
       double tx, ty, h2;
       target(l, phi ? phi[i] : 0.0, psi ? psi[i] : 0.0, tx, ty, h2);
@@ -354,7 +347,20 @@ SmoothResult smooth(double* xy, int64_t n_nodes, const Stencil& st, const double
       const int64_t a = anchor ? anchor[i] : -1;
       double dx = 0.0, dy = 0.0;
       int tries = 0;
-      for (double f = 1.0; tries < 3; ++tries, f *= 0.5) {
+      // The common case first, in straight-line code: no anchor, a valid grid, the whole step
+      // (x0 + 1.0 * rx is x0 + rx exactly). Otherwise, or if it fails the guard, the general loop.
+      bool done = false;
+      if (a < 0 && valid && opt.guard) {
+        const double px = x0 + rx, py = y0 + ry;
+        if (valid_move(ring, px, py, jmin, smin)) {
+          dx = px - x0;
+          dy = py - y0;
+          done = true;
+        } else {
+          tries = 1;
+        }
+      }
+      for (double f = tries ? 0.5 : 1.0; !done && tries < 3; ++tries, f *= 0.5) {
         double px = x0 + f * rx, py = y0 + f * ry;
         if (a >= 0) {  // back onto the circle of the starting radius about the anchor
           const double vx = px - xy[2 * a], vy = py - xy[2 * a + 1];
@@ -371,7 +377,7 @@ SmoothResult smooth(double* xy, int64_t n_nodes, const Stencil& st, const double
         if (valid) {
           ok = valid_move(ring, px, py, jmin, smin);
         } else {
-          ok = untangle_move(xy, s, x0, y0, px, py);
+          ok = untangle_move(ring, x0, y0, px, py);
         }
         if (ok) break;
       }
