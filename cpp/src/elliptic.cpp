@@ -65,7 +65,8 @@ struct RingSoA {
   double tx[4], ty[4];  // cell tips NE NW SW SE
 };
 
-inline void ring_soa(const double* xy, const int64_t* s, RingSoA& r) {
+template <class Id>
+inline void ring_soa(const double* xy, const Id* s, RingSoA& r) {
   for (int k = 0; k < 4; ++k) {
     r.sx[k] = xy[2 * s[2 * k]];
     r.sy[k] = xy[2 * s[2 * k] + 1];
@@ -98,9 +99,7 @@ constexpr int kLanes = 2;
 inline Lanes lanes(const double* p) { return Lanes{p[0], p[1]}; }  // from registers, not a wide load
 inline Lanes splat(double v) { return Lanes{v, v}; }
 inline bool all_of(Mask m) { return (m[0] & m[1]) != 0; }
-inline Lanes select(Mask m, Lanes a, Lanes b) {  // m ? a : b, lane by lane (the casts keep the bits)
-  return (Lanes)((m & (Mask)a) | (~m & (Mask)b));
-}
+inline Lanes select(Mask m, Lanes a, Lanes b) { return m ? a : b; }  // lane by lane
 inline double min_of(Lanes v) { return std::min(v[0], v[1]); }
 #else
 using Lanes = double;
@@ -279,6 +278,131 @@ void control_functions(const double* xy, const Stencil& st, double clip, double*
   }
 }
 
+namespace {
+
+// The free nodes in the order the sweeps visit them (even list positions, then odd), each as 9
+// ids (the node, then its 8 neighbours) with its two control values next to them in a second
+// array: one sequential stream per sweep instead of the strided reads of nbr (64 bytes per node,
+// every other cache line), free_nodes and phi/psi. Id is int32_t when the node ids fit (36 + 16
+// bytes per node), int64_t otherwise. Built once per smooth() call.
+template <class Id>
+struct Visits {
+  std::vector<Id> ids;     // 9 per visit: the node, then E NE N NW W SW S SE
+  std::vector<double> pq;  // phi, psi per visit (0, 0 without control functions)
+  std::vector<int64_t> list;  // the visit's position in the stencil's list (anchor, radius)
+
+  Visits(const Stencil& st, const double* phi, const double* psi) {
+    const int64_t m = static_cast<int64_t>(st.free_nodes.size());
+    ids.resize(9 * m);
+    pq.resize(2 * m);
+    list.resize(m);
+    for (int64_t k = 0; k < m; ++k) {
+      const int64_t i = k < (m + 1) / 2 ? 2 * k : 2 * (k - (m + 1) / 2) + 1;
+      list[k] = i;
+      ids[9 * k] = static_cast<Id>(st.free_nodes[i]);
+      for (int t = 0; t < 8; ++t) ids[9 * k + 1 + t] = static_cast<Id>(st.nbr[8 * i + t]);
+      pq[2 * k] = phi ? phi[i] : 0.0;
+      pq[2 * k + 1] = psi ? psi[i] : 0.0;
+    }
+  }
+};
+
+// One sweep over all free nodes (Gauss-Seidel, in place); returns max (|dx|/h)^2.
+template <class Id>
+double sweep(double* xy, const Visits<Id>& v, const int64_t* anchor, const std::vector<double>& radius,
+             const SmoothOptions& opt, bool valid, double jmin, double smin, SmoothResult& res) {
+  double change2 = 0.0;
+  const int64_t m = static_cast<int64_t>(v.list.size());
+  for (int64_t k = 0; k < m; ++k) {
+    const Id* s = v.ids.data() + 9 * k + 1;
+    const int64_t c = v.ids[9 * k];
+    RingSoA ring;
+    ring_soa(xy, s, ring);
+    const Local l = local_of(ring);
+    double tx, ty, h2;
+    target(l, v.pq[2 * k], v.pq[2 * k + 1], tx, ty, h2);
+    const double x0 = xy[2 * c], y0 = xy[2 * c + 1];
+    const double rx = opt.omega * (tx - x0), ry = opt.omega * (ty - y0);
+    if (!std::isfinite(rx) || !std::isfinite(ry)) continue;
+    const int64_t a = anchor ? anchor[v.list[k]] : -1;
+    double dx = 0.0, dy = 0.0;
+    int tries = 0;
+    // The common case first, in straight-line code: no anchor, a valid grid, the whole step
+    // (x0 + 1.0 * rx is x0 + rx exactly). Otherwise, or if it fails the guard, the general loop.
+    bool done = false;
+    if (a < 0 && valid && opt.guard) {
+      const double px = x0 + rx, py = y0 + ry;
+      if (valid_move(ring, px, py, jmin, smin)) {
+        dx = px - x0;
+        dy = py - y0;
+        done = true;
+      } else {
+        tries = 1;
+      }
+    }
+    for (double f = tries ? 0.5 : 1.0; !done && tries < 3; ++tries, f *= 0.5) {
+      double px = x0 + f * rx, py = y0 + f * ry;
+      if (a >= 0) {  // back onto the circle of the starting radius about the anchor
+        const double vx = px - xy[2 * a], vy = py - xy[2 * a + 1];
+        const double lv = std::hypot(vx, vy);
+        if (lv > 0) {
+          px = xy[2 * a] + radius[v.list[k]] * vx / lv;
+          py = xy[2 * a + 1] + radius[v.list[k]] * vy / lv;
+        }
+      }
+      dx = px - x0;
+      dy = py - y0;
+      if (!opt.guard) break;
+      bool ok;
+      if (valid) {
+        ok = valid_move(ring, px, py, jmin, smin);
+      } else {
+        ok = untangle_move(ring, x0, y0, px, py);
+      }
+      if (ok) break;
+    }
+    if (tries == 3) {
+      ++res.rejected;
+      continue;
+    }
+    if (tries > 0) ++res.halved;
+    xy[2 * c] = x0 + dx;
+    xy[2 * c + 1] = y0 + dy;
+    if (h2 > 0) change2 = std::max(change2, (dx * dx + dy * dy) / h2);
+  }
+  return change2;
+}
+
+template <class Id>
+void sweeps(double* xy, const Stencil& st, const double* phi, const double* psi, const int64_t* anchor,
+            const std::vector<double>& radius, const SmoothOptions& opt, double jmin, double smin,
+            SmoothResult& res) {
+  const Visits<Id> visits(st, phi, psi);
+  bool valid = jmin > 0;
+  for (int k = 0; k < opt.max_sweeps; ++k) {
+    if (!valid && opt.guard && k > 0) {
+      // Still tangled: has the last sweep untangled it? Then smooth on under the valid-grid
+      // guard, with the floors of the untangled grid.
+      double j, s2;
+      stencil_minima(xy, st, j, s2);
+      if (j > 0) {
+        valid = true;
+        jmin = j;
+        smin = s2;
+      }
+    }
+    const double change2 = sweep(xy, visits, anchor, radius, opt, valid, jmin, smin, res);
+    res.sweeps = k + 1;
+    res.last_change = std::sqrt(change2);
+    if (res.last_change < opt.tol) {
+      res.converged = true;
+      break;
+    }
+  }
+}
+
+}  // namespace
+
 // The guard. Let Jmin and Smin be the smallest corner cross product and corner sine over the
 // cells around free nodes before smoothing. If Jmin > 0 (a valid grid), a node move is accepted
 // only if every corner it changes keeps J >= Jmin and sin >= Smin: neither minimum can then
@@ -307,96 +431,18 @@ SmoothResult smooth(double* xy, int64_t n_nodes, const Stencil& st, const double
   if (!(opt.omega > 0.0 && opt.omega < 2.0))
     throw ContractError("smooth: omega must lie in (0, 2)");
   SmoothResult res;
-  const int64_t m = static_cast<int64_t>(st.free_nodes.size());
   double jmin, smin;
   stencil_minima(xy, st, jmin, smin);
-  if (m == 0) {
+  if (st.free_nodes.empty()) {
     res.converged = true;
     return res;
   }
   res.floor_jacobian = jmin;
   res.floor_scaled = smin >= 0 ? std::sqrt(smin) : -std::sqrt(-smin);
-  bool valid = jmin > 0;
-  for (int sweep = 0; sweep < opt.max_sweeps; ++sweep) {
-    double change2 = 0.0;
-    if (!valid && opt.guard && sweep > 0) {
-      // Still tangled: has the last sweep untangled it? Then smooth on under the valid-grid
-      // guard, with the floors of the untangled grid.
-      double j, s2;
-      stencil_minima(xy, st, j, s2);
-      if (j > 0) {
-        valid = true;
-        jmin = j;
-        smin = s2;
-      }
-    }
-    // Even list positions first, then odd: consecutive updates are then (for block-ordered
-    // ids) not neighbours, so the CPU can overlap them instead of waiting on the last write.
-    for (int64_t k = 0; k < m; ++k) {
-      const int64_t i = k < (m + 1) / 2 ? 2 * k : 2 * (k - (m + 1) / 2) + 1;
-      const int64_t* s = st.nbr.data() + 8 * i;
-      const int64_t c = st.free_nodes[i];
-      RingSoA ring;
-      ring_soa(xy, s, ring);
-      const Local l = local_of(ring);
-      double tx, ty, h2;
-      target(l, phi ? phi[i] : 0.0, psi ? psi[i] : 0.0, tx, ty, h2);
-      const double x0 = xy[2 * c], y0 = xy[2 * c + 1];
-      const double rx = opt.omega * (tx - x0), ry = opt.omega * (ty - y0);
-      if (!std::isfinite(rx) || !std::isfinite(ry)) continue;
-      const int64_t a = anchor ? anchor[i] : -1;
-      double dx = 0.0, dy = 0.0;
-      int tries = 0;
-      // The common case first, in straight-line code: no anchor, a valid grid, the whole step
-      // (x0 + 1.0 * rx is x0 + rx exactly). Otherwise, or if it fails the guard, the general loop.
-      bool done = false;
-      if (a < 0 && valid && opt.guard) {
-        const double px = x0 + rx, py = y0 + ry;
-        if (valid_move(ring, px, py, jmin, smin)) {
-          dx = px - x0;
-          dy = py - y0;
-          done = true;
-        } else {
-          tries = 1;
-        }
-      }
-      for (double f = tries ? 0.5 : 1.0; !done && tries < 3; ++tries, f *= 0.5) {
-        double px = x0 + f * rx, py = y0 + f * ry;
-        if (a >= 0) {  // back onto the circle of the starting radius about the anchor
-          const double vx = px - xy[2 * a], vy = py - xy[2 * a + 1];
-          const double lv = std::hypot(vx, vy);
-          if (lv > 0) {
-            px = xy[2 * a] + radius[i] * vx / lv;
-            py = xy[2 * a + 1] + radius[i] * vy / lv;
-          }
-        }
-        dx = px - x0;
-        dy = py - y0;
-        if (!opt.guard) break;
-        bool ok;
-        if (valid) {
-          ok = valid_move(ring, px, py, jmin, smin);
-        } else {
-          ok = untangle_move(ring, x0, y0, px, py);
-        }
-        if (ok) break;
-      }
-      if (tries == 3) {
-        ++res.rejected;
-        continue;
-      }
-      if (tries > 0) ++res.halved;
-      xy[2 * c] = x0 + dx;
-      xy[2 * c + 1] = y0 + dy;
-      if (h2 > 0) change2 = std::max(change2, (dx * dx + dy * dy) / h2);
-    }
-    res.sweeps = sweep + 1;
-    res.last_change = std::sqrt(change2);
-    if (res.last_change < opt.tol) {
-      res.converged = true;
-      break;
-    }
-  }
+  if (n_nodes <= std::numeric_limits<int32_t>::max())
+    sweeps<int32_t>(xy, st, phi, psi, anchor, radius, opt, jmin, smin, res);
+  else
+    sweeps<int64_t>(xy, st, phi, psi, anchor, radius, opt, jmin, smin, res);
   return res;
 }
 
