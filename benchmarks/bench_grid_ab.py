@@ -11,6 +11,7 @@ ratios are printed. ``--check`` first compares the two builds' results (sweeps, 
 halved moves, a hash of every coordinate) on the gallery's grids as ``smooth_grid`` smooths them
 (TFI at 8000 cells and wall spacing 1e-5, whole-line and first-layer anchors, 500 sweeps, omega
 1.5; the Williams TFI grids are tangled) and on the disturbed block with the guard off.
+``--scalar-lanes`` builds this tree's portable form (no vector extensions) instead.
 
 Example::
 
@@ -85,9 +86,9 @@ def gallery_cases() -> dict[str, bytes]:
     return out
 
 
-def build(src: Path, exe: Path) -> None:
+def build(src: Path, exe: Path, extra: tuple[str, ...] = ()) -> None:
     """Compile the driver against the smoother under ``src`` (a tree with cpp/)."""
-    cmd = ["g++", *FLAGS, f"-I{src / 'cpp' / 'include'}", f"-I{src / 'cpp' / 'src'}", "-o", str(exe), str(DRIVER),
+    cmd = ["g++", *FLAGS, *extra, f"-I{src / 'cpp' / 'include'}", f"-I{src / 'cpp' / 'src'}", "-o", str(exe), str(DRIVER),
            str(src / "cpp" / "src" / "elliptic.cpp")]
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
@@ -108,6 +109,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--sweeps", type=int, default=20)
     ap.add_argument("--rounds", type=int, default=5, help="alternations of the two builds (default 5)")
     ap.add_argument("--check", action="store_true", help="first compare the two builds' results")
+    ap.add_argument("--scalar-lanes", action="store_true",
+                    help="build this tree without vector extensions (-DMBTOPO_SCALAR_LANES, the portable form)")
     args = ap.parse_args(argv)
     with tempfile.TemporaryDirectory(prefix="mbtopo-grid-ab-") as tmp:
         work = Path(tmp)
@@ -117,7 +120,7 @@ def main(argv: list[str] | None = None) -> int:
         subprocess.run(["tar", "-x", "-C", str(base_src)], input=archive.stdout, check=True)
         exes = {args.base: work / "drv_base", "this tree": work / "drv_head"}
         build(base_src, exes[args.base])
-        build(ROOT, exes["this tree"])
+        build(ROOT, exes["this tree"], ("-DMBTOPO_SCALAR_LANES",) if args.scalar_lanes else ())
         xy, st, phi, psi = disturbed_case(args.n)
         bench = work / "block.bin"
         atomic_write_bytes(bench, case_bytes(xy, st, phi, psi, None))
