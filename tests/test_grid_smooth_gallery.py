@@ -31,10 +31,10 @@ CASES = {
 }
 
 
-def _tfi(name: str) -> MultiBlockGrid:
+def _tfi(name: str, cells: int = 8000) -> MultiBlockGrid:
     """The grid before smoothing (without generate's validity check: the Williams TFI folds)."""
     t = CASES[name]()
-    n = assign_intervals(t, max_cells=8000, wall_spacing=WALL)
+    n = assign_intervals(t, max_cells=cells, wall_spacing=WALL)
     return enforce_wall_spacing(algebraic_grid(t, n, WALL), WALL)
 
 
@@ -81,6 +81,31 @@ def test_minimum_jacobians_never_decrease_and_wall_spacing_kept(grids, name: str
     assert q1["min_scaled_jacobian"] >= q0["min_scaled_jacobian"]
     h = first_layer_heights(g1)
     assert np.all(np.abs(h / WALL - 1.0) < 0.05), float(np.abs(h / WALL - 1.0).max())
+
+
+# The cases with wall patches (the others have only a far-field loop).
+WALLED = ["c3_naca0012", "c3_naca0012_lean17", "o8_naca0012", "williams_A", "williams_B"]
+
+
+def _next_to_vertices_within_5_percent(g0: MultiBlockGrid, g1: MultiBlockGrid) -> None:
+    """The first-cell heights at the wall nodes next to block vertices, before and after
+    smoothing, are within 5 % of the wall spacing (measured: within 1.5e-5 relative)."""
+    for g in (g0, g1):
+        h = first_layer_heights(g, next_to_vertices=True)
+        assert len(h) > 0
+        assert np.all(np.abs(h / WALL - 1.0) < 0.05), float(np.abs(h / WALL - 1.0).max())
+
+
+@pytest.mark.parametrize("name", WALLED)
+def test_wall_spacing_kept_next_to_block_vertices(grids, name: str) -> None:  # type: ignore[no-untyped-def]
+    _next_to_vertices_within_5_percent(*grids(name))
+
+
+@pytest.mark.slow  # 9-20 s; the 8000-cell test above is the fast sample
+def test_wall_spacing_kept_next_to_block_vertices_at_20000_cells() -> None:
+    for name in WALLED:
+        g0 = _tfi(name, 20_000)
+        _next_to_vertices_within_5_percent(g0, smooth_grid(g0)[0])
 
 
 # Williams B (straight-sided start): its slot-inlet block's TFI folds at F_l (least corner

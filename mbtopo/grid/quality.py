@@ -184,11 +184,14 @@ def _inner(block: np.ndarray, side: int) -> np.ndarray:
     return block[1, ::-1]
 
 
-def first_layer_heights(grid: MultiBlockGrid, kind: str = "wall") -> np.ndarray:
+def first_layer_heights(grid: MultiBlockGrid, kind: str = "wall", *,
+                        next_to_vertices: bool = False) -> np.ndarray:
     """Distance from each node of the patches of ``kind`` to the next node inward.
 
     This is the length of the first segment of every grid line that leaves the wall: the
-    first-cell height that ``wall_spacing`` asks for.
+    first-cell height that ``wall_spacing`` asks for. With ``next_to_vertices`` only the two
+    patch nodes next to the block vertices at the ends of each patch side (where the corner
+    cells' shapes are set by the topology and the spacing rules meet).
 
     Examples
     --------
@@ -198,13 +201,17 @@ def first_layer_heights(grid: MultiBlockGrid, kind: str = "wall") -> np.ndarray:
     >>> h = first_layer_heights(g)
     >>> bool(np.allclose(h, 1e-4, rtol=1e-4))
     True
+    >>> n = sum(p.kind == "wall" for p in g.patches)
+    >>> first_layer_heights(g, next_to_vertices=True).shape == (2 * n,)
+    True
     """
     out = []
     for p in grid.patches:
         if p.kind != kind:
             continue
         blk = grid.blocks[p.block]
-        out.append(np.hypot(*(_inner(blk, p.side) - side_slice(blk, p.side)).T))
+        h = np.hypot(*(_inner(blk, p.side) - side_slice(blk, p.side)).T)
+        out.append(h[[1, -2]] if next_to_vertices else h)
     return np.concatenate(out) if out else np.zeros(0)
 
 
