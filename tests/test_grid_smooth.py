@@ -118,3 +118,29 @@ def test_bad_input_is_named() -> None:
         smooth_nodes(xy, cells + 5, fixed)
     with pytest.raises(GridError, match="non-finite"):
         smooth_nodes(np.full_like(xy, np.nan), cells, fixed)
+
+
+def test_guard_keeps_a_quarter_of_every_cells_least_corner_sine() -> None:
+    """The cell floors of the valid-grid guard: on a valid start, no cell's least corner sine
+    ends below a quarter of its starting value (or the grid's least one, if that is larger).
+    Case: a 21 x 21 unit square, jittered, one node pushed 0.47 h toward its NE neighbour (least
+    corner sine 0.046), smoothed hard (phi = 1.9, psi = -1.9, 300 sweeps, omega 1.5). Without the
+    cell floors 388 of the 400 cells went below a quarter of their starting value (one to 0.18 of
+    it) while the grid's least sine rose."""
+    from mbtopo.grid.quality import corner_jacobians
+
+    n = 21
+    x, y = np.meshgrid(np.linspace(0, 1, n), np.linspace(0, 1, n), indexing="ij")
+    xy = np.stack([x, y], -1)
+    xy[1:-1, 1:-1] += 0.02 / (n - 1) * np.random.default_rng(3).standard_normal((n - 2, n - 2, 2))
+    xy[n // 2, n // 2] += [0.47 / (n - 1), 0.47 / (n - 1)]
+    flat, cells, fixed = _block_mesh(n, n, xy)
+    st = _core.build_stencil(cells, n * n, fixed.astype(np.uint8))
+    m = len(st.free_nodes)
+    out, _ = _core.smooth(flat.copy(), st, np.full(m, 1.9), np.full(m, -1.9), None, 300, 1.5, 0.0, True)
+    s0 = corner_jacobians(xy)[1].reshape(-1, 4).min(axis=1)
+    s1 = corner_jacobians(out.reshape(n, n, 2))[1].reshape(-1, 4).min(axis=1)
+    assert s0.min() > 0
+    assert np.abs(out - flat).max() > 0.1 / (n - 1)  # it does smooth
+    floor = np.maximum(0.25 * s0, s0.min())
+    assert np.all(s1 >= floor * (1 - 1e-9)), float((s1 / floor).min())

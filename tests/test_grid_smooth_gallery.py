@@ -108,26 +108,22 @@ def test_wall_spacing_kept_next_to_block_vertices_at_20000_cells() -> None:
         _next_to_vertices_within_5_percent(g0, smooth_grid(g0)[0])
 
 
-# Williams B (straight-sided start): its slot-inlet block's TFI folds at F_l (least corner
-# Jacobian -0.0104) and after smoothing the worst cell there is all but degenerate (least corner
-# sine 6.5e-7, 3e-11 before the corner-by-corner tangled-grid guard); its worst orthogonality, over the moved nodes and over all, grows from 89.991 to
-# 89.994 deg at a moved node next to F_l (measured at 8000 cells). Not fixed.
-B_FOLDED = "williams_B"
+# Williams B (straight-sided start): its slot-inlet block (block 6: corners 14.3, 20.0, 196.8 and
+# 89.8 deg, the reflex one at F_l; its wall sides get 3 cells, 1e-5 / 0.21 / 2e-5 on the flap)
+# folds in TFI, and smoothing used to collapse a cell next to its 20 deg corner on the flap:
+# worst orthogonality 89.991 -> 89.994 deg over the moved nodes and over all. The valid-grid
+# guard now keeps each corner at a quarter of the least corner sine its cell had when the guard
+# took over (cell floors, cpp/src/elliptic.cpp): 89.991 -> 88.88 (measured at 8000 cells).
 
 
-def _xfail_for(names: set[str], reason: str) -> list:  # type: ignore[type-arg]
-    return [pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=reason)) if n in names else n
-            for n in sorted(CASES)]
-
-
-@pytest.mark.parametrize("name", _xfail_for({B_FOLDED}, "measured, see B_FOLDED"))
+@pytest.mark.parametrize("name", sorted(CASES))
 def test_worst_orthogonality_improves_over_the_nodes_smoothing_moves(grids, name: str) -> None:  # type: ignore[no-untyped-def]
     g0, g1 = grids(name)
     m = _movable(g0)
     assert _worst(g1, m)[0] < _worst(g0, m)[0]
 
 
-@pytest.mark.parametrize("name", _xfail_for({B_FOLDED}, "measured, see B_FOLDED"))
+@pytest.mark.parametrize("name", sorted(CASES))
 def test_where_the_overall_worst_does_not_improve_smoothing_cannot_move_it(grids, name: str) -> None:  # type: ignore[no-untyped-def]
     g0, g1 = grids(name)
     (w0, _), (w1, node) = _worst(g0), _worst(g1)
@@ -139,10 +135,9 @@ def test_where_the_overall_worst_does_not_improve_smoothing_cannot_move_it(grids
 # (-1.6, -1.76) while the smoother kept it fixed and moved the nodes next to it; now that
 # irregular vertices move too (mbtopo.grid.smooth._IrregularRing) it goes 80.03 -> 75.58
 # (measured at 8000 cells; docs/grid.md).
-GROWS = {B_FOLDED}
 
 
-@pytest.mark.parametrize("name", _xfail_for(GROWS, "measured, see GROWS and B_FOLDED"))
+@pytest.mark.parametrize("name", sorted(CASES))
 def test_overall_worst_orthogonality_does_not_grow(grids, name: str) -> None:  # type: ignore[no-untyped-def]
     g0, g1 = grids(name)
     assert _worst(g1)[0] <= _worst(g0)[0]

@@ -101,6 +101,7 @@ inline Lanes splat(double v) { return Lanes{v, v}; }
 inline bool all_of(Mask m) { return (m[0] & m[1]) != 0; }
 inline Lanes select(Mask m, Lanes a, Lanes b) { return m ? a : b; }  // lane by lane
 inline double min_of(Lanes v) { return std::min(v[0], v[1]); }
+inline double lane(Lanes v, int u) { return v[u]; }
 #else
 using Lanes = double;
 using Mask = bool;
@@ -110,6 +111,7 @@ inline Lanes splat(double v) { return v; }
 inline bool all_of(Mask m) { return m; }
 inline Lanes select(Mask m, Lanes a, Lanes b) { return m ? a : b; }
 inline double min_of(Lanes v) { return v; }
+inline double lane(Lanes v, int) { return v; }
 #endif
 
 // The corners of cells k .. k + kLanes - 1 at c, at p = n2k and at r = n2k+2: cross products j
@@ -132,15 +134,39 @@ inline void cell_corners(const RingSoA& r, int k, Lanes cx, Lanes cy, Lanes* j, 
 
 // The valid-grid guard: a move is accepted if every corner it changes keeps J >= jmin and
 // sin^2 >= smin (smin >= 0 in a valid grid), i.e. J >= jmin and J^2 >= smin |u|^2 |v|^2.
-inline bool valid_move(const RingSoA& r, double cx, double cy, double jmin, double smin) {
-  const Lanes c_x = splat(cx), c_y = splat(cy), j0 = splat(jmin), s0 = splat(smin);
+inline bool valid_move(const RingSoA& r, double cx, double cy, double jmin, const double* s4) {
+  const Lanes c_x = splat(cx), c_y = splat(cy), j0 = splat(jmin);
   Mask ok = c_x == c_x;  // all true (cx is finite); no early exit: the tests run without branches
   for (int k = 0; k < 4; k += kLanes) {
     Lanes j[3], q[3];
     cell_corners(r, k, c_x, c_y, j, q);
+    const Lanes s0 = lanes(s4 + k);
     for (int t = 0; t < 3; ++t) ok &= (j[t] >= j0) & (j[t] * j[t] >= s0 * q[t]);
   }
   return all_of(ok);
+}
+
+// The cell floors of the valid-grid guard: a corner of a cell keeps at least a quarter of the
+// least corner sine the cell had when the guard took over (sin^2: 1/16), or the grid's least
+// sine if that is larger.
+constexpr double kCellSineKeep2 = 1.0 / 16.0;
+
+// Least sin^2 of the 4 corners of cells k .. k + kLanes - 1 around c (the tip corner too; -1
+// for a corner that is not positive): the cell floors' starting values.
+inline Lanes cell_sines(const RingSoA& r, int k, Lanes cx, Lanes cy) {
+  Lanes j[4], q[4];
+  cell_corners(r, k, cx, cy, j, q);
+  const Lanes ex = lanes(r.tx + k) - lanes(r.sx + k), ey = lanes(r.ty + k) - lanes(r.sy + k);
+  const Lanes fx = lanes(r.tx + k) - lanes(r.sx + k + 1), fy = lanes(r.ty + k) - lanes(r.sy + k + 1);
+  j[3] = fx * ey - fy * ex;  // at the tip q: q -> r and q -> p
+  q[3] = (fx * fx + fy * fy) * (ex * ex + ey * ey);
+  const Lanes zero = splat(0.0), minus_one = splat(-1.0);
+  Lanes m = splat(std::numeric_limits<double>::infinity());
+  for (int t = 0; t < 4; ++t) {
+    const Lanes v = select((q[t] > zero) & (j[t] > zero), j[t] * j[t] / q[t], minus_one);
+    m = select(v < m, v, m);
+  }
+  return m;
 }
 
 // The tangled-grid guard: no corner that is positive before the move may become <= 0 (a fold
@@ -310,8 +336,10 @@ struct Visits {
 // One sweep over all free nodes (Gauss-Seidel, in place); returns max (|dx|/h)^2.
 template <class Id>
 double sweep(double* xy, const Visits<Id>& v, const int64_t* anchor, const std::vector<double>& radius,
-             const SmoothOptions& opt, bool valid, double jmin, double smin, SmoothResult& res) {
+             const SmoothOptions& opt, bool valid, double jmin, double smin, const double* floors,
+             SmoothResult& res) {
   double change2 = 0.0;
+  const double uniform[4] = {smin, smin, smin, smin};
   const int64_t m = static_cast<int64_t>(v.list.size());
   for (int64_t k = 0; k < m; ++k) {
     const Id* s = v.ids.data() + 9 * k + 1;
@@ -332,7 +360,7 @@ double sweep(double* xy, const Visits<Id>& v, const int64_t* anchor, const std::
     bool done = false;
     if (a < 0 && valid && opt.guard) {
       const double px = x0 + rx, py = y0 + ry;
-      if (valid_move(ring, px, py, jmin, smin)) {
+      if (valid_move(ring, px, py, jmin, floors ? floors + 4 * k : uniform)) {
         dx = px - x0;
         dy = py - y0;
         done = true;
@@ -355,7 +383,7 @@ double sweep(double* xy, const Visits<Id>& v, const int64_t* anchor, const std::
       if (!opt.guard) break;
       bool ok;
       if (valid) {
-        ok = valid_move(ring, px, py, jmin, smin);
+        ok = valid_move(ring, px, py, jmin, floors ? floors + 4 * k : uniform);
       } else {
         ok = untangle_move(ring, x0, y0, px, py);
       }
@@ -379,6 +407,22 @@ void sweeps(double* xy, const Stencil& st, const double* phi, const double* psi,
             SmoothResult& res) {
   const Visits<Id> visits(st, phi, psi);
   bool valid = jmin > 0;
+  std::vector<double> floors;
+  auto make_floors = [&]() {
+    const int64_t m = static_cast<int64_t>(visits.list.size());
+    floors.resize(4 * m);
+    for (int64_t k = 0; k < m; ++k) {
+      RingSoA ring;
+      ring_soa(xy, visits.ids.data() + 9 * k + 1, ring);
+      const int64_t c = visits.ids[9 * k];
+      for (int t = 0; t < 4; t += kLanes) {
+        const Lanes f = splat(kCellSineKeep2) * cell_sines(ring, t, splat(xy[2 * c]), splat(xy[2 * c + 1]));
+        const Lanes fl = select(f > splat(smin), f, splat(smin));
+        for (int u = 0; u < kLanes; ++u) floors[4 * k + t + u] = lane(fl, u);
+      }
+    }
+  };
+  if (valid) make_floors();
   for (int k = 0; k < opt.max_sweeps; ++k) {
     if (!valid && opt.guard && k > 0) {
       // Still tangled: has the last sweep untangled it? Then smooth on under the valid-grid
@@ -389,9 +433,11 @@ void sweeps(double* xy, const Stencil& st, const double* phi, const double* psi,
         valid = true;
         jmin = j;
         smin = s2;
+        make_floors();
       }
     }
-    const double change2 = sweep(xy, visits, anchor, radius, opt, valid, jmin, smin, res);
+    const double change2 = sweep(xy, visits, anchor, radius, opt, valid, jmin, smin,
+                                 floors.empty() ? nullptr : floors.data(), res);
     res.sweeps = k + 1;
     res.last_change = std::sqrt(change2);
     if (res.last_change < opt.tol) {
