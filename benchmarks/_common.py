@@ -67,3 +67,19 @@ def median_cpu_wall(fn: Callable[[], object], repeats: int, warmup: bool = False
         cpu.append(time.process_time() - c0)
         wall.append(time.perf_counter() - w0)
     return statistics.median(cpu), statistics.median(wall)
+
+
+def ab_drivers(rev: str, work: Path, build: Callable[[Path, Path, bool], None]) -> dict[str, Path]:
+    """Build the two drivers of a same-session A/B under ``work``: ``build(src, exe, is_head)``
+    compiles a driver against the tree ``src`` (the ``cpp/`` of git revision ``rev``, extracted
+    under ``work/base``, then this tree). Returns {rev: base driver, "this tree": head driver}."""
+    import subprocess
+
+    base = work / "base"
+    base.mkdir()
+    archive = subprocess.run(["git", "-C", str(ROOT), "archive", rev, "cpp"], capture_output=True, check=True)
+    subprocess.run(["tar", "-x", "-C", str(base)], input=archive.stdout, check=True)
+    exes = {rev: work / "drv_base", "this tree": work / "drv_head"}
+    build(base, exes[rev], False)
+    build(ROOT, exes["this tree"], True)
+    return exes

@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from _common import load_average, machine
+from _common import ab_drivers, load_average, machine
 from bench_grid import disturbed_case
 from mbtopo import _core, constants
 from mbtopo._atomic import atomic_write_bytes
@@ -114,13 +114,8 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     with tempfile.TemporaryDirectory(prefix="mbtopo-grid-ab-") as tmp:
         work = Path(tmp)
-        base_src = work / "base"
-        base_src.mkdir()
-        archive = subprocess.run(["git", "-C", str(ROOT), "archive", args.base, "cpp"], capture_output=True, check=True)
-        subprocess.run(["tar", "-x", "-C", str(base_src)], input=archive.stdout, check=True)
-        exes = {args.base: work / "drv_base", "this tree": work / "drv_head"}
-        build(base_src, exes[args.base])
-        build(ROOT, exes["this tree"], ("-DMBTOPO_SCALAR_LANES",) if args.scalar_lanes else ())
+        flags = ("-DMBTOPO_SCALAR_LANES",) if args.scalar_lanes else ()
+        exes = ab_drivers(args.base, work, lambda src, exe, head: build(src, exe, flags if head else ()))
         xy, st, phi, psi = disturbed_case(args.n)
         bench = work / "block.bin"
         atomic_write_bytes(bench, case_bytes(xy, st, phi, psi, None))

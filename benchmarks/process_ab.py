@@ -32,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from _common import load_average, machine
+from _common import ab_drivers, load_average, machine
 from mbtopo._atomic import atomic_write_bytes
 from mbtopo.process import Weights
 from mbtopo.process._slide import slide_arrays
@@ -127,13 +127,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     with tempfile.TemporaryDirectory(prefix="mbtopo-ab-") as tmp:
         work = Path(tmp)
-        base_src = work / "base"
-        base_src.mkdir()
-        archive = subprocess.run(["git", "-C", str(ROOT), "archive", args.base, "cpp"], capture_output=True, check=True)
-        subprocess.run(["tar", "-x", "-C", str(base_src)], input=archive.stdout, check=True)
-        exes = {args.base: work / "drv_base", "this tree": work / "drv_head"}
-        build(base_src, exes[args.base])
-        build(ROOT, exes["this tree"])
+        exes = ab_drivers(args.base, work, lambda src, exe, _head: build(src, exe))
         files = {c: work / f"{c}.bin" for c in ("patch", "o8", "c3")}
         for c, f in files.items():
             atomic_write_bytes(f, case_bytes(c))

@@ -59,7 +59,7 @@ inline void target(const Local& l, double phi, double psi, double& tx, double& t
 // at n2k+2; not at the tip), and the cells are the lanes of a loop: with GNU vector extensions
 // two cells per packed SSE2 operation. (Before, the ring was a struct of edge vectors, the
 // corners were taken with rotated indices in scalar code and the ring was spilled to the stack:
-// 616 instructions per guarded node update; now about 455. docs/benchmarks.md.)
+// 616 instructions per guarded node update; now about 420. docs/benchmarks.md.)
 struct RingSoA {
   double sx[5], sy[5];  // spoke ends E N W S, and E again
   double tx[4], ty[4];  // cell tips NE NW SW SE
@@ -99,7 +99,13 @@ constexpr int kLanes = 2;
 inline Lanes lanes(const double* p) { return Lanes{p[0], p[1]}; }  // from registers, not a wide load
 inline Lanes splat(double v) { return Lanes{v, v}; }
 inline bool all_of(Mask m) { return (m[0] & m[1]) != 0; }
-inline Lanes select(Mask m, Lanes a, Lanes b) { return m ? a : b; }  // lane by lane
+inline Lanes select(Mask m, Lanes a, Lanes b) {  // m ? a : b, lane by lane
+#if defined(__clang__)
+  return (Lanes)((m & (Mask)a) | (~m & (Mask)b));  // the casts keep the bits
+#else
+  return m ? a : b;
+#endif
+}
 inline double min_of(Lanes v) { return std::min(v[0], v[1]); }
 inline double lane(Lanes v, int u) { return v[u]; }
 #else
@@ -133,7 +139,7 @@ inline void cell_corners(const RingSoA& r, int k, Lanes cx, Lanes cy, Lanes* j, 
 }
 
 // The valid-grid guard: a move is accepted if every corner it changes keeps J >= jmin and
-// sin^2 >= smin (smin >= 0 in a valid grid), i.e. J >= jmin and J^2 >= smin |u|^2 |v|^2.
+// sin^2 >= its cell's floor s4[k] (>= 0 in a valid grid), i.e. J^2 >= s4[k] |u|^2 |v|^2.
 inline bool valid_move(const RingSoA& r, double cx, double cy, double jmin, const double* s4) {
   const Lanes c_x = splat(cx), c_y = splat(cy), j0 = splat(jmin);
   Mask ok = c_x == c_x;  // all true (cx is finite); no early exit: the tests run without branches
