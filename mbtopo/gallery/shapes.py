@@ -422,12 +422,15 @@ def high_lift_30p30n(p: int = 30, chords: float = 20.0) -> Topology:
     y_hi = max(float(lp.points[:, 1].max()) for lp in dom.elements) + _HL_RING * cm
     y_lo = min(float(lp.points[:, 1].min()) for lp in dom.elements) - _HL_RING * cm
 
-    def line(base: str, d: np.ndarray, names: list[str], dist: tuple[float, ...], up: float = 0.0) -> None:
-        # the first level along d; further levels turn halfway towards +y (up = 1) or -y (up = -1),
-        # and the last of those ends on the middle ring y = y_hi (or y_lo)
+    def line(base: str, d: np.ndarray, names: list[str], dist: tuple[float, ...], up: float = 0.0,
+             first_y: float | None = None) -> None:
+        # the first level along d (down or up to y = first_y if given); further levels turn halfway
+        # towards +y (up = 1) or -y (up = -1), and the last of those ends on the middle ring y_hi / y_lo
         far = _unit(d + np.array([0.0, up])) if up else d
         for k, (n, h) in enumerate(zip(names, dist)):
             P[n] = P[base] + h * cm * d if k == 0 else P[names[0]] + (h - dist[0]) * cm * far
+        if first_y is not None:
+            P[names[0]] = P[base] + (first_y - P[base][1]) / d[1] * d
         if up:
             y_ring, src, dd = (y_hi if up > 0 else y_lo), P[names[-2]] if len(names) > 1 else P[base], \
                 (far if len(names) > 1 else d)
@@ -445,7 +448,7 @@ def high_lift_30p30n(p: int = 30, chords: float = 20.0) -> Topology:
     line("f_tu", n8, ["v8", "w8", "a8", "b8"], _HL_FLAP, up=1.0)
     line("s_b", _unit(normal("s_b") + _unit(np.array([-1.0, -1.0]))), ["cb", "db"], _HL_LOW)
     line("s_k", normal("s_k", before=False), ["c1", "d1"], _HL_LOW, up=-1.0)
-    line("m_k", normal("m_k"), ["c2", "d2"], _HL_LOW, up=-1.0)
+    line("m_k", _unit(normal("m_k") + np.array([0.0, -1.0])), ["c2", "d2"], _HL_LOW, up=-1.0, first_y=P["c1"][1])
     line("m_l2", normal("m_l2"), ["c3", "d3"], _HL_LOW, up=-1.0)
     lp, i = wall["c_lo"]
     d4 = _bisect_cw(_unit(P["f_g"] - P["c_lo"]), _unit(lp.points[(i + 1) % len(lp.points)] - P["c_lo"]))
