@@ -1,4 +1,4 @@
-"""Gallery cases 5-10: hand-made topologies (Figs. 15-16, 19-24) and the automatic ones (17-18)."""
+"""Gallery cases 5-10: hand-made topologies (Figs. 15-24) and the automatic pipeline (future work)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from ..errors import MbtopoError
 from ..process import Weights
 from .record import process_run
 from .registry import Context, case
-from .shapes import cavity, marine_hull, nozzle_plume, williams
+from .shapes import cavity, high_lift_30p30n, marine_hull, nozzle_plume, williams
 
 def _improvement_case(ctx: Context, topo: Any, n: int, what: str, paper: str,
                       view: tuple[float, float, float, float] | None = None) -> dict[str, Any]:
@@ -48,15 +48,11 @@ def cavity_case(ctx: Context) -> dict[str, Any]:
 
 @case("high_lift", "Multi-element high-lift: 30P-30N", "Figs. 17-18")
 def high_lift(ctx: Context) -> dict[str, Any]:
-    from ..demo import bundled_30p30n
-    from ..geometry import Domain, box
-    from ..topology import generate
-
-    dom = Domain.from_files(bundled_30p30n(), farfield=box(chords=20.0), names=["slat", "main", "flap"])
-    topo = generate(dom, p=30)
+    topo = high_lift_30p30n(p=30)
     return _improvement_case(ctx, topo, ctx.n(20_000), "30P-30N",
-                             "The paper's Figs. 17-18 process an 80-block topology of the 30P-30N section; ours "
-                             "comes from mbtopo.topology.generate.", view=(-0.2, -0.4, 1.3, 0.3))
+                             "The paper's Figs. 17-18 process BAe's 81-block hand-made grid of a multi-element "
+                             f"aerofoil; ours is a hand-made {topo.n_blocks}-block C/H-type start round the 30P-30N "
+                             "section (mbtopo.gallery.shapes.high_lift_30p30n).", view=(-0.2, -0.4, 1.3, 0.3))
 
 
 @case("marine", "Marine: hull section at a free surface", "Figs. 19-20")

@@ -8,6 +8,7 @@ tabulated from a result. Interior curves start straight (a *coarse straight-side
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -19,7 +20,8 @@ from ..geometry.loop import Loop
 from ..topology import Topology, from_blocks
 from ..topology.examples import square_farfield
 
-__all__ = ["two_block_at", "nozzle_plume", "cavity", "marine_hull", "williams", "williams_files"]
+__all__ = ["two_block_at", "nozzle_plume", "cavity", "marine_hull", "williams", "williams_files", "high_lift_30p30n",
+           "high_lift_files"]
 
 
 def two_block_at(x0: float, p: int = 10, amp: float = 0.4, n_wall: int = 65) -> Topology:
@@ -324,6 +326,9 @@ _HL_SLAT, _HL_MAIN, _HL_FLAP, _HL_LOW = (0.06, 0.35), (0.04, 0.12, 0.4), (0.025,
 #: Near wake: how far (main chords) the wake station lies behind the flap trailing edge, along the
 #: flap chord; far field: how much the ray positions are spread out about the centre on the box.
 _HL_WAKE, _HL_FAN = 0.3, 6.0
+#: Where the flap-gap vertex sits: this fraction of the flap-nose arclength from the leading edge
+#: to the point nearest the main trailing edge.
+_HL_FLAP_GAP = 0.7
 #: The middle ring above and below the configuration: how far (main chords) beyond its extreme y.
 _HL_RING = 0.3
 
@@ -341,7 +346,7 @@ def high_lift_files() -> list[Path]:
     return bundled_30p30n()
 
 
-def high_lift_30p30n(p: int = 30, chords: float = 20.0) -> Topology:
+def high_lift_30p30n(p: int = 30, chords: float = 20.0, files: Sequence[str | os.PathLike[str]] | None = None) -> Topology:
     """A hand-made coarse C/H-type topology of about 80 blocks round the 30P-30N section (Figs. 17-18).
 
     Built from named features of the three loops, never from tabulated coordinates: on the slat
@@ -352,7 +357,9 @@ def high_lift_30p30n(p: int = 30, chords: float = 20.0) -> Topology:
     edge), the point nearest the slat trailing edge (``m_g``) and arclength stations; on the flap
     its leading edge, the two corners of its blunt trailing edge (``f_tu``, ``f_tl``), the point
     nearest the main trailing edge (``f_g``) and stations. The far field is the box of
-    :func:`mbtopo.geometry.box` (``chords`` overall chords).
+    :func:`mbtopo.geometry.box` (``chords`` overall chords). ``files`` (slat, main, flap) replaces
+    the bundled files; all offsets scale with the main chord, so a scaled and shifted copy of the
+    section gives the same layout scaled and shifted.
 
     Layout, west to east. A C-cut runs from the slat leading edge to the west far field. Above the
     configuration, lines leave the walls along their normals (two on the slat, four on the main,
@@ -382,7 +389,10 @@ def high_lift_30p30n(p: int = 30, chords: float = 20.0) -> Topology:
     """
     from ..geometry import box
 
-    dom = Domain.from_files(high_lift_files(), farfield=box(chords=chords), names=["slat", "main", "flap"])
+    files = high_lift_files() if files is None else list(files)
+    if len(files) != 3:
+        raise TopologyError(f"high_lift_30p30n: need three element files (slat, main, flap), got {len(files)}")
+    dom = Domain.from_files(files, farfield=box(chords=chords), names=["slat", "main", "flap"])
     slat, main, flap = dom.elements
     P = {}
     # --- features ---------------------------------------------------------------------------------
@@ -396,7 +406,11 @@ def high_lift_30p30n(p: int = 30, chords: float = 20.0) -> Topology:
     i_ftu, i_ftl = sorted(_sharpest(flap, 2), key=lambda i: -flap.points[i, 1])
     cm = float(main.points[i_mte, 0] - main.points[i_mle, 0])
     i_mg = int(np.argmin(np.hypot(*(main.points - slat.points[i_ste]).T)))
-    i_fg = int(np.argmin(np.hypot(*(flap.points - main.points[i_mte]).T)))
+    # the flap-gap vertex: on the flap nose, most of the way from the leading edge to the point
+    # nearest the main trailing edge (there the gap line would run along the wall normal and leave
+    # the cove curve a sliver of the nose)
+    i_near = int(np.argmin(np.hypot(*(flap.points - main.points[i_mte]).T)))
+    i_fg = _arc_index(flap, i_fle, i_near, _HL_FLAP_GAP)
     wall = {  # name: (loop, index)
         "s_te": (slat, i_ste), "s_k": (slat, i_sk), "s_le": (slat, i_sle),
         "s_c": (slat, _facing(slat, i_ste, i_sk, main.points[i_mle], _into_fluid(main, main.points[i_mle]))), "s_b": (slat, _arc_index(slat, i_sk, i_sle, 0.5)),
@@ -517,7 +531,4 @@ def high_lift_30p30n(p: int = 30, chords: float = 20.0) -> Topology:
     names = list(P)
     v = {n: i for i, n in enumerate(names)}
     blocks = [[v[n] for n in c.split()] for c in corners]
-    if os.environ.get("HL_DEBUG"):
-        for n in names:
-            print(n, np.round(P[n], 4))
     return from_blocks(dom, [P[n] for n in names], blocks, p)
