@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import pytest
@@ -11,10 +12,12 @@ from mbtopo.cli import main
 from mbtopo.gallery import CASES, run_gallery
 
 
-#: The two 30P-30N cases run the automatic topology (about 2,000 blocks at p = 30) and take
-#: minutes to process, so they run behind the slow marker; every other case runs by default.
-AUTO_CASES = ("high_lift", "auto_pipeline")
-FAST_CASES = [name for name in CASES if name not in AUTO_CASES]
+#: The two 30P-30N cases: the pipeline runs the automatic topology (minutes), and high_lift's
+#: 73-block hand-made start takes about 30 s even with --quick (most of it L-BFGS at p = 30), so
+#: both run behind the slow marker (tests/test_gallery_highlift.py checks high_lift's start and a
+#: reduced-N run by default); every other case runs by default.
+SLOW_CASES = ("high_lift", "auto_pipeline")
+FAST_CASES = [name for name in CASES if name not in SLOW_CASES]
 
 
 @pytest.fixture(scope="module")
@@ -74,11 +77,15 @@ def test_paragraphs_quote_the_measured_numbers(quick):
 
 
 @pytest.mark.slow
-def test_auto_cases_run_from_geometry_alone(tmp_path):
-    res = run_gallery(tmp_path, quick=True, cases=list(AUTO_CASES), echo=lambda *a: None)
+def test_30p30n_cases_run(tmp_path):
+    res = run_gallery(tmp_path, quick=True, cases=list(SLOW_CASES), echo=lambda *a: None)
     for c in res["cases"]:
         assert not c["status"].startswith("failed"), c["status"]
         assert c["status"] != "needs the automatic topology"
+    hl = _case(res, "high_lift")
+    assert hl["holds"] and all(r["crossings"] == 0 for r in hl["runs"])
+    n_blocks = int(re.search(r"Here \((\d+) blocks", hl["paragraph"]).group(1))
+    assert 70 <= n_blocks <= 90
 
 
 def test_gallery_cli_unknown_case_is_one_line(tmp_path, capsys):
