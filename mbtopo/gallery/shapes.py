@@ -323,6 +323,9 @@ def _bisect_cw(u: np.ndarray, v: np.ndarray) -> np.ndarray:
 #: slat lines (near layer, middle ring); main upper (slat-wake layer, near layer, middle ring);
 #: flap upper (main-wake layer, then the main's three); lower lines (near layer, middle ring).
 _HL_SLAT, _HL_MAIN, _HL_FLAP, _HL_LOW = (0.06, 0.35), (0.04, 0.12, 0.4), (0.025, 0.06, 0.14, 0.42), (0.1, 0.4)
+#: First level below the flap-cove corner c_lo (main chords): deeper than the main's near layer, so
+#: that the nose block's side from the flap lower surface leaves it less obliquely.
+_HL_COVE = 0.15
 #: Near wake: how far (main chords) the wake station lies behind the flap trailing edge, along the
 #: flap chord; far field: how much the ray positions are spread out about the centre on the box.
 _HL_WAKE, _HL_FAN = 0.3, 6.0
@@ -373,8 +376,10 @@ def high_lift_30p30n(p: int = 30, chords: float = 20.0, files: Sequence[str | os
     above a nose block that wraps the flap leading edge. Below, lines leave the slat (two), the
     main lower surface (two and the cove corner ``c_lo``) and the flap lower surface (two and
     ``f_tl``) down to the bottom. Behind the blunt flap trailing edge, a base block and a wake
-    station (the flap trailing-edge lines shifted along the flap chord) lead to the east side.
-    Far-field corners are corners of single blocks (the slat's upper and lower lines run to them).
+    station (behind the trailing edge along the flap chord, turning towards the vertical) lead to
+    the east side. Each far-field corner is the corner of one block: the slat's upper and lower
+    middle-ring vertices send one ray west and one to the top (bottom), so they are vertices of
+    five blocks.
 
     Raises
     ------
@@ -466,16 +471,21 @@ def high_lift_30p30n(p: int = 30, chords: float = 20.0, files: Sequence[str | os
     line("m_l2", normal("m_l2"), ["c3", "d3"], _HL_LOW, up=-1.0)
     lp, i = wall["c_lo"]
     d4 = _bisect_cw(_unit(P["f_g"] - P["c_lo"]), _unit(lp.points[(i + 1) % len(lp.points)] - P["c_lo"]))
-    line("c_lo", d4, ["c4", "d4"], _HL_LOW, up=-1.0)
+    line("c_lo", d4, ["c4", "d4"], (_HL_COVE, _HL_LOW[1]), up=-1.0)
     line("f_l1", normal("f_l1"), ["g5"], _HL_LOW[1:], up=-1.0)
     line("f_l2", normal("f_l2"), ["g6"], _HL_LOW[1:], up=-1.0)
     n8l = normal("f_tl", before=False)
     line("f_tl", n8l, ["g8"], _HL_LOW[1:], up=-1.0)
-    # near wake: the flap trailing-edge lines shifted along the flap chord
+    # near wake: a station behind the flap trailing edge along the flap chord, its vertices as far
+    # from it as those of the trailing-edge lines, along those lines turned halfway to the vertical
+    # (so that its blocks turn from the flap's incidence towards the east side)
     chord = _unit(0.5 * (P["f_tu"] + P["f_tl"]) - flap.points[i_fle])
-    for a, z in (("f_tu", "zu"), ("v8", "zv"), ("w8", "zw"), ("a8", "za"), ("b8", "zb"), ("f_tl", "zl"),
-                 ("g8", "zg")):
-        P[z] = P[a] + _HL_WAKE * cm * chord
+    for te, d, names in (("f_tu", n8, ("v8", "w8", "a8", "b8")), ("f_tl", n8l, ("g8",))):
+        z0 = P[te] + _HL_WAKE * cm * chord
+        P["z" + te[-1]] = z0
+        turn = _unit(d + np.array([0.0, np.sign(d[1])]))
+        for a in names:
+            P["z" + a[0]] = z0 + np.hypot(*(P[a] - P[te])) * turn
     # --- far field: rays spread about the centre onto the box ---------------------------------------
     x0, y0, x1, y1 = dom.outer.bbox
     xc, yc = 0.5 * (P["s_le"] + P["f_tu"])
@@ -496,10 +506,16 @@ def high_lift_30p30n(p: int = 30, chords: float = 20.0, files: Sequence[str | os
                       ("g8", "S8"), ("zg", "Sz")):
         on("S", src, name)
     P["NW"], P["SW"], P["NE"], P["SE"] = (x0, y1), (x0, y0), (x1, y1), (x1, y0)
+    # the west corners: the slat's upper (b1) and lower (db) ring vertices each send a ray west and
+    # one to the top (bottom), so that each far-field corner is the corner of one block (b1 and db
+    # are vertices of five blocks)
+    P["W1"], P["W2"] = (x0, P["b1"][1]), (x0, P["db"][1])
+    on("N", "b1", "N1")
+    on("S", "db", "S0")
     corners = [
         # C-cut to the slat's upper line (to NW) and on to the slat trailing edge
-        "s_le s_u a1 a0", "a0 a1 b1 b0", "b0 b1 NW W",
-        "s_u s_te a2 a1", "a1 a2 b2 b1", "b1 b2 N2 NW",
+        "s_le s_u a1 a0", "a0 a1 b1 b0", "b0 b1 W1 W", "b1 N1 NW W1",
+        "s_u s_te a2 a1", "a1 a2 b2 b1", "b1 b2 N2 N1",
         # slat cove (split by the main C-cut m_le-s_c) and the slat gap under the slat wake
         "s_c m_le m_g s_te", "s_k m_k m_le s_c", "m_g m_u1 w3 s_te",
         "s_te w3 a3 a2", "a2 a3 b3 b2", "b2 b3 N3 N2",
@@ -517,8 +533,8 @@ def high_lift_30p30n(p: int = 30, chords: float = 20.0, files: Sequence[str | os
         "zu Eu Ev zv", "zv Ev Ew zw", "zw Ew Ea za", "za Ea Eb zb", "zb Eb NE Nz",
         "zl El Eu zu", "zg Eg El zl", "Sz SE Eg zg",
         # below: slat (C-cut to the lower line to SW, then to the cusp)
-        "cb s_b s_le a0", "db cb a0 b0", "SW db b0 W",
-        "cb c1 s_k s_b", "db d1 c1 cb", "SW S1 d1 db",
+        "cb s_b s_le a0", "db cb a0 b0", "W2 db b0 W", "SW S0 db W2",
+        "cb c1 s_k s_b", "db d1 c1 cb", "S0 S1 d1 db",
         # main lower surface and the flap-cove corner
         "c1 c2 m_k s_k", "d1 d2 c2 c1", "S1 S2 d2 d1",
         "c2 c3 m_l2 m_k", "d2 d3 c3 c2", "S2 S3 d3 d2",
