@@ -509,7 +509,8 @@ def high_lift_30p30n(p: int = 30, chords: float = 20.0, files: Sequence[str | os
     # the west corners: the slat's upper (b1) and lower (db) ring vertices each send a ray west and
     # one to the top (bottom), so that each far-field corner is the corner of one block (b1 and db
     # are vertices of five blocks)
-    P["W1"], P["W2"] = (x0, P["b1"][1]), (x0, P["db"][1])
+    on("W", "b1", "W1")
+    on("W", "db", "W2")
     on("N", "b1", "N1")
     on("S", "db", "S0")
     corners = [
