@@ -323,6 +323,9 @@ def _bisect_cw(u: np.ndarray, v: np.ndarray) -> np.ndarray:
 #: slat lines (near layer, middle ring); main upper (slat-wake layer, near layer, middle ring);
 #: flap upper (main-wake layer, then the main's three); lower lines (near layer, middle ring).
 _HL_SLAT, _HL_MAIN, _HL_FLAP, _HL_LOW = (0.06, 0.35), (0.04, 0.12, 0.4), (0.025, 0.06, 0.14, 0.42), (0.1, 0.4)
+#: Stations of the lines leaving the main upper surface: fractions of its arclength from the point
+#: nearest the slat trailing edge to the main trailing edge.
+_HL_UPPER = (0.08, 0.3, 0.52, 0.75)
 #: First level below the flap-cove corner c_lo (main chords): deeper than the main's near layer, so
 #: that the nose block's side from the flap lower surface leaves it less obliquely.
 _HL_COVE = 0.15
@@ -334,6 +337,21 @@ _HL_WAKE, _HL_FAN = 0.3, 6.0
 _HL_FLAP_GAP = 0.7
 #: The middle ring above and below the configuration: how far (main chords) beyond its extreme y.
 _HL_RING = 0.3
+
+
+def _columns(lines: list[tuple[str, ...]], below: bool = False) -> list[str]:
+    """Blocks, as corner names, between consecutive lines given west to east as (wall, level 1, ...).
+
+    Examples
+    --------
+    >>> _columns([("a", "a1"), ("b", "b1")]), _columns([("a", "a1"), ("b", "b1")], below=True)
+    (['a b b1 a1'], ['a1 b1 b a'])
+    """
+    out = []
+    for w, e in zip(lines, lines[1:]):
+        for j in range(len(w) - 1):
+            out.append(f"{w[j + 1]} {e[j + 1]} {e[j]} {w[j]}" if below else f"{w[j]} {e[j]} {e[j + 1]} {w[j + 1]}")
+    return out
 
 
 def high_lift_files() -> list[Path]:
@@ -354,18 +372,20 @@ def high_lift_30p30n(p: int = 30, chords: float = 20.0, files: Sequence[str | os
 
     Built from named features of the three loops, never from tabulated coordinates: on the slat
     its trailing edge (``s_te``, rightmost point), cove cusp (``s_k``, the sharpest corner after
-    the trailing edge), leading edge (``s_le``, leftmost), and arclength midpoints of its upper
-    surface, cove and lower surface; on the main element its leading and trailing edges (extreme
-    x) and the flap-cove corners (``c_hi``, ``c_lo``: the two sharpest corners after the trailing
-    edge), the point nearest the slat trailing edge (``m_g``) and arclength stations; on the flap
-    its leading edge, the two corners of its blunt trailing edge (``f_tu``, ``f_tl``), the point
-    nearest the main trailing edge (``f_g``) and stations. The far field is the box of
+    the trailing edge), leading edge (``s_le``, leftmost), the arclength midpoints of its upper
+    and lower surfaces, and the cove point ``s_c`` seen from the main leading edge most nearly
+    along its normal; on the main element its leading and trailing edges (extreme x), the
+    flap-cove corners (``c_hi``, ``c_lo``: the two sharpest corners after the trailing edge), the
+    point nearest the slat trailing edge (``m_g``) and arclength stations; on the flap its leading
+    edge, the two corners of its blunt trailing edge (``f_tu``, ``f_tl``), a nose point ``f_g``
+    most of the way from the leading edge to the point nearest the main trailing edge, and
+    arclength stations. The far field is the box of
     :func:`mbtopo.geometry.box` (``chords`` overall chords). ``files`` (slat, main, flap) replaces
     the bundled files; all offsets scale with the main chord, so a scaled and shifted copy of the
     section gives the same layout scaled and shifted.
 
     Layout, west to east. A C-cut runs from the slat leading edge to the west far field. Above the
-    configuration, lines leave the walls along their normals (two on the slat, four on the main,
+    configuration, lines leave the walls along their normals (two on the slat, five on the main,
     two on the flap) and cross a near layer and a middle ring of free vertices to the top; the
     slat and main trailing edges each get four blocks (upper normal, wake, gap line, cove wall):
     the slat wake lands on the main's first layer, the slat-gap block lies between it and the
@@ -374,7 +394,7 @@ def high_lift_30p30n(p: int = 30, chords: float = 20.0, files: Sequence[str | os
     surface. The main wake lands on the flap's first layer over the flap-gap block; the flap cove
     is one block (shelf, cove wall, the cove curve ``c_lo``-``f_g``, the gap line ``m_te``-``f_g``)
     above a nose block that wraps the flap leading edge. Below, lines leave the slat (two), the
-    main lower surface (two and the cove corner ``c_lo``) and the flap lower surface (two and
+    main lower surface (three and the cove corner ``c_lo``) and the flap lower surface (two and
     ``f_tl``) down to the bottom. Behind the blunt flap trailing edge, a base block and a wake
     station (behind the trailing edge along the flap chord, turning towards the vertical) lead to
     the east side. Each far-field corner is the corner of one block: the slat's upper and lower
@@ -422,13 +442,13 @@ def high_lift_30p30n(p: int = 30, chords: float = 20.0, files: Sequence[str | os
         "s_u": (slat, _arc_index(slat, i_sle, i_ste, 0.5)),
         "m_te": (main, i_mte), "m_le": (main, i_mle), "c_hi": (main, i_chi), "c_lo": (main, i_clo),
         "m_g": (main, i_mg), "m_k": (main, _arc_index(main, i_clo, i_mle, 0.95)),
-        "m_l2": (main, _arc_index(main, i_clo, i_mle, 0.5)),
-        "m_u1": (main, _arc_index(main, i_mg, i_mte, 0.08)), "m_u2": (main, _arc_index(main, i_mg, i_mte, 0.38)),
-        "m_u3": (main, _arc_index(main, i_mg, i_mte, 0.7)),
+        "m_l2": (main, _arc_index(main, i_clo, i_mle, 0.6)), "m_l3": (main, _arc_index(main, i_clo, i_mle, 0.3)),
         "f_g": (flap, i_fg), "f_tu": (flap, i_ftu), "f_tl": (flap, i_ftl),
         "f_u1": (flap, _arc_index(flap, i_fg, i_ftu, 0.3)),
         "f_l1": (flap, _arc_index(flap, i_ftl, i_fle, 0.7)), "f_l2": (flap, _arc_index(flap, i_ftl, i_fle, 0.45)),
     }
+    for k, f in enumerate(_HL_UPPER):
+        wall[f"m_u{k + 1}"] = (main, _arc_index(main, i_mg, i_mte, f))
     for n, (lp, i) in wall.items():
         P[n] = lp.points[i].copy()
 
@@ -459,9 +479,9 @@ def high_lift_30p30n(p: int = 30, chords: float = 20.0, files: Sequence[str | os
     line("s_le", normal("s_le"), ["a0", "b0"], _HL_SLAT)
     line("s_u", normal("s_u"), ["a1", "b1"], _HL_SLAT)
     line("s_te", normal("s_te", before=True), ["a2", "b2"], _HL_SLAT)
-    for k, n in ((3, "m_u1"), (4, "m_u2"), (5, "m_u3")):
+    for k, n in ((3, "m_u1"), (4, "m_u2"), (5, "m_u3"), (6, "m_u4")):
         line(n, normal(n), [f"w{k}", f"a{k}", f"b{k}"], _HL_MAIN, up=1.0)
-    line("m_te", normal("m_te", before=True), ["w6", "a6", "b6"], _HL_MAIN, up=1.0)
+    line("m_te", normal("m_te", before=True), ["wt", "at", "bt"], _HL_MAIN, up=1.0)
     line("f_u1", normal("f_u1"), ["v7", "w7", "a7", "b7"], _HL_FLAP, up=1.0)
     n8 = normal("f_tu", before=True)
     line("f_tu", n8, ["v8", "w8", "a8", "b8"], _HL_FLAP, up=1.0)
@@ -469,6 +489,7 @@ def high_lift_30p30n(p: int = 30, chords: float = 20.0, files: Sequence[str | os
     line("s_k", normal("s_k", before=False), ["c1", "d1"], _HL_LOW, up=-1.0)
     line("m_k", _unit(normal("m_k") + np.array([0.0, -1.0])), ["c2", "d2"], _HL_LOW, up=-1.0, first_y=P["c1"][1])
     line("m_l2", normal("m_l2"), ["c3", "d3"], _HL_LOW, up=-1.0)
+    line("m_l3", normal("m_l3"), ["cm", "dm"], _HL_LOW, up=-1.0)
     lp, i = wall["c_lo"]
     d4 = _bisect_cw(_unit(P["f_g"] - P["c_lo"]), _unit(lp.points[(i + 1) % len(lp.points)] - P["c_lo"]))
     line("c_lo", d4, ["c4", "d4"], (_HL_COVE, _HL_LOW[1]), up=-1.0)
@@ -497,12 +518,12 @@ def high_lift_30p30n(p: int = 30, chords: float = 20.0, files: Sequence[str | os
                    "E": (x1, yc + fan * (y - yc)), "W": (x0, yc + fan * (y - yc))}[side]
 
     on("W", "b0", "W")
-    for k in (2, 3, 4, 5, 6, 7, 8):
+    for k in (2, 3, 4, 5, 6, "t", 7, 8):
         on("N", f"b{k}", f"N{k}")
     on("N", "zb", "Nz")
     for z in ("zb", "za", "zw", "zv", "zu", "zl", "zg"):
         on("E", z, "E" + z[1])
-    for src, name in (("d1", "S1"), ("d2", "S2"), ("d3", "S3"), ("d4", "S4"), ("g5", "S5"), ("g6", "S6"),
+    for src, name in (("d1", "S1"), ("d2", "S2"), ("d3", "S3"), ("dm", "Sm"), ("d4", "S4"), ("g5", "S5"), ("g6", "S6"),
                       ("g8", "S8"), ("zg", "Sz")):
         on("S", src, name)
     P["NW"], P["SW"], P["NE"], P["SE"] = (x0, y1), (x0, y0), (x1, y1), (x1, y0)
@@ -521,12 +542,11 @@ def high_lift_30p30n(p: int = 30, chords: float = 20.0, files: Sequence[str | os
         "s_c m_le m_g s_te", "s_k m_k m_le s_c", "m_g m_u1 w3 s_te",
         "s_te w3 a3 a2", "a2 a3 b3 b2", "b2 b3 N3 N2",
         # main upper surface, four layers
-        "m_u1 m_u2 w4 w3", "w3 w4 a4 a3", "a3 a4 b4 b3", "b3 b4 N4 N3",
-        "m_u2 m_u3 w5 w4", "w4 w5 a5 a4", "a4 a5 b5 b4", "b4 b5 N5 N4",
-        "m_u3 m_te w6 w5", "w5 w6 a6 a5", "a5 a6 b6 b5", "b5 b6 N6 N5",
+        *_columns([("m_u1", "w3", "a3", "b3", "N3"), ("m_u2", "w4", "a4", "b4", "N4"), ("m_u3", "w5", "a5", "b5", "N5"),
+                   ("m_u4", "w6", "a6", "b6", "N6"), ("m_te", "wt", "at", "bt", "Nt")]),
         # flap cove, flap gap under the main wake, flap upper surface
         "c_hi c_lo f_g m_te", "f_g f_u1 v7 m_te",
-        "m_te v7 w7 w6", "w6 w7 a7 a6", "a6 a7 b7 b6", "b6 b7 N7 N6",
+        "m_te v7 w7 wt", "wt w7 a7 at", "at a7 b7 bt", "bt b7 N7 Nt",
         "f_u1 f_tu v8 v7", "v7 v8 w8 w7", "w7 w8 a8 a7", "a7 a8 b8 b7", "b7 b8 N8 N7",
         # near wake above the base, the base block, below; then out to the east side
         "f_tu zu zv v8", "v8 zv zw w8", "w8 zw za a8", "a8 za zb b8", "b8 zb Nz N8",
@@ -538,8 +558,8 @@ def high_lift_30p30n(p: int = 30, chords: float = 20.0, files: Sequence[str | os
         "cb c1 s_k s_b", "db d1 c1 cb", "S0 S1 d1 db",
         # main lower surface and the flap-cove corner
         "c1 c2 m_k s_k", "d1 d2 c2 c1", "S1 S2 d2 d1",
-        "c2 c3 m_l2 m_k", "d2 d3 c3 c2", "S2 S3 d3 d2",
-        "c3 c4 c_lo m_l2", "d3 d4 c4 c3", "S3 S4 d4 d3",
+        *_columns([("m_k", "c2", "d2", "S2"), ("m_l2", "c3", "d3", "S3"), ("m_l3", "cm", "dm", "Sm"),
+                   ("c_lo", "c4", "d4", "S4")], below=True),
         # flap nose and lower surface
         "c4 f_l1 f_g c_lo", "d4 g5 f_l1 c4", "S4 S5 g5 d4",
         "g5 g6 f_l2 f_l1", "S5 S6 g6 g5",
