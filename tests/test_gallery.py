@@ -13,7 +13,7 @@ from mbtopo.gallery import CASES, run_gallery
 
 
 #: The two 30P-30N cases: the pipeline runs the automatic topology (minutes), and high_lift's
-#: 73-block hand-made start takes about 30 s even with --quick (most of it L-BFGS at p = 30), so
+#: 82-block hand-made start takes about 30 s even with --quick (most of it L-BFGS at p = 30), so
 #: both run behind the slow marker (tests/test_gallery_highlift.py checks high_lift's start and a
 #: reduced-N run by default); every other case runs by default.
 SLOW_CASES = ("high_lift", "auto_pipeline")
