@@ -1,8 +1,9 @@
 """The hand-made 30P-30N start of the gallery's high-lift case (issue 8, case 7; Figs. 17-18).
 
 Checks: a valid topology of 70-90 blocks that the optimiser accepts; built from loop features
-only (a scaled, shifted copy of the section gives the same layout scaled and shifted); the same
-topology whatever the vertex, block and corner labels; refused when its blocks are reversed; the
+only (a scaled, shifted copy of the section gives the same layout scaled and shifted; files
+listing the points reversed or from another start give the same layout); the same topology
+whatever the vertex, block and corner labels; refused when its blocks are reversed; the
 sharp trailing edges get the four-block treatment; processing keeps it valid and lowers C_t.
 Measured figures: docs/gallery.md, "30P-30N start".
 """
@@ -68,6 +69,21 @@ def test_built_from_features_a_scaled_shifted_section_gives_the_scaled_shifted_l
     np.testing.assert_array_equal(moved.blocks, start.blocks)
     np.testing.assert_allclose(moved.vertices, start.vertices * scale + shift, rtol=0, atol=1e-9 * scale)
     np.testing.assert_allclose(corner_angles(moved), corner_angles(start), atol=1e-7)
+
+
+@pytest.mark.parametrize("how", ["reversed", "start shifted"])
+def test_same_layout_from_files_listing_the_points_reversed_or_from_another_start(start, tmp_path, how):
+    files = []
+    for f in bundled_30p30n():
+        xy = np.loadtxt(f)
+        xy = xy[::-1] if how == "reversed" else np.roll(xy, 37, axis=0)
+        np.savetxt(tmp_path / f.name, xy, fmt="%.17g")
+        files.append(tmp_path / f.name)
+    t = high_lift_30p30n(p=30, files=files)
+    assert t.errors() == []
+    np.testing.assert_array_equal(t.blocks, start.blocks)
+    np.testing.assert_allclose(t.vertices, start.vertices, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(t.curve_points, start.curve_points, rtol=0, atol=1e-12)
 
 
 def test_same_topology_whatever_the_labels(start):
