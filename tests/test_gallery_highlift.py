@@ -101,6 +101,16 @@ def test_same_topology_whatever_the_labels(start):
     np.testing.assert_allclose(np.sort(corner_angles(t).ravel()), np.sort(corner_angles(start).ravel()), atol=1e-9)
 
 
+def test_missing_features_are_named(tmp_path):
+    slat, main, flap = bundled_30p30n()
+    with pytest.raises(TopologyError, match="need three element files"):
+        high_lift_30p30n(files=[slat, main])
+    # a flap copy moved forward in place of the main element: no flap cove
+    moved = _write_moved(flap, tmp_path / "flap_as_main.dat", 1.0, np.array([-0.6, 0.0]))
+    with pytest.raises(TopologyError, match="main: fewer than two flap-cove corners"):
+        high_lift_30p30n(files=[slat, moved, flap])
+
+
 def test_reversed_blocks_are_refused(start):
     t = from_blocks(start.domain, start.vertices, start.blocks[:, ::-1], start.p)
     assert any("counter-clockwise" in e for e in t.errors())

@@ -15,6 +15,7 @@ import numpy as np
 
 from ..errors import TopologyError
 from ..geometry import Domain
+from ..geometry.loop import Loop
 from ..topology import Topology, from_blocks
 from .loopfeatures import arc_index, bisect_cw, facing, into_fluid, sharpest, side_normal, unit
 
@@ -37,6 +38,9 @@ _HL_WAKE, _HL_FAN = 0.3, 6.0
 #: Where the flap-gap vertex sits: this fraction of the flap-nose arclength from the leading edge
 #: to the point nearest the main trailing edge.
 _HL_FLAP_GAP = 0.7
+#: A loop point is a corner (the slat cove cusp, the flap-cove corners) if the loop turns there by
+#: at least this many degrees; the smooth surfaces of the section turn by under 15 at a point.
+_HL_CORNER_DEG = 45.0
 #: The middle ring above and below the configuration: how far (main chords) beyond its extreme y.
 _HL_RING = 0.3
 
@@ -69,7 +73,8 @@ def high_lift_files() -> list[Path]:
     return bundled_30p30n()
 
 
-def high_lift_30p30n(p: int = 30, chords: float = 20.0, files: Sequence[str | os.PathLike[str]] | None = None) -> Topology:
+def high_lift_30p30n(p: int = 30, chords: float = 20.0,
+                     files: Sequence[str | os.PathLike[str]] | None = None) -> Topology:
     """A hand-made coarse C/H-type topology of about 80 blocks round the 30P-30N section (Figs. 17-18).
 
     Built from named features of the three loops, never from tabulated coordinates: on the slat
@@ -103,10 +108,15 @@ def high_lift_30p30n(p: int = 30, chords: float = 20.0, files: Sequence[str | os
     middle-ring vertices send one ray west and one to the top (bottom), so they are vertices of
     five blocks.
 
+    The result is not validated (as :func:`mbtopo.topology.from_blocks`): on other geometry, call
+    :meth:`Topology.validate`.
+
     Raises
     ------
     TopologyError
-        ``p`` below 2 or a geometry whose features do not give a valid layout.
+        Not three element files, ``p`` below 2, or a slat without a cove cusp, a main element
+        without two flap-cove corners or a flap without a blunt trailing edge (the missing
+        feature is named).
 
     Examples
     --------
@@ -121,16 +131,25 @@ def high_lift_30p30n(p: int = 30, chords: float = 20.0, files: Sequence[str | os
         raise TopologyError(f"high_lift_30p30n: need three element files (slat, main, flap), got {len(files)}")
     dom = Domain.from_files(files, farfield=box(chords=chords), names=["slat", "main", "flap"])
     slat, main, flap = dom.elements
-    P = {}
+    P: dict[str, np.ndarray] = {}
     # --- features ---------------------------------------------------------------------------------
     i_ste = int(np.argmax(slat.points[:, 0]))
-    i_sk = next(i for i in sharpest(slat, 4) if abs(i - i_ste) > 2 and abs(i - i_ste) < len(slat.points) - 2)
+    def away(lp: Loop, i: int, j: int) -> bool:  # points i and j more than two loop points apart
+        return min((i - j) % len(lp.points), (j - i) % len(lp.points)) > 2
+
+    i_sk = next((i for i in sharpest(slat, 4, _HL_CORNER_DEG) if away(slat, i, i_ste)), None)
     i_sle = int(np.argmin(slat.points[:, 0]))
     i_mte, i_mle = int(np.argmax(main.points[:, 0])), int(np.argmin(main.points[:, 0]))
-    cove = [i for i in sharpest(main, 6) if min(abs(i - i_mte), len(main.points) - abs(i - i_mte)) > 2][:2]
+    cove = [i for i in sharpest(main, 6, _HL_CORNER_DEG) if away(main, i, i_mte)][:2]
+    base = sharpest(flap, 2, _HL_CORNER_DEG)
+    for missing, what in ((i_sk is None, "slat: no cove cusp away from its trailing edge"),
+                          (len(cove) < 2, "main: fewer than two flap-cove corners away from its trailing edge"),
+                          (len(base) < 2, "flap: its blunt trailing edge needs two corners")):
+        if missing:
+            raise TopologyError(f"high_lift_30p30n: {what} (loop points turning by {_HL_CORNER_DEG:g} deg or more)")
     i_chi, i_clo = sorted(cove, key=lambda i: -main.points[i, 1])
     i_fle = int(np.argmin(flap.points[:, 0]))
-    i_ftu, i_ftl = sorted(sharpest(flap, 2), key=lambda i: -flap.points[i, 1])
+    i_ftu, i_ftl = sorted(base, key=lambda i: -flap.points[i, 1])
     cm = float(main.points[i_mte, 0] - main.points[i_mle, 0])
     i_mg = int(np.argmin(np.hypot(*(main.points - slat.points[i_ste]).T)))
     # the flap-gap vertex: on the flap nose, most of the way from the leading edge to the point
@@ -140,7 +159,8 @@ def high_lift_30p30n(p: int = 30, chords: float = 20.0, files: Sequence[str | os
     i_fg = arc_index(flap, i_fle, i_near, _HL_FLAP_GAP)
     wall = {  # name: (loop, index)
         "s_te": (slat, i_ste), "s_k": (slat, i_sk), "s_le": (slat, i_sle),
-        "s_c": (slat, facing(slat, i_ste, i_sk, main.points[i_mle], into_fluid(main, main.points[i_mle]))), "s_b": (slat, arc_index(slat, i_sk, i_sle, 0.5)),
+        "s_c": (slat, facing(slat, i_ste, i_sk, main.points[i_mle], into_fluid(main, main.points[i_mle]))),
+        "s_b": (slat, arc_index(slat, i_sk, i_sle, 0.5)),
         "s_u": (slat, arc_index(slat, i_sle, i_ste, 0.5)),
         "m_te": (main, i_mte), "m_le": (main, i_mle), "c_hi": (main, i_chi), "c_lo": (main, i_clo),
         "m_g": (main, i_mg), "m_k": (main, arc_index(main, i_clo, i_mle, 0.95)),
@@ -216,8 +236,8 @@ def high_lift_30p30n(p: int = 30, chords: float = 20.0, files: Sequence[str | os
 
     def on(side: str, src: str, name: str) -> None:
         x, y = P[src]
-        P[name] = {"N": (xc + fan * (x - xc), y1), "S": (xc + fan * (x - xc), y0),
-                   "E": (x1, yc + fan * (y - yc)), "W": (x0, yc + fan * (y - yc))}[side]
+        P[name] = np.array({"N": (xc + fan * (x - xc), y1), "S": (xc + fan * (x - xc), y0),
+                            "E": (x1, yc + fan * (y - yc)), "W": (x0, yc + fan * (y - yc))}[side])
 
     on("W", "b0", "W")
     for k in (2, 3, 4, 5, 6, "t", 7, 8):
@@ -228,7 +248,8 @@ def high_lift_30p30n(p: int = 30, chords: float = 20.0, files: Sequence[str | os
     for src, name in (("d1", "S1"), ("d2", "S2"), ("d3", "S3"), ("dm", "Sm"), ("d4", "S4"), ("g5", "S5"), ("g6", "S6"),
                       ("g8", "S8"), ("zg", "Sz")):
         on("S", src, name)
-    P["NW"], P["SW"], P["NE"], P["SE"] = (x0, y1), (x0, y0), (x1, y1), (x1, y0)
+    for name, xy in (("NW", (x0, y1)), ("SW", (x0, y0)), ("NE", (x1, y1)), ("SE", (x1, y0))):
+        P[name] = np.array(xy)
     # the west corners: the slat's upper (b1) and lower (db) ring vertices each send a ray west and
     # one to the top (bottom), so that each far-field corner is the corner of one block (b1 and db
     # are vertices of five blocks)

@@ -111,15 +111,20 @@ def turns(lp: Loop) -> np.ndarray:
     return np.degrees(np.arctan2(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0], (d1 * d2).sum(axis=1)))
 
 
-def sharpest(lp: Loop, k: int) -> list[int]:
+def sharpest(lp: Loop, k: int, min_deg: float = 0.0) -> list[int]:
     """Indices of the ``k`` loop points with the largest turning angle (the corners), sharpest first.
+
+    Only points where the loop turns by at least ``min_deg`` degrees count, so fewer than ``k``
+    may come back.
 
     Examples
     --------
-    >>> sharpest(Loop("t", [[0, 0], [2, 0], [2, 0.2], [1, 1]], kind="outer"), 2)
-    [0, 1]
+    >>> t = Loop("t", [[0, 0], [2, 0], [2, 0.2], [1, 1]], kind="outer")
+    >>> sharpest(t, 2), sharpest(t, 4, min_deg=89.0)
+    ([0, 1], [0, 1])
     """
-    return [int(i) for i in np.argsort(-np.abs(turns(lp)), kind="stable")[:k]]
+    a = np.abs(turns(lp))
+    return [int(i) for i in np.argsort(-a, kind="stable")[:k] if a[i] >= min_deg]
 
 
 def facing(lp: Loop, i: int, j: int, q: np.ndarray, d: np.ndarray) -> int:
