@@ -3,6 +3,7 @@
 Every topology is built from its parameters (geometry, then vertex positions, then blocks given
 by four counter-clockwise corners) with :func:`mbtopo.topology.from_blocks`; nothing is
 tabulated from a result. Interior curves start straight (a *coarse straight-sided* start).
+The 30P-30N start lives in :mod:`mbtopo.gallery.highlift` and is re-exported here.
 """
 
 from __future__ import annotations
@@ -18,8 +19,11 @@ from ..geometry import Domain, read_airfoil
 from ..geometry.loop import Loop
 from ..topology import Topology, from_blocks
 from ..topology.examples import square_farfield
+from .highlift import high_lift_30p30n, high_lift_files
+from .loopfeatures import bridge, into_fluid, nearest
 
-__all__ = ["two_block_at", "nozzle_plume", "cavity", "marine_hull", "williams", "williams_files"]
+__all__ = ["two_block_at", "nozzle_plume", "cavity", "marine_hull", "williams", "williams_files", "high_lift_30p30n",
+           "high_lift_files"]
 
 
 def two_block_at(x0: float, p: int = 10, amp: float = 0.4, n_wall: int = 65) -> Topology:
@@ -163,27 +167,6 @@ def williams_files() -> list[Path]:
     return [base / "williams_main.dat", base / "williams_flap.dat"]
 
 
-def _nearest(lp: Loop, target: Any) -> np.ndarray:
-    """The point of ``lp`` nearest to ``target`` (a loop point, so the vertex is on the loop)."""
-    return lp.points[int(np.argmin(np.hypot(*(lp.points - np.asarray(target, dtype=float)).T)))].copy()
-
-
-def _into_fluid(lp: Loop, q: np.ndarray) -> np.ndarray:
-    """Unit normal of ``lp`` at its point ``q``, pointing into the domain (left of the loop direction)."""
-    pts = lp.points
-    i = int(np.argmin(np.hypot(*(pts - q).T)))
-    d = pts[(i + 1) % len(pts)] - pts[i - 1]
-    d = d / np.hypot(*d)
-    return np.array([-d[1], d[0]])
-
-
-def _bridge(a: np.ndarray, na: np.ndarray, b: np.ndarray, nb: np.ndarray, reach: float) -> np.ndarray:
-    """Cubic Bezier from ``a`` to ``b`` leaving ``a`` along ``na`` and arriving at ``b`` along ``-nb``."""
-    s = np.linspace(0.0, 1.0, 41)[:, None]
-    c = (a, a + reach * na, b + reach * nb, b)
-    return (1 - s) ** 3 * c[0] + 3 * (1 - s) ** 2 * s * c[1] + 3 * (1 - s) * s ** 2 * c[2] + s ** 3 * c[3]
-
-
 #: Where the two Williams starts differ: far-field vertices (x of the top ones above the main LE,
 #: from the main TE and from the free vertex P; x of the bottom ones below the main LE, from M,
 #: from F_l and from the flap TE; y of the east ones for the flap and main wakes), P, and whether
@@ -250,7 +233,7 @@ def _williams_layout(start: dict[str, Any], p: int, half: float) -> Topology:
     le_m = main.points[int(np.argmin(main.points[:, 0]))].copy()
     te_m = main.points[int(np.argmax(main.points[:, 0]))].copy()
     te_f = flap.points[int(np.argmax(flap.points[:, 0]))].copy()
-    m, f_l, f_u = _nearest(main, _WILLIAMS_M), _nearest(flap, _WILLIAMS_FL), _nearest(flap, te_m)
+    m, f_l, f_u = nearest(main, _WILLIAMS_M), nearest(flap, _WILLIAMS_FL), nearest(flap, te_m)
     top, bot, (y_ef, y_ep) = start["top"], start["bot"], start["east"]
     names = ["SW", "S0", "S1", "S2", "S3", "SE", "Ef", "Ep", "NE", "N2", "N1", "N0", "NW", "W",
              "LEm", "TEm", "M", "Fl", "Fu", "TEf", "P"]
@@ -263,5 +246,5 @@ def _williams_layout(start: dict[str, Any], p: int, half: float) -> Topology:
     blocks = [[v[n] for n in c.split()] for c in corners]
     shaped = None
     if start["bent"]:
-        shaped = {(v["M"], v["Fl"]): _bridge(m, _into_fluid(main, m), f_l, _into_fluid(flap, f_l), _WILLIAMS_REACH)}
+        shaped = {(v["M"], v["Fl"]): bridge(m, into_fluid(main, m), f_l, into_fluid(flap, f_l), _WILLIAMS_REACH)}
     return from_blocks(Domain(ff, [main, flap]), xy, blocks, p, interior_points=shaped)
