@@ -52,7 +52,8 @@ def _builders() -> dict[str, Callable[..., Any]]:
     return {"example:two_block_shape": examples.two_block_shape, "example:o8_naca0012": examples.o8_naca0012,
             "example:c3_naca0012": examples.c3_naca0012, "gallery:two_block_at": shapes.two_block_at,
             "gallery:nozzle_plume": shapes.nozzle_plume, "gallery:cavity": shapes.cavity,
-            "gallery:marine_hull": shapes.marine_hull, "gallery:williams": shapes.williams}
+            "gallery:marine_hull": shapes.marine_hull, "gallery:williams": shapes.williams,
+            "gallery:high_lift_30p30n": shapes.high_lift_30p30n}
 
 
 def load_case(path: str | os.PathLike[str]) -> dict[str, Any]:
