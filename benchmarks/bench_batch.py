@@ -7,9 +7,9 @@ order: a 2-worker pool with reuse, the same without, and a serial loop without (
 ``--serial-reuse``); each into a fresh folder. Grid generation is timed on a separate, smaller
 serial sweep (``--grid-cases``) because it does not depend on reuse and would double the time.
 
-Figures: cases per second (wall), speed-ups, median stage times per case from the rows
-(wall time inside the worker: on a loaded machine they include waiting for a core), the cost
-and iteration counts of reused against generated topologies. ``--write-docs`` replaces the
+Figures: cases per second (wall), speed-ups, cases reused (as mapped or after the repair),
+median stage times per case from the rows (wall time inside the worker: on a loaded machine they
+include waiting for a core), the cost and iteration counts of reused against generated topologies. ``--write-docs`` replaces the
 section in docs/benchmarks.md.
 """
 
@@ -106,7 +106,8 @@ def main() -> int:
     by = {r["label"]: r for r in runs}
     n = a.deflections * a.gaps
     pr, ps, ss = by["pool-reuse"], by["pool-scratch"], by["serial-scratch"]
-    reused = [r for r in pr["rows"] if r["topology_source"] == "reused"]
+    reused = [r for r in pr["rows"] if r["topology_source"] in ("reused", "repaired")]
+    repaired = sum(r["topology_source"] == "repaired" for r in reused)
     scratch_by = {r["case_id"]: r for r in ps["rows"]}
 
     def per_block(r: dict) -> float:
@@ -144,7 +145,8 @@ def main() -> int:
         f"{ps['cases_per_s'] / ss['cases_per_s']:.2f}x.",
         f"- Topology reuse, {a.workers} workers: {pr['cases_per_s'] / ps['cases_per_s']:.2f}x the cases/s of generating "
         f"every topology; against the serial loop {pr['cases_per_s'] / ss['cases_per_s']:.2f}x.",
-        f"- Reused cases: {len(reused)} of {pr['ok']}; C_t per block of a reused result over that of the same "
+        f"- Reused cases: {len(reused)} of {pr['ok']} ({len(reused) - repaired} valid as mapped, {repaired} after the "
+        f"repair of the mapping); C_t per block of a reused result over that of the same "
         f"variant generated from scratch: median {statistics.median(ratios):.3f}, range "
         f"{min(ratios):.3f}-{max(ratios):.3f} ({len(ratios)} pairs)." if ratios else "- No case was reused.",
         "- Stage times are medians over the cases of each run, wall time inside the worker.",

@@ -154,6 +154,13 @@ PROCESS_SMOOTH_EPS = 1e-3
 #: windows of 2000 trials per interior curve: "converged to three significant figures" (paper §2.5, ALGORITHMS §9.11).
 PROCESS_CONV_REL = 5e-4
 
+#: L-BFGS with ``early_stop``: an inner loop (a-bar, b-bar frozen) stops once the smoothed cost
+#: fell by less than PROCESS_LBFGS_TOL of itself over the last PROCESS_LBFGS_WINDOW accepted
+#: steps, and the outer loop once C_t after a refresh changed by less than PROCESS_CONV_REL from
+#: the previous refresh (docs/cost-function.md, "Stopping"; constants chosen by measurement there).
+PROCESS_LBFGS_WINDOW = 50
+PROCESS_LBFGS_TOL = 2e-4
+
 #: Initial d_max of random moves as a fraction of the curve's point spacing l/(p-1) (§9.10);
 #: adapted afterwards to keep the acceptance ratio within 0.2-0.5.
 PROCESS_D_SCALE = 0.25

@@ -38,8 +38,9 @@ MISSED: dict[str, tuple[str | None, str | None]] = {
     "naca0012": ("2 corners outside, min 20.3", "11.8 deg"),
     "naca0012_circle": ("2 corners outside, min 25.0", "12.1 deg"),
     "nlr7301": ("3 corners outside, min 4.8", "11.3 deg"),
-    "nozzle": ("5 corners outside, min 0.0 (a far-field vertex where 5 blocks meet)", "12.5 deg"),
-    "rae2822": ("2 corners outside, min 10.6, max 156.8", "10.0 deg"),
+    "nozzle": ("4 corners outside, min 0.0 (a far-field vertex where 5 blocks meet)", "12.6 deg"),
+    # mean4 9.6 deg since L-BFGS stops on its window rule, not at a 1e-11 step (10.0 before)
+    "rae2822": ("2 corners outside, min 9.5, max 159.6", None),
     "williams": ("5 corners outside, min 5.4", "12.5 deg"),
 }
 

@@ -15,7 +15,8 @@ from mbtopo.errors import TopologyError
 from mbtopo.geometry import Domain, deploy, naca
 from mbtopo.process import optimise
 from mbtopo.topology import generate
-from mbtopo.topology.reuse import _moved, map_topology, reuse_or_generate
+from mbtopo.process.optimise import _check_start
+from mbtopo.topology.reuse import REPAIR_ROUNDS, _moved, _problems, map_and_repair, map_topology, reuse_or_generate
 
 P = 4
 
@@ -79,6 +80,33 @@ def test_reused_topology_is_valid_and_processes_to_a_cost_no_worse_than_scratch(
     assert reused.trials < scratch.trials
 
 
+def test_refused_mapping_is_repaired_deterministically_and_processes(processed):
+    # 2 deg more deflection: the blended mapping folds a sub-quad (measured: block 209, area
+    # -1.3e-7, a curve in near contact with its opposite side), so the mapping alone is refused;
+    # the repair re-places a cluster of 29 curves by one affine map and the result is valid.
+    d1 = _domain(22.0, 0.03)
+    assert _problems(_moved(processed, d1)) != []
+    with pytest.raises(TopologyError, match="not valid on the new domain"):
+        map_topology(processed, d1, repair=False)
+    fixed, n = map_and_repair(processed, d1)
+    assert n > 0 and fixed.errors() == []
+    _check_start(fixed)  # raises if the optimiser would refuse it
+    again, n2 = map_and_repair(processed, d1)
+    assert n2 == n and np.array_equal(again.curve_points, fixed.curve_points)
+    # only the n re-placed curves differ from the mapping; walls and vertices on loops are untouched
+    raw = _moved(processed, d1)
+    changed = ~(fixed.curve_points == raw.curve_points).all(axis=(1, 2))
+    assert 0 < changed.sum() <= n
+    assert all(fixed.curve_loop(c) is None for c in np.flatnonzero(changed))
+    on = fixed.vertex_fixed
+    assert np.array_equal(fixed.vertices[on], raw.vertices[on])
+    topo, source, why = reuse_or_generate(processed, d1, p=P, density=0.5)
+    assert (source, why) == ("repaired", "") and np.array_equal(topo.curve_points, fixed.curve_points)
+    res = optimise(fixed)
+    assert res.topology.errors() == [] and res.diagnostics["crossings"] == 0
+    assert res.final.total < res.initial.total
+
+
 def test_lbfgs_is_not_stopped_by_one_blocked_region():
     # A line search blocked by one block closing up used to stop L-BFGS for the whole topology:
     # on the 213-block layout of the time it "converged" at C_t 1.869, 3.1 times what random
@@ -101,6 +129,7 @@ def test_large_change_falls_back_to_a_new_topology(processed):
         map_topology(processed, d1)
     topo, source, why = reuse_or_generate(processed, d1, p=P, density=0.5)
     assert source == "fallback" and "not valid on the new domain" in why
+    assert f"not repaired in {REPAIR_ROUNDS} rounds" in why
     assert topo.errors() == []
     assert reuse_or_generate(None, d1, p=P, density=0.5)[1] == "generated"
 

@@ -179,10 +179,27 @@ void bind_process(py::module_& m) {
       },
       py::arg("arrays"), "Crossings, hairpins, smallest block area and sub-quad area.");
   m.def(
+      "process_invalid_curves",
+      [](const py::dict& arrays) {
+        CostModel model(to_arrays(arrays));
+        std::vector<int64_t> c;
+        {
+          py::gil_scoped_release release;
+          c = invalid_curves(model, model.arrays().points.data());
+        }
+        py::array_t<int64_t> a(int64_t(c.size()));
+        std::copy(c.begin(), c.end(), a.mutable_data());
+        return a;
+      },
+      py::arg("arrays"),
+      "The curves that make the points invalid (sides of a block or sub-quad whose area is not "
+      "positive, both curves of every crossing), each once per reason; empty iff valid.");
+  m.def(
       "process_optimise",
       [](const py::dict& arrays, double kv, double ks, double ke, int flags, int method, uint64_t seed,
          int64_t trials, int64_t refresh_every, bool respace, bool early_stop, double conv_rel, double eps,
-         int64_t outer, int64_t inner, double d_scale, double progress_seconds, py::object progress) {
+         int64_t outer, int64_t inner, double d_scale, double progress_seconds, py::object progress,
+         int64_t lbfgs_window, double lbfgs_tol) {
         CostModel model(to_arrays(arrays));
         ProcessOptions o;
         o.method = Method(method);
@@ -197,6 +214,8 @@ void bind_process(py::module_& m) {
         o.inner_iterations = inner;
         o.d_scale = d_scale;
         o.progress_seconds = progress_seconds;
+        o.lbfgs_window = lbfgs_window;
+        o.lbfgs_tol = lbfgs_tol;
         std::optional<py::error_already_set> failure;
         bool interrupted = false;
         ProgressFn relay = [&](int64_t t, int64_t acc, double c) -> bool {
@@ -244,7 +263,7 @@ void bind_process(py::module_& m) {
       py::arg("arrays"), py::arg("kv"), py::arg("ks"), py::arg("ke"), py::arg("flags"), py::arg("method"),
       py::arg("seed"), py::arg("trials"), py::arg("refresh_every"), py::arg("respace"), py::arg("early_stop"),
       py::arg("conv_rel"), py::arg("eps"), py::arg("outer"), py::arg("inner"), py::arg("d_scale"),
-      py::arg("progress_seconds"), py::arg("progress"),
+      py::arg("progress_seconds"), py::arg("progress"), py::arg("lbfgs_window"), py::arg("lbfgs_tol"),
       "One whole optimisation run (GIL released; progress relayed at a coarse interval).");
 }
 

@@ -317,6 +317,9 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
     std::deque<double> R;
     int calm = 0;
     bool slide_off = false;
+    // early_stop: f after the last lbfgs_window accepted steps (and the start), oldest first
+    std::deque<double> recent{f};
+    const size_t window = size_t(std::max<int64_t>(opt.lbfgs_window, 1)) + 1;
     for (int64_t it = 0; it < opt.inner_iterations; ++it) {
       // two-loop recursion
       dir = gz;
@@ -407,8 +410,14 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
       gz.swap(gzt);
       f = ft;
       ++iters;
-      calm = rel < 1e-11 ? calm + 1 : 0;
-      if (calm >= 3) break;
+      if (opt.early_stop) {  // converged: f fell by less than lbfgs_tol |f| over the window
+        recent.push_back(f);
+        if (recent.size() > window) recent.pop_front();
+        if (recent.size() == window && recent.front() - f <= opt.lbfgs_tol * std::fabs(f)) break;
+      } else {
+        calm = rel < 1e-11 ? calm + 1 : 0;
+        if (calm >= 3) break;
+      }
       if (progress) {
         auto now = Clock::now();
         if (std::chrono::duration<double>(now - t_last).count() >= opt.progress_seconds) {
@@ -434,7 +443,9 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
       best_x = e.x;
       if (sliding) best_sl = e.sl;
     }
-    if (std::fabs(prev_outer - now_cost) <= 1e-9 * std::fabs(now_cost)) break;
+    // converged: C_t after this refresh within conv_rel (early_stop) or 1e-9 of the previous one
+    const double outer_rel = opt.early_stop ? opt.conv_rel : 1e-9;
+    if (std::fabs(prev_outer - now_cost) <= outer_rel * std::fabs(now_cost)) break;
     prev_outer = now_cost;
   }
   res.trials = iters;

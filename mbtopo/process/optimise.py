@@ -9,7 +9,8 @@ from typing import Any
 import numpy as np
 
 from .. import _core
-from ..constants import PROCESS_CONV_REL, PROCESS_D_SCALE, PROCESS_PROGRESS_SECONDS, PROCESS_SMOOTH_EPS
+from ..constants import (PROCESS_CONV_REL, PROCESS_D_SCALE, PROCESS_LBFGS_TOL, PROCESS_LBFGS_WINDOW,
+                         PROCESS_PROGRESS_SECONDS, PROCESS_SMOOTH_EPS)
 from ..errors import ProcessingError, TopologyError
 from ._arrays import kernel_arrays
 from ._slide import rebuild, slide_arrays
@@ -102,7 +103,12 @@ def optimise(topology: Any, weights: Weights | None = None, method: str = "lbfgs
     respace : bool
         Re-space interior curves by arclength at each refresh (the tangential rule).
     early_stop : bool
-        random: stop once C_t has converged to three significant figures.
+        Stop once C_t has converged to about three significant figures. random: C_t changed by
+        less than ``PROCESS_CONV_REL`` over two consecutive windows of trials. lbfgs: an inner
+        loop stops once the smoothed cost fell by less than ``PROCESS_LBFGS_TOL`` of itself over
+        the last ``PROCESS_LBFGS_WINDOW`` steps, and the run once C_t after a refresh changed by
+        less than ``PROCESS_CONV_REL`` (``False``: only at a standstill, 1e-11 per step three
+        times in a row and 1e-9 between refreshes, or at the iteration caps).
     outer_iterations, inner_iterations : int
         lbfgs: refreshes of a-bar/b-bar, and iterations between them.
     smooth_eps : float
@@ -153,7 +159,8 @@ def optimise(topology: Any, weights: Weights | None = None, method: str = "lbfgs
     r = _core.process_optimise(
         arrays, w.kv, w.ks_for(arrays["points"].shape[1]), w.ke, w.flags, METHODS[method], seed % (1 << 64), n_per * max(n_interior, 1),
         refresh_every, respace, early_stop, PROCESS_CONV_REL, float(smooth_eps), outer_iterations,
-        inner_iterations, PROCESS_D_SCALE, PROCESS_PROGRESS_SECONDS, progress)
+        inner_iterations, PROCESS_D_SCALE, PROCESS_PROGRESS_SECONDS, progress, PROCESS_LBFGS_WINDOW,
+        PROCESS_LBFGS_TOL)
     seconds, cpu_seconds = time.perf_counter() - t0, time.thread_time() - c0
     if slide_boundary:
         processed = rebuild(topology, np.asarray(r["points"]), np.asarray(r["vertex_s"]))

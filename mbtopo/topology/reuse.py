@@ -19,8 +19,20 @@ existing topology onto the new domain, keeping its structure:
    blend is that point's own mapping, and a rigid motion of the whole domain is reproduced
    exactly (up to rounding).
 3. **Checks.** The result must pass :meth:`Topology.errors` and the optimiser's start checks
-   (no crossing, positive block and sub-quad areas); otherwise :class:`TopologyError` says
-   why, and the caller generates a topology from scratch instead (:func:`reuse_or_generate`).
+   (no crossing, positive block and sub-quad areas).
+4. **Repair** (:func:`repair_mapped`). A processed layout has curves in near contact (1e-6
+   apart), and the blended displacement field moves two such curves by amounts that differ by
+   more than that, so a small change can make them cross or fold a sub-quad. The curves the
+   C++ validity check names (``invalid_curves``, the machinery L-BFGS uses to hold degrees of
+   freedom), together with the other sides of their blocks, form a cluster; the cluster is
+   moved by one affine map instead (least squares, parent -> mapped positions of its
+   vertices). An affine map with positive determinant keeps every signed area's sign and
+   every non-crossing pair, so the cluster's inside is as valid as in the parent; its curves
+   take the end positions of their neighbours outside the cluster through a correction
+   blended linearly along each curve. If the result still fails, the cluster grows by one
+   ring of blocks (and the curves now named), at most ``REPAIR_ROUNDS`` rounds, each
+   recomputed from the mapping (deterministic). Otherwise :class:`TopologyError` says why,
+   and the caller generates a topology from scratch instead (:func:`reuse_or_generate`).
 
 Examples
 --------
@@ -45,7 +57,7 @@ from ..geometry.domain import Domain
 from ..geometry.loop import Loop
 from .model import Topology
 
-__all__ = ["map_topology", "reuse_or_generate", "IDW_POWER"]
+__all__ = ["map_topology", "repair_mapped", "reuse_or_generate", "IDW_POWER", "REPAIR_ROUNDS"]
 
 #: Exponent of the inverse-distance weights. Measured on the NLR 7301 + flap (p = 4, box:5,
 #: steps of 0.1-0.2 deg deflection and 5e-4 gap): 2 kept the wake sliver behind the blunt main
@@ -57,6 +69,10 @@ IDW_POWER = 2.0
 #: field must not be lumpy at the scale of the thinnest blocks (a blunt trailing edge's wake
 #: sliver), which point sources as far apart as the curve points (p = 4) made it.
 _SOURCES_PER_LOOP = 512
+
+#: Rounds of the repair of a mapped topology that fails the checks (module notes, 4): round k
+#: re-places the curves named invalid so far with k rings of their blocks by one affine map.
+REPAIR_ROUNDS = 4
 
 #: Target points handled per block of the (targets x sources) weight matrix (memory bound).
 _CHUNK = 2048
@@ -100,8 +116,12 @@ def _rigid_fit(x: np.ndarray, y: np.ndarray, w: np.ndarray) -> tuple[np.ndarray,
     return r, cy - cx @ r.T
 
 
-def map_topology(topology: Topology, domain: Domain) -> Topology:
+def map_topology(topology: Topology, domain: Domain, repair: bool = True) -> Topology:
     """``topology`` (same blocks, curves and vertices) moved onto ``domain``; see the module notes.
+
+    With ``repair`` (default) a mapping that fails the checks is repaired
+    (:func:`repair_mapped`) before it is refused; :func:`map_and_repair` also says how many
+    curves that re-placed.
 
     Raises
     ------
@@ -109,19 +129,142 @@ def map_topology(topology: Topology, domain: Domain) -> Topology:
         The domains' loops do not correspond (count, names, kinds), or the moved topology is not
         valid (the message gives the first problems found).
     """
+    return map_and_repair(topology, domain, repair)[0]
+
+
+def map_and_repair(topology: Topology, domain: Domain, repair: bool = True) -> tuple[Topology, int]:
+    """(:func:`map_topology`, number of curves the repair re-placed: 0 if the mapping was valid)."""
     mapped = _moved(topology, domain)
-    problems = mapped.errors()
+    problems = _problems(mapped)
+    if problems and repair:
+        fixed = repair_mapped(topology, mapped)
+        if fixed is not None:
+            return fixed
+    if problems:
+        more = f" (and {len(problems) - 2} more)" if len(problems) > 2 else ""
+        raise TopologyError(f"the reused topology is not valid on the new domain: {'; '.join(problems[:2])}{more}"
+                            + (f"; not repaired in {REPAIR_ROUNDS} rounds" if repair else ""))
+    return mapped, 0
+
+
+def _problems(t: Topology) -> list[str]:
+    """:meth:`Topology.errors`, then the optimiser's start checks: empty iff ``t`` can be processed."""
+    problems = t.errors()
     if not problems:
         from ..process.optimise import _check_start
 
         try:
-            _check_start(mapped)
+            _check_start(t)
         except TopologyError as exc:
             problems = [str(exc)]
-    if problems:
-        more = f" (and {len(problems) - 2} more)" if len(problems) > 2 else ""
-        raise TopologyError(f"the reused topology is not valid on the new domain: {'; '.join(problems[:2])}{more}")
-    return mapped
+    return problems
+
+
+def _invalid_curves(t: Topology) -> np.ndarray:
+    """The curves the kernel's validity check names (crossings, folded blocks and sub-quads)."""
+    from .. import _core
+    from ..process._arrays import kernel_arrays
+
+    return np.unique(np.asarray(_core.process_invalid_curves(kernel_arrays(t)), dtype=np.int64))
+
+
+def _affine_fit(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Least-squares M, b with y ~ x @ M.T + b; the rigid fit when that is singular or reflects."""
+    if len(x) >= 3:
+        a = np.hstack([x, np.ones((len(x), 1))])
+        sol, _, rank, _ = np.linalg.lstsq(a, y, rcond=None)
+        if rank == 3 and np.linalg.det(sol[:2].T) > 0:
+            return sol[:2].T, sol[2]
+    return _rigid_fit(x, y, np.ones(len(x)))
+
+
+def _cluster_map(parent: Topology, mapped: Topology, cluster: np.ndarray, moving: np.ndarray,
+                 ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The affine map of a repair cluster: fitted to the points of its wall curves, which cannot
+    move (so the moved curves follow them exactly where a loop moved rigidly), else to its
+    vertices."""
+    fixed = cluster & ~moving
+    if fixed.any():
+        if _REPAIR_FIT == "major":
+            loops = np.array([parent.curve_loop(c)[0] for c in np.flatnonzero(fixed)])
+            major = np.bincount(loops).argmax()
+            sel = np.flatnonzero(fixed)[loops == major]
+        else:
+            sel = np.flatnonzero(fixed)
+        x, y = parent.curve_points[sel].reshape(-1, 2), mapped.curve_points[sel].reshape(-1, 2)
+        a = np.hstack([x, np.ones((len(x), 1))])
+        if np.linalg.matrix_rank(a) == 3:
+            return _affine_fit(x, y)
+    verts = np.unique(ends[moving])
+    return _affine_fit(parent.vertices[verts], mapped.vertices[verts])
+
+
+_REPAIR_FIT = "all"
+
+
+def repair_mapped(parent: Topology, mapped: Topology,
+                  rounds: int = REPAIR_ROUNDS) -> tuple[Topology, int] | None:
+    """``mapped`` (``parent`` moved by :func:`_moved`) made valid, or ``None``; module notes, 4.
+
+    Returns ``(repaired topology, curves re-placed)``: the first round whose result passes
+    :meth:`Topology.errors` and the optimiser's start checks. Deterministic: every round starts
+    from ``mapped``.
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import two_block_shape
+    >>> t = two_block_shape(p=6)
+    >>> pts = t.kernel_arrays()["points"]
+    >>> c = next(c for c in range(t.n_curves) if t.curve_loop(c) is None)
+    >>> pts[c, 1:-1, 1] += 5.0  # the middle curve pushed through the top wall
+    >>> bad = t.with_points(pts)
+    >>> bad.errors() != []
+    True
+    >>> fixed, n = repair_mapped(t, bad)
+    >>> fixed.errors(), n
+    ([], 1)
+    """
+    p = mapped.p
+    interior = np.array([mapped.curve_loop(c) is None for c in range(mapped.n_curves)])
+    ends = np.array([mapped.curve_ends(c) for c in range(mapped.n_curves)], dtype=np.int64).reshape(-1, 2)
+    sides = np.array([[c for c, _ in mapped.block_sides(b)] for b in range(mapped.n_blocks)], dtype=np.int64)
+    old_pts, new_pts = parent.curve_points, mapped.curve_points
+    old_xy, new_xy = parent.vertices, mapped.vertices
+    f = (np.arange(p) / (p - 1))[:, None]
+    cluster = np.zeros(mapped.n_curves, dtype=bool)
+    straight = np.zeros(mapped.n_curves, dtype=bool)
+    current = mapped
+    for k in range(rounds):
+        named = np.zeros(mapped.n_curves, dtype=bool)
+        named[_invalid_curves(current)] = True
+        if k > 0:  # still named after an affine round: its curves go straight between their ends
+            straight |= named & interior
+        cluster |= named
+        cluster[sides[cluster[sides].any(axis=1)].ravel()] = True  # one more ring of blocks
+        moving = cluster & interior
+        if not moving.any():
+            return None
+        m, b = _cluster_map(parent, mapped, cluster, moving, ends)
+        # a free vertex all of whose curves move goes with the map; the others stay as mapped
+        inner = np.ones(mapped.n_vertices, dtype=bool)
+        inner[ends[~moving].ravel()] = False
+        inner &= ~mapped.vertex_fixed
+        end_xy = np.where(inner[:, None], old_xy @ m.T + b, new_xy)
+        pts = np.array(new_pts)
+        for c in np.flatnonzero(moving):
+            q = old_pts[c] @ m.T + b
+            a, z = ends[c]
+            if straight[c]:
+                pts[c] = (1.0 - f) * end_xy[a] + f * end_xy[z]
+            else:
+                pts[c] = q + (1.0 - f) * (end_xy[a] - q[0]) + f * (end_xy[z] - q[-1])
+        try:
+            current = mapped.with_points(pts)
+        except TopologyError:
+            return None
+        if not _problems(current):
+            return current, int(moving.sum())
+    return None
 
 
 def _moved(topology: Topology, domain: Domain) -> Topology:
@@ -211,14 +354,16 @@ def reuse_or_generate(parent: Topology | None, domain: Domain, **generate_args: 
     Returns
     -------
     (topology, source, why)
-        ``source`` is ``"reused"`` (the mapped parent), ``"generated"`` (no parent given) or
-        ``"fallback"`` (the mapping failed; ``why`` says how, and the topology is generated).
+        ``source`` is ``"reused"`` (the mapped parent), ``"repaired"`` (the mapped parent after
+        :func:`repair_mapped`), ``"generated"`` (no parent given) or ``"fallback"`` (the mapping
+        failed and could not be repaired; ``why`` says how, and the topology is generated).
     """
     from .generate import generate
 
     if parent is not None:
         try:
-            return map_topology(parent, domain), "reused", ""
+            mapped, repaired = map_and_repair(parent, domain)
+            return mapped, ("repaired" if repaired else "reused"), ""
         except TopologyError as exc:
             return generate(domain, **generate_args), "fallback", str(exc)
     return generate(domain, **generate_args), "generated", ""

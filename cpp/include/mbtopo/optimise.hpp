@@ -19,8 +19,14 @@ struct ProcessOptions {
   int64_t trials = 0;          // random/anneal: total trial moves (N per curve times curves)
   int64_t refresh_every = 100; // accepted moves between refreshes of abar, bbar (paper)
   bool respace = true;         // re-space interior curves by arclength at each refresh
-  bool early_stop = true;      // random: stop once C_t has converged to `conv_rel`
+  bool early_stop = true;      // stop once C_t has converged to `conv_rel` (lbfgs: see below)
   double conv_rel = 5e-4;      // 3 significant figures
+  // lbfgs with early_stop: an inner loop stops once f fell by less than lbfgs_tol |f| over the
+  // last lbfgs_window accepted steps; the outer loop once C_t after a refresh changed by less
+  // than conv_rel relative to the previous refresh. Without early_stop: a step decrease below
+  // 1e-11 |f| three times in a row, and a change below 1e-9 relative.
+  int64_t lbfgs_window = 50;
+  double lbfgs_tol = 2e-4;
   double eps = 1e-3;           // smoothing of |x|^1.1 for lbfgs, radians
   int64_t outer_iterations = 10;
   int64_t inner_iterations = 400;
