@@ -31,17 +31,17 @@ def _run(name: str):
 # Measured misses (p = 6): corners outside [30, 150] at non-singular vertices (count, min, max),
 # and the mean abs(theta - 90) at free 4-valent vertices; None = target met.
 MISSED: dict[str, tuple[str | None, str | None]] = {
-    "30p30n": ("12 corners outside [30, 150], min 12.4, max 167.3", "mean abs(theta - 90) at 4-valent vertices 11.5 deg"),
+    "30p30n": ("12 corners outside [30, 150], min 13.4, max 167.3", "mean abs(theta - 90) at 4-valent vertices 11.6 deg"),
     "cavity": ("1 corner outside, min 26.3", "12.1 deg"),
     "circle_channel": ("3 corners outside, min 19.0", "12.3 deg (8.9 before L-BFGS held blocked dofs: "
                        "C_t 0.088 then, 0.065 now)"),
     "naca0012": ("2 corners outside, min 20.3", "11.8 deg"),
-    "naca0012_circle": ("2 corners outside, min 25.0", "12.1 deg"),
+    "naca0012_circle": ("2 corners outside, min 24.1", "11.7 deg"),
     "nlr7301": ("3 corners outside, min 4.8", "11.3 deg"),
     "nozzle": ("4 corners outside, min 0.0 (a far-field vertex where 5 blocks meet)", "12.6 deg"),
     # mean4 9.6 deg since L-BFGS stops on its window rule, not at a 1e-11 step (10.0 before)
     "rae2822": ("2 corners outside, min 9.5, max 159.6", None),
-    "williams": ("5 corners outside, min 5.4", "12.5 deg"),
+    "williams": ("5 corners outside, min 4.9", "12.5 deg"),
 }
 
 

@@ -24,15 +24,18 @@ existing topology onto the new domain, keeping its structure:
    apart), and the blended displacement field moves two such curves by amounts that differ by
    more than that, so a small change can make them cross or fold a sub-quad. The curves the
    C++ validity check names (``invalid_curves``, the machinery L-BFGS uses to hold degrees of
-   freedom), together with the other sides of their blocks, form a cluster; the cluster is
-   moved by one affine map instead (least squares, parent -> mapped positions of its
-   vertices). An affine map with positive determinant keeps every signed area's sign and
-   every non-crossing pair, so the cluster's inside is as valid as in the parent; its curves
-   take the end positions of their neighbours outside the cluster through a correction
-   blended linearly along each curve. If the result still fails, the cluster grows by one
-   ring of blocks (and the curves now named), at most ``REPAIR_ROUNDS`` rounds, each
-   recomputed from the mapping (deterministic). Otherwise :class:`TopologyError` says why,
-   and the caller generates a topology from scratch instead (:func:`reuse_or_generate`).
+   freedom), together with the other sides of their blocks, form a cluster; its interior
+   curves are moved by one affine map instead, fitted (least squares, parent -> mapped) to the
+   points of the cluster's wall curves, which do not move (so near a rigidly moved element the
+   map is that motion), or to its vertices if it has no walls. An affine map with positive
+   determinant keeps every signed area's sign and every non-crossing pair, so the cluster's
+   inside is as valid as in the parent; its curves take the end positions of their
+   neighbours outside the cluster through a correction blended linearly along each curve. If
+   the result still fails, the cluster grows by one ring of blocks and the curves now named,
+   and an interior curve named after an affine round is made straight between its ends; at
+   most ``REPAIR_ROUNDS`` rounds, each recomputed from the mapping (deterministic). Otherwise
+   :class:`TopologyError` says why, and the caller generates a topology from scratch instead
+   (:func:`reuse_or_generate`).
 
 Examples
 --------
@@ -185,21 +188,12 @@ def _cluster_map(parent: Topology, mapped: Topology, cluster: np.ndarray, moving
     vertices."""
     fixed = cluster & ~moving
     if fixed.any():
-        if _REPAIR_FIT == "major":
-            loops = np.array([parent.curve_loop(c)[0] for c in np.flatnonzero(fixed)])
-            major = np.bincount(loops).argmax()
-            sel = np.flatnonzero(fixed)[loops == major]
-        else:
-            sel = np.flatnonzero(fixed)
-        x, y = parent.curve_points[sel].reshape(-1, 2), mapped.curve_points[sel].reshape(-1, 2)
+        x, y = parent.curve_points[fixed].reshape(-1, 2), mapped.curve_points[fixed].reshape(-1, 2)
         a = np.hstack([x, np.ones((len(x), 1))])
         if np.linalg.matrix_rank(a) == 3:
             return _affine_fit(x, y)
     verts = np.unique(ends[moving])
     return _affine_fit(parent.vertices[verts], mapped.vertices[verts])
-
-
-_REPAIR_FIT = "all"
 
 
 def repair_mapped(parent: Topology, mapped: Topology,
