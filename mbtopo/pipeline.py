@@ -211,7 +211,7 @@ def domain(spec: dict[str, Any]) -> Any:
 
 
 def _topology(spec: dict[str, Any], reuse: Any = None) -> tuple[Any, str, str]:
-    """(topology, source, why): source is "reused", "generated", "fallback" (auto) or "given"."""
+    """(topology, source, why): source is "reused", "repaired", "generated", "fallback" (auto) or "given"."""
     from .topology import load
 
     t, g = spec["topology"], spec["geometry"]
@@ -246,9 +246,10 @@ def run_case(spec: dict[str, Any] | str | os.PathLike[str], out: str | os.PathLi
 
     ``reuse`` (a Topology or a topology file, for ``topology.source = "auto"``) is mapped onto
     the case's domain (:func:`mbtopo.topology.reuse.map_topology`) and processed instead of a
-    new topology; if the mapping is not valid a new one is generated. The summary's
-    ``topology_source`` says which: ``reused``, ``fallback`` (with ``reuse_error``),
-    ``generated`` (auto, nothing to reuse) or ``given``; ``timing`` holds the seconds of the
+    new topology; a mapping that is not valid is repaired, and if that fails a new one is
+    generated. The summary's ``topology_source`` says which: ``reused``, ``repaired`` (reused
+    after the repair), ``fallback`` (with ``reuse_error``), ``generated`` (auto, nothing to
+    reuse) or ``given``; ``timing`` holds the seconds of the
     stages (``topology``, ``process``, ``grid``, ``total``).
 
     Writes ``domain.png``, ``topology.json``/``.png``, ``processed.json``/``.png`` (the overlay),
