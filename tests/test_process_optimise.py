@@ -205,3 +205,25 @@ def test_last_history_row_is_the_returned_state(method: str) -> None:
     res = optimise(patch(4, 3, p=12, seed=6), method=method, trials_per_curve=3000)
     for key in ("total", "cv", "cs", "ce"):
         assert res.history[key][-1] == pytest.approx(getattr(res.final, key), rel=1e-12)
+
+
+@pytest.mark.parametrize("case", ["cavity", pytest.param("nozzle", marks=pytest.mark.slow)])
+def test_lbfgs_convergence_rule_stops_a_converged_run_early_at_the_same_cost(case: str) -> None:
+    # Automatic topologies (p = 6, sliding walls) whose runs converge. Measured with the rule
+    # against early_stop=False (docs/cost-function.md, "Stopping"): nozzle (89 blocks) 8 refreshes,
+    # 1848 iterations, C_t 0.2305 against 11, 3528 and 0.2295; cavity (37 blocks) 4, 484,
+    # 0.06020 against 6, 488, 0.06020. The run must stop on the rule (fewer refreshes than the 10
+    # outer iterations give, the last two within PROCESS_CONV_REL) and reach the old cost within 1 %.
+    import autotopo_cases
+
+    from mbtopo.constants import PROCESS_CONV_REL
+    from mbtopo.topology import generate
+
+    topo = generate(getattr(autotopo_cases, case)(), p=6)
+    new = optimise(topo, Weights(), slide_boundary=True)
+    old = optimise(topo, Weights(), slide_boundary=True, early_stop=False)
+    assert new.trials < old.trials and new.refreshes < 11
+    h = new.history["total"]
+    assert abs(h[new.refreshes - 1] - h[new.refreshes - 2]) <= PROCESS_CONV_REL * h[new.refreshes - 1]
+    assert new.final.total <= 1.01 * old.final.total
+    assert new.topology.errors() == [] and new.diagnostics["crossings"] == 0
