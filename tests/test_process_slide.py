@@ -27,10 +27,11 @@ def case(request):
     return request.param, t
 
 
-# Measured shortfalls (reported, not hidden): O8 L-BFGS leaves one hairpin on the TE interior
-# curve (curve 1) and ends at C_t 0.03583 against 0.03527 fixed; O8 anneal at 1500 trials per
-# curve ends at 0.03551 against 0.03509; C3 anneal returns a state in which no vertex slid.
-SHORT = {("o8", "lbfgs"), ("o8", "anneal"), ("c3", "anneal")}
+# Measured shortfalls (reported, not hidden): O8 anneal at 1500 trials per curve ends at 0.03551
+# against 0.03509; C3 anneal returns a state in which no vertex slid. (O8 L-BFGS was one before
+# the convergence rule: one hairpin on the TE interior curve, C_t 0.03583 against 0.03527 fixed;
+# with the rule, the default, it ends valid at 0.03558 against 0.03609 fixed.)
+SHORT = {("o8", "anneal"), ("c3", "anneal")}
 
 
 @pytest.mark.parametrize("method", list(RUN))
