@@ -81,6 +81,31 @@ def _into(cont: dict[tuple[int, int], tuple[int, int]]) -> dict[tuple[int, int],
     return into
 
 
+def _opposites(topo: Topology) -> dict[tuple[int, int], list[tuple[int, int]]]:
+    """For each curve end, the ends of the opposite sides (in each of its blocks) at the same node.
+
+    Side ``s`` of a block runs from corner ``s`` to ``s + 1`` and side ``s + 2`` from ``s + 2``
+    to ``s + 3``: TFI joins the start of side ``s`` to the end of side ``s + 2``.
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import two_block_shape
+    >>> opp = _opposites(two_block_shape(p=5))
+    >>> all(k in opp[o] for k in opp for o in opp[k])
+    True
+    """
+    out: dict[tuple[int, int], list[tuple[int, int]]] = {}
+    for b in range(topo.n_blocks):
+        sides = topo.block_sides(b)
+        for s in range(4):
+            (c, rev), (c2, rev2) = sides[s], sides[(s + 2) % 4]
+            for at_start in (True, False):  # this side's start meets the opposite side's end
+                e = int(rev) if at_start else 1 - int(rev)
+                e2 = 1 - int(rev2) if at_start else int(rev2)
+                out.setdefault((c, e), []).append((c2, e2))
+    return out
+
+
 def wall_locked_ends(topo: Topology, cont: dict[tuple[int, int], tuple[int, int]] | None = None) -> np.ndarray:
     """``(n_curves, 2)`` mask of the curve ends that take the wall spacing (rules 1 and 1b).
 
@@ -208,6 +233,10 @@ def curve_distributions(topo: Topology, counts: np.ndarray, wall_spacing: float 
                     pass
             raise GridError(f"curve {c} (length {lengths[c]:.6g}, {n} cells): {exc}") from exc
 
+    # Rule 5: an end left free (no rule above) follows the ends of the opposite sides of its
+    # blocks, so the two sides TFI blends in a block have like normalised distributions.
+    opposite = _opposites(topo)
+    free = [k for k in opposite if np.isnan(target[k]) and k not in partners]
     dist = [build(c) for c in range(nc)]
 
     def actual(c: int, e: int) -> float:
@@ -222,6 +251,9 @@ def curve_distributions(topo: Topology, counts: np.ndarray, wall_spacing: float 
             other = float(np.exp(np.mean([math.log(actual(c2, e2)) for c2, e2 in ends])))
             own = target[c, e] if not np.isnan(target[c, e]) else other
             new[c, e] = math.sqrt(own * other)
+        for c, e in free:
+            rel = float(np.exp(np.mean([math.log(actual(c2, e2) / lengths[c2]) for c2, e2 in opposite[(c, e)]])))
+            new[c, e] = rel * lengths[c]
         target = new
         dist = [build(c) for c in range(nc)]
     return dist
