@@ -19,7 +19,15 @@ point to point. The end spacing at each end of a curve is chosen by these rules 
    aerofoil) takes the geometric mean of theirs.
 3. Exterior curves with no continuation start from the geometric mean of ``length/cells`` of
    the curves of the same loop that meet at the vertex.
-4. Any other end is free (one-sided stretching from the other end, or uniform).
+4. Any other end (no continuation, not on a loop: the far-field rays leaving a vertex of more
+   than four blocks, say) would be free. It is not left so:
+5. Opposite sides: for ``passes`` rounds, such an end takes the geometric mean of the
+   normalised end intervals (interval / curve length) of the opposite sides of its blocks at
+   the same TFI node (side ``s`` starts where side ``s + 2`` ends), times its own length. TFI
+   (and blockMesh, which interpolates each block from its edges the same way) joins node ``i``
+   of a side to node ``i`` of the opposite side; a free side left uniform against a clustered
+   opposite side makes a fan of oblique cells (30P-30N gallery start: skewness 11.4 along the
+   west C-cut ray, docs/export.md).
 """
 
 from __future__ import annotations
@@ -233,8 +241,8 @@ def curve_distributions(topo: Topology, counts: np.ndarray, wall_spacing: float 
                     pass
             raise GridError(f"curve {c} (length {lengths[c]:.6g}, {n} cells): {exc}") from exc
 
-    # Rule 5: an end left free (no rule above) follows the ends of the opposite sides of its
-    # blocks, so the two sides TFI blends in a block have like normalised distributions.
+    # Rule 5: an end left free by rules 1-3 follows the ends of the opposite sides of its blocks,
+    # so the two sides TFI blends in a block have like normalised distributions.
     opposite = _opposites(topo)
     free = [k for k in opposite if np.isnan(target[k]) and k not in partners]
     dist = [build(c) for c in range(nc)]
