@@ -241,10 +241,14 @@ def curve_distributions(topo: Topology, counts: np.ndarray, wall_spacing: float 
                     pass
             raise GridError(f"curve {c} (length {lengths[c]:.6g}, {n} cells): {exc}") from exc
 
-    # Rule 5: an end left free by rules 1-3 follows the ends of the opposite sides of its blocks,
-    # so the two sides TFI blends in a block have like normalised distributions.
+    # Rule 5: a curve whose two ends rules 1-3 leave free follows the ends of the opposite sides
+    # of its blocks, so the two sides TFI blends in a block have like normalised distributions.
     opposite = _opposites(topo)
-    free = [k for k in opposite if np.isnan(target[k]) and k not in partners]
+
+    def unset(k: tuple[int, int]) -> bool:
+        return bool(np.isnan(target[k])) and k not in partners
+
+    free = [k for k in opposite if unset(k) and unset((k[0], 1 - k[1]))]
     dist = [build(c) for c in range(nc)]
 
     def actual(c: int, e: int) -> float:
