@@ -232,6 +232,13 @@ def _failed_checks(out: str) -> list[str]:
     return [line.strip() for line in out.splitlines() if line.strip().startswith("***")]
 
 
+def _blockmesh_checkmesh(topo: mt.topology.Topology, case: Path, ws: float) -> str:
+    """Write the blockMeshDict (20 000 cells), run blockMesh, return checkMesh's output."""
+    write_blockmeshdict(topo, case, cells=20000, wall_spacing=ws)
+    foam("blockMesh", case)
+    return foam("checkMesh", case)
+
+
 @needs_foam
 @pytest.mark.slow
 def test_30p30n_automatic_polymesh_mesh_ok(tmp_path: Path) -> None:
@@ -257,13 +264,12 @@ def test_30p30n_automatic_polymesh_mesh_ok(tmp_path: Path) -> None:
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="measured (697 blocks, 20 000 cells; blockMesh interpolates, mbtopo's "
                    "smoother does not run): blockMeshDict 19,730 cells, at ws = 1e-5 max aspect ratio 3024 "
-                   "(7 cells) and skewness 4.84 (2 faces), Failed 2 mesh checks; at ws = 1e-4 skewness 4.80 "
-                   "(1 face), Failed 1 mesh checks")
+                   "(7 cells) and skewness 5.35 (2 faces), Failed 2 mesh checks; at ws = 1e-4 skewness 5.35 "
+                   "(2 faces, near (0.4257, -0.053) and (1.370, -0.329)), Failed 1 mesh checks (4.80 on the "
+                   "first face alone before spacing rule 5)")
 def test_30p30n_automatic_blockmesh_mesh_ok(tmp_path: Path) -> None:
     """Issue 7 on the automatic 30P-30N topology through blockMesh."""
-    write_blockmeshdict(_auto_30p30n(), tmp_path / "b", cells=20000, wall_spacing=1e-4)
-    foam("blockMesh", tmp_path / "b")
-    out = foam("checkMesh", tmp_path / "b")
+    out = _blockmesh_checkmesh(_auto_30p30n(), tmp_path / "b", 1e-4)
     assert "Mesh OK." in out, _failed_checks(out)
 
 
@@ -275,22 +281,41 @@ def _gallery_30p30n() -> mt.topology.Topology:
 
 
 def test_30p30n_gallery_tfi_skewness_below_openfoams_limit() -> None:
-    """Spacing rule 5 (free ends follow the opposite sides of their blocks): the far-field rays
-    from the slat's five-block ring vertices were uniform against a clustered C-cut ray, and the
-    TFI grid's skewness was 9.66 there (measured before the rule); OpenFOAM's limit is 4."""
+    """Spacing rule 5 (a curve with both ends free follows the opposite sides of its blocks): the
+    far-field rays from the slat's five-block ring vertices were uniform against a clustered C-cut
+    ray, and the TFI grid's skewness was 9.66 there (measured before the rule; 3.22 with it);
+    OpenFOAM's limit is 4."""
     g = mt.grid.generate(_gallery_30p30n(), wall_spacing=1e-4, max_cells=20000, smooth=False)
     assert mt.grid.quality(g)["max_skewness"] < 4.0
 
 
+_GALLERY_1E5 = ("measured (82 blocks, 20 000 cells, ws = 1e-5; blockMesh interpolates, mbtopo's smoother does "
+                "not run): Failed 1 mesh checks, 1 incorrectly oriented face pyramid near (1.1305, -0.1399) at "
+                "the flap's blunt trailing edge (skewness 3.49 passes), where a 5-cell flap wall curve ends at "
+                "1.55e-5 against an opposite side of 0.0453")
+_GALLERY_PROCESSED = ("measured (processed with optimise(topo, Weights(), method='lbfgs'), 20 000 cells, ws = "
+                      "1e-4): Failed 2 mesh checks, 1 non-orthogonality error (max 103.9 deg) and 1 incorrectly "
+                      "oriented face pyramid near (0.874, 0.031) between the main trailing edge and the flap; "
+                      "skewness 3.80 passes (13.1 on 39-40 faces before rule 5)")
+
+
 @needs_foam
 @pytest.mark.slow
-def test_30p30n_gallery_blockmesh_mesh_ok(tmp_path: Path) -> None:
-    """Issue 7 on the gallery's 82-block 30P-30N start, 20 000 cells, wall spacing 1e-4: blockMesh
-    runs and checkMesh says "Mesh OK." (before spacing rule 5: skewness 11.37 on 52 far-field
-    faces along the west C-cut ray and the ray to the top, Failed 1)."""
-    write_blockmeshdict(_gallery_30p30n(), tmp_path / "b", cells=20000, wall_spacing=1e-4)
-    foam("blockMesh", tmp_path / "b")
-    out = foam("checkMesh", tmp_path / "b")
+@pytest.mark.parametrize("processed, ws", [
+    (False, 1e-4),
+    pytest.param(False, 1e-5, marks=pytest.mark.xfail(strict=True, reason=_GALLERY_1E5)),
+    pytest.param(True, 1e-4, marks=pytest.mark.xfail(strict=True, reason=_GALLERY_PROCESSED)),
+])
+def test_30p30n_gallery_blockmesh_mesh_ok(tmp_path: Path, processed: bool, ws: float) -> None:
+    """Issue 7 on the gallery's 82-block 30P-30N start, 20 000 cells: at wall spacing 1e-4 blockMesh
+    runs and checkMesh says "Mesh OK." (before spacing rule 5: skewness 11.37 on 52 far-field faces
+    along the west C-cut ray and the ray to the top, Failed 1)."""
+    topo = _gallery_30p30n()
+    if processed:
+        from mbtopo.process import Weights, optimise
+
+        topo = optimise(topo, Weights(), method="lbfgs").topology
+    out = _blockmesh_checkmesh(topo, tmp_path / "b", ws)
     assert "Mesh OK." in out, _failed_checks(out)
     assert metric(out, r"Max skewness = ([0-9.eE+-]+)") < 4.0
 
@@ -306,32 +331,3 @@ def test_30p30n_gallery_polymesh_mesh_ok(tmp_path: Path, ws: float) -> None:
     out = foam("checkMesh", tmp_path / "p")
     assert "Mesh OK." in out, _failed_checks(out)
     assert metric(out, r"Max skewness = ([0-9.eE+-]+)") == pytest.approx(mt.grid.quality(g)["max_skewness"], rel=1e-6)
-
-
-@needs_foam
-@pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured (82 blocks, 20 000 cells, ws = 1e-5; blockMesh interpolates, "
-                   "mbtopo's smoother does not run): Failed 1 mesh checks, 1 incorrectly oriented face "
-                   "pyramid near (1.1305, -0.1399) at the flap's blunt trailing edge (skewness 2.62 passes), "
-                   "where a 5-cell flap wall curve ends at 1.55e-5 against an opposite side of 0.0453")
-def test_30p30n_gallery_blockmesh_mesh_ok_1e5(tmp_path: Path) -> None:
-    write_blockmeshdict(_gallery_30p30n(), tmp_path / "b", cells=20000, wall_spacing=1e-5)
-    foam("blockMesh", tmp_path / "b")
-    out = foam("checkMesh", tmp_path / "b")
-    assert "Mesh OK." in out, _failed_checks(out)
-
-
-@needs_foam
-@pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured (processed with optimise(topo, Weights(), method='lbfgs'), "
-                   "20 000 cells, ws = 1e-4): Failed 2 mesh checks, 1 non-orthogonality error (max 103.9 "
-                   "deg) and 1 incorrectly oriented face pyramid near (0.874, 0.031) between the main "
-                   "trailing edge and the flap; skewness 2.46 passes (13.1 on 39-40 faces before rule 5)")
-def test_30p30n_gallery_processed_blockmesh_mesh_ok(tmp_path: Path) -> None:
-    from mbtopo.process import Weights, optimise
-
-    topo = optimise(_gallery_30p30n(), Weights(), method="lbfgs").topology
-    write_blockmeshdict(topo, tmp_path / "b", cells=20000, wall_spacing=1e-4)
-    foam("blockMesh", tmp_path / "b")
-    out = foam("checkMesh", tmp_path / "b")
-    assert "Mesh OK." in out, _failed_checks(out)

@@ -19,15 +19,15 @@ point to point. The end spacing at each end of a curve is chosen by these rules 
    aerofoil) takes the geometric mean of theirs.
 3. Exterior curves with no continuation start from the geometric mean of ``length/cells`` of
    the curves of the same loop that meet at the vertex.
-4. Any other end (no continuation, not on a loop: the far-field rays leaving a vertex of more
-   than four blocks, say) would be free. It is not left so:
-5. Opposite sides: for ``passes`` rounds, such an end takes the geometric mean of the
-   normalised end intervals (interval / curve length) of the opposite sides of its blocks at
-   the same TFI node (side ``s`` starts where side ``s + 2`` ends), times its own length. TFI
-   (and blockMesh, which interpolates each block from its edges the same way) joins node ``i``
-   of a side to node ``i`` of the opposite side; a free side left uniform against a clustered
-   opposite side makes a fan of oblique cells (30P-30N gallery start: skewness 11.4 along the
-   west C-cut ray, docs/export.md).
+4. Any other end is free (one-sided stretching from the other end, or uniform), except:
+5. Opposite sides: a curve with BOTH ends free (no continuation, not on a loop: a far-field
+   ray leaving a vertex of more than four blocks, say) takes, for ``passes`` rounds, at each
+   end the geometric mean of the normalised end intervals (interval / curve length) of the
+   opposite sides of its blocks at the same TFI node (side ``s`` starts where side ``s + 2``
+   ends), times its own length. TFI (and blockMesh, which interpolates each block from its
+   edges the same way) joins node ``i`` of a side to node ``i`` of the opposite side; such a
+   curve left uniform against a clustered opposite side makes a fan of oblique cells (30P-30N
+   gallery start: skewness 11.4 along the west C-cut ray, docs/export.md).
 """
 
 from __future__ import annotations
