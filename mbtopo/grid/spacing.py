@@ -21,7 +21,8 @@ point to point. The end spacing at each end of a curve is chosen by these rules 
    the curves of the same loop that meet at the vertex.
 4. Any other end is free (one-sided stretching from the other end, or uniform), except:
 5. Opposite sides: a curve with BOTH ends free (no continuation, not on a loop: a far-field
-   ray leaving a vertex of more than four blocks, say) takes, for ``passes`` rounds, at each
+   ray leaving a vertex of more than four blocks, say), away from walls (no side of its blocks
+   has a wall-normal end: near walls the growth there decides), takes, for ``passes`` rounds, at each
    end the geometric mean of the normalised end intervals (interval / curve length) of the
    opposite sides of its blocks at the same TFI node (side ``s`` starts where side ``s + 2``
    ends), times its own length. TFI (and blockMesh, which interpolates each block from its
@@ -245,8 +246,12 @@ def curve_distributions(topo: Topology, counts: np.ndarray, wall_spacing: float 
     # of its blocks, so the two sides TFI blends in a block have like normalised distributions.
     opposite = _opposites(topo)
 
+    # Only away from walls: no side of the curve's blocks has a wall-normal end.
+    near_wall = [any(locked[c2].any() for b, _ in topo.curve_blocks(c) for c2, _ in topo.block_sides(b))
+                 for c in range(nc)]
+
     def unset(k: tuple[int, int]) -> bool:
-        return bool(np.isnan(target[k])) and k not in partners
+        return bool(np.isnan(target[k])) and k not in partners and not near_wall[k[0]]
 
     free = [k for k in opposite if unset(k) and unset((k[0], 1 - k[1]))]
     dist = [build(c) for c in range(nc)]
