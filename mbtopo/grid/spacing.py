@@ -19,7 +19,16 @@ point to point. The end spacing at each end of a curve is chosen by these rules 
    aerofoil) takes the geometric mean of theirs.
 3. Exterior curves with no continuation start from the geometric mean of ``length/cells`` of
    the curves of the same loop that meet at the vertex.
-4. Any other end is free (one-sided stretching from the other end, or uniform).
+4. Any other end is free (one-sided stretching from the other end, or uniform), except:
+5. Opposite sides: a curve with BOTH ends free (no continuation, not on a loop: a far-field
+   ray leaving a vertex of more than four blocks, say), away from walls (no side of its blocks
+   has a wall-normal end: near walls the growth there decides), takes, for ``passes`` rounds, at each
+   end the geometric mean of the normalised end intervals (interval / curve length) of the
+   opposite sides of its blocks at the same TFI node (side ``s`` starts where side ``s + 2``
+   ends), times its own length. TFI (and blockMesh, which interpolates each block from its
+   edges the same way) joins node ``i`` of a side to node ``i`` of the opposite side; such a
+   curve left uniform against a clustered opposite side makes a fan of oblique cells (30P-30N
+   gallery start: skewness 11.4 along the west C-cut ray, docs/export.md).
 """
 
 from __future__ import annotations
@@ -79,6 +88,31 @@ def _into(cont: dict[tuple[int, int], tuple[int, int]]) -> dict[tuple[int, int],
     for src, dst in cont.items():
         into.setdefault(dst, []).append(src)
     return into
+
+
+def _opposites(topo: Topology) -> dict[tuple[int, int], list[tuple[int, int]]]:
+    """For each curve end, the ends of the opposite sides (in each of its blocks) at the same node.
+
+    Side ``s`` of a block runs from corner ``s`` to ``s + 1`` and side ``s + 2`` from ``s + 2``
+    to ``s + 3``: TFI joins the start of side ``s`` to the end of side ``s + 2``.
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import two_block_shape
+    >>> opp = _opposites(two_block_shape(p=5))
+    >>> all(k in opp[o] for k in opp for o in opp[k])
+    True
+    """
+    out: dict[tuple[int, int], list[tuple[int, int]]] = {}
+    for b in range(topo.n_blocks):
+        sides = topo.block_sides(b)
+        for s in range(4):
+            (c, rev), (c2, rev2) = sides[s], sides[(s + 2) % 4]
+            for at_start in (True, False):  # this side's start meets the opposite side's end
+                e = int(rev) if at_start else 1 - int(rev)
+                e2 = 1 - int(rev2) if at_start else int(rev2)
+                out.setdefault((c, e), []).append((c2, e2))
+    return out
 
 
 def wall_locked_ends(topo: Topology, cont: dict[tuple[int, int], tuple[int, int]] | None = None) -> np.ndarray:
@@ -208,6 +242,18 @@ def curve_distributions(topo: Topology, counts: np.ndarray, wall_spacing: float 
                     pass
             raise GridError(f"curve {c} (length {lengths[c]:.6g}, {n} cells): {exc}") from exc
 
+    # Rule 5: a curve whose two ends rules 1-3 leave free follows the ends of the opposite sides
+    # of its blocks, so the two sides TFI blends in a block have like normalised distributions.
+    opposite = _opposites(topo)
+
+    # Only away from walls: no side of the curve's blocks has a wall-normal end.
+    near_wall = [any(locked[c2].any() for b, _ in topo.curve_blocks(c) for c2, _ in topo.block_sides(b))
+                 for c in range(nc)]
+
+    def unset(k: tuple[int, int]) -> bool:
+        return bool(np.isnan(target[k])) and k not in partners and not near_wall[k[0]]
+
+    free = [k for k in opposite if unset(k) and unset((k[0], 1 - k[1]))]
     dist = [build(c) for c in range(nc)]
 
     def actual(c: int, e: int) -> float:
@@ -222,6 +268,9 @@ def curve_distributions(topo: Topology, counts: np.ndarray, wall_spacing: float 
             other = float(np.exp(np.mean([math.log(actual(c2, e2)) for c2, e2 in ends])))
             own = target[c, e] if not np.isnan(target[c, e]) else other
             new[c, e] = math.sqrt(own * other)
+        for c, e in free:
+            rel = float(np.exp(np.mean([math.log(actual(c2, e2) / lengths[c2]) for c2, e2 in opposite[(c, e)]])))
+            new[c, e] = rel * lengths[c]
         target = new
         dist = [build(c) for c in range(nc)]
     return dist
