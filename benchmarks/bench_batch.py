@@ -134,8 +134,8 @@ def main() -> int:
         "",
         f"Command: `.venv/bin/python benchmarks/bench_batch.py --write-docs` (via `make bench`).  ",
         f"Machine: {machine()}.  ",
-        f"Load average (1/5/15 min) at start {start_load}, at end {load_average()}: other engineers' jobs "
-        "shared the 2 cores, so wall times are inflated and noisy (one run each, not medians of repeats).",
+        f"Load average (1/5/15 min) at start {start_load}, at end {load_average()} (a load above about 2 means "
+        "other jobs shared the 2 cores and inflated the wall times; one run each, not medians of repeats).",
         "",
         *table,
         "",

@@ -187,3 +187,17 @@ def test_an_interrupted_case_is_not_finished_work_and_a_rerun_redoes_it(tmp_path
     again = run_sweep(s, tmp_path)
     assert again.n_skipped == 0 and again.n_ok == 2
     assert [r["status"] for r in _rows(again.results_csv)] == ["ok", "ok"]
+
+
+def test_a_death_before_the_case_folder_exists_is_recorded(tmp_path):
+    """A worker can die before it makes its case folder (a spawned process that fails to start);
+    the death is still recorded as an error row instead of the sweep stopping on the missing folder."""
+    import json
+
+    from mbtopo.batch.run import _record_death
+    from mbtopo.batch.sweep import Case
+
+    folder = tmp_path / "cases" / "abc"
+    _record_death(Case(params={"amp": 0.1}, case={}, id="abc"), folder, "worker died")
+    row = json.loads((folder / "row.json").read_text())
+    assert row["status"] == "error" and row["error"] == "worker died" and row["param.amp"] == 0.1

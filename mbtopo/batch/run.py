@@ -186,6 +186,7 @@ def _finished(case: Case, out: Path) -> bool:
 def _record_death(case: Case, folder: Path, why: str) -> None:
     row = {"case_id": case.id, "status": "error", "error": why, "seconds": float("nan")}
     _flatten("param", case.params, row)
+    folder.mkdir(parents=True, exist_ok=True)  # the worker may have died before making it
     atomic_write_text(folder / "row.json", json.dumps(row, sort_keys=True, allow_nan=True) + "\n")
 
 
