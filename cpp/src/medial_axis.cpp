@@ -315,13 +315,24 @@ RawMedialAxis medial_axis_raw(const double* xy, std::size_t n_points, const std:
       if (!keep) continue;
 
       const bool parabola = (p < n) != (q < n);
-      const std::int64_t va = vertex_id(f), vb = vertex_id(g);
+      std::int64_t va = vertex_id(f), vb = vertex_id(g);
+      std::size_t ep = p, eq = q;  // the sites left and right of the edge as it is written
+      {  // each edge from its lexicographically smaller end: CGAL lists its faces in an order
+         // that changes from run to run (handles compared by address), and the samples along an
+         // edge depend on the end they start from; reversed, the left and right sites swap
+        const double ax = out.vertex_xy[2 * va], ay = out.vertex_xy[2 * va + 1];
+        const double bx = out.vertex_xy[2 * vb], by = out.vertex_xy[2 * vb + 1];
+        if (bx < ax || (bx == ax && by < ay)) {
+          std::swap(va, vb);
+          std::swap(ep, eq);
+        }
+      }
       out.edge_vertices.push_back(va);
       out.edge_vertices.push_back(vb);
       const Point a(out.vertex_xy[2 * va], out.vertex_xy[2 * va + 1]);
       const Point b(out.vertex_xy[2 * vb], out.vertex_xy[2 * vb + 1]);
-      out.edge_sites.push_back(static_cast<std::int64_t>(p));
-      out.edge_sites.push_back(static_cast<std::int64_t>(q));
+      out.edge_sites.push_back(static_cast<std::int64_t>(ep));
+      out.edge_sites.push_back(static_cast<std::int64_t>(eq));
       out.edge_kind.push_back(parabola ? 1 : 0);
       const std::size_t first = out.sample_xy.size();
       out.sample_xy.push_back(a.x());

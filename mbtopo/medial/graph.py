@@ -235,6 +235,13 @@ def merge_vertices(raw: dict[str, np.ndarray], tol: float) -> RawPieces:
     np.add.at(node_xy, label, vxy)
     node_xy /= np.maximum(count, 1)[:, None]
     node_radius = np.bincount(label, weights=raw["vertex_radius"], minlength=m) / np.maximum(count, 1)
+    # Nodes numbered by position: CGAL lists its faces in an order that changes from run to run,
+    # and everything after this (pieces, chains, samples) follows the node numbers.
+    perm = np.lexsort((node_radius, node_xy[:, 1], node_xy[:, 0]))
+    renum = np.empty(m, np.int64)
+    renum[perm] = np.arange(m, dtype=np.int64)
+    label = renum[label]
+    node_xy, node_radius = node_xy[perm], node_radius[perm]
 
     # Distinct touching points per node; a point site wins over segment feet at the same place.
     t_node = np.repeat(label, 3)
@@ -257,6 +264,13 @@ def merge_vertices(raw: dict[str, np.ndarray], tol: float) -> RawPieces:
     live = pn[:, 0] != pn[:, 1]
     off = raw["edge_offsets"]
     idx = np.flatnonzero(live)
+    # pieces in an order of their own (ends, kind, sites, first sample), not CGAL's
+    if len(idx):
+        first_xy = raw["sample_xy"][off[idx]]
+        es = raw["edge_sites"][idx]
+        key = np.lexsort((first_xy[:, 1], first_xy[:, 0], es[:, 1], es[:, 0], raw["edge_kind"][idx],
+                          pn[idx, 1], pn[idx, 0]))
+        idx = idx[key]
     take, new_off = ranges(off[idx], off[idx + 1] - off[idx])
     return RawPieces(node_xy, node_radius, touch_offsets, t_xy, t_site, pn[idx], raw["edge_sites"][idx],
                      raw["edge_kind"][idx].astype(np.int8), new_off, raw["sample_xy"][take],

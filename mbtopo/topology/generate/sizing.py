@@ -48,7 +48,11 @@ def medial_tree(graph: MedialGraph) -> tuple[cKDTree | None, np.ndarray]:
     ok = r > 0
     if not ok.any():
         return None, np.zeros(0)
-    return cKDTree(xy[ok]), r[ok]
+    xy, r = xy[ok], r[ok]
+    # a node shared by chains is a sample of each (with each edge's radius); sorted samples make
+    # the nearest-sample query break such ties the same way whatever the order of the chains
+    order = np.lexsort((r, xy[:, 1], xy[:, 0]))
+    return cKDTree(xy[order]), r[order]
 
 
 def grade(s: np.ndarray, h: np.ndarray, length: float, g: float) -> np.ndarray:
