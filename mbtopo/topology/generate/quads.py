@@ -132,6 +132,16 @@ def _chord(faces: list[list[int]], owner: dict[tuple[int, int], list[tuple[int, 
         face = nb
 
 
+def _chord_ends(c: tuple) -> set[int]:
+    """The triangles a candidate chord pairs: its own and the one (or, split in three, the ones) at its far end."""
+    return {c[1]} | (set(c[2]) if isinstance(c[2], tuple) else {c[2]} - {None})
+
+
+def _chord_order(c: tuple) -> tuple[int, int, int]:
+    """Shortest chords first, then by triangle and side: the order both pairings try them in."""
+    return c[0], c[1], c[4]
+
+
 def _match(tris: list[int], cands: list[tuple[int, int, int | None, list[tuple[int, int]], int]]
            ) -> list[list[tuple[int, int]]] | set[int]:
     """Chords pairing every triangle (no triangle twice, no side crossed twice), or the unpaired triangles.
@@ -140,10 +150,10 @@ def _match(tris: list[int], cands: list[tuple[int, int, int | None, list[tuple[i
     the chord of its that conflicts with the fewest chosen ones, those are dropped, and the
     freed triangles are paired greedily again.
     """
-    cands = sorted(cands, key=lambda z: (z[0], z[1], z[4]))
+    cands = sorted(cands, key=_chord_order)
     
     by_tri: dict[int, list[int]] = {}
-    ends = [{c[1]} | (set(c[2]) if isinstance(c[2], tuple) else {c[2]} - {None}) for c in cands]
+    ends = [_chord_ends(c) for c in cands]
     for ci, e in enumerate(ends):
         for t in e:
             by_tri.setdefault(t, []).append(ci)
@@ -209,13 +219,12 @@ def _exact_match(tris: list[int], cands: list[tuple[int, int, int | None, list[t
     :func:`_match` can miss one (a lonely triangle whose only chords are taken by chords that
     have alternatives).
     """
-    order = sorted(range(len(cands)), key=lambda ci: (cands[ci][0], cands[ci][1], cands[ci][4]))
+    order = sorted(range(len(cands)), key=lambda ci: _chord_order(cands[ci]))
     cols: dict[object, set[int]] = {}
     rows: dict[int, list[object]] = {}
     for ci in order:
         c = cands[ci]
-        ends = {c[1]} | (set(c[2]) if isinstance(c[2], tuple) else {c[2]} - {None})
-        rows[ci] = [("t", t) for t in sorted(ends)] + [("s", e) for e in sorted(set(c[3]))]
+        rows[ci] = [("t", t) for t in sorted(_chord_ends(c))] + [("s", e) for e in sorted(set(c[3]))]
         for col in rows[ci]:
             cols.setdefault(col, set()).add(ci)
     primary = {("t", t) for t in tris}
@@ -365,7 +374,7 @@ def chord_split(domain: Domain, xy: np.ndarray, vl: np.ndarray, vs: np.ndarray, 
         owner, tris, cands = _candidates(faces)
         # a triangle that nothing could pair is merged with a neighbouring triangle first
         both = _with_triples(cands, xy, faces)
-        paired = {t for c in both for t in ([c[1]] + (list(c[2]) if isinstance(c[2], tuple) else [c[2]]))}
+        paired = {t for c in both for t in _chord_ends(c)}
         if _merge_lonely(xy, faces, owner, set(tris) - paired, constraints):
             faces = [f for f in faces if f]
             continue
