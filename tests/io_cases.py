@@ -19,3 +19,12 @@ def o4_cylinder(p: int = 10, n: int = 128, half: float = 5.0):
     f = np.array([0.5, 0.0]) + half * np.column_stack([np.sign(np.cos(ang)), np.sign(np.sin(ang))])
     blocks = [[(k + 1) % 4, k, 4 + k, 4 + (k + 1) % 4] for k in range(4)]
     return from_blocks(Domain(square_farfield(half), [circ]), np.vstack([a, f]), blocks, p).validate()
+
+
+def dart(c: float):
+    """One valid block whose corner quad has a reflex corner at (c, c): blockMesh rejects it for c
+    below about 0.523 (tests/test_io_openfoam.py)."""
+    pts = np.array([[0, 0], [2, 0], [c, c], [0, 2]], dtype=float)
+    t = from_blocks(Domain(Loop("dart", pts, kind="outer")), pts, np.array([[0, 1, 2, 3]]), 5)
+    assert t.errors() == []
+    return t

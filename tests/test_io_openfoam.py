@@ -19,7 +19,7 @@ from mbtopo.io import read_polymesh, write_blockmeshdict, write_polymesh
 from mbtopo.io.grading import grading_sections, reverse_sections, section_nodes
 from mbtopo.topology.examples import o8_naca0012, two_block_shape
 
-from io_cases import o4_cylinder
+from io_cases import dart, o4_cylinder
 
 HAVE_FOAM = shutil.which("blockMesh") is not None and shutil.which("checkMesh") is not None
 needs_foam = pytest.mark.skipif(not HAVE_FOAM, reason="OpenFOAM (Debian package openfoam) not installed")
@@ -165,22 +165,11 @@ def test_polymesh_checkmesh_metrics_equal_mbtopo_quality(tmp_path: Path) -> None
     assert "Cell volumes OK." in out and "upper triangular" not in out
 
 
-def _dart(c: float) -> mt.topology.Topology:
-    """One valid block whose corner quad has a reflex corner at (c, c)."""
-    from mbtopo.geometry import Domain, Loop
-    from mbtopo.topology.build import from_blocks
-
-    pts = np.array([[0, 0], [2, 0], [c, c], [0, 2]], dtype=float)
-    t = from_blocks(Domain(Loop("dart", pts, kind="outer")), pts, np.array([[0, 1, 2, 3]]), 5)
-    assert t.errors() == []
-    return t
-
-
 def test_blockmeshdict_refuses_a_block_blockmesh_would_reject(tmp_path: Path) -> None:
     with pytest.raises(ExportError, match=r"blocks 0: blockMesh would reject them \(inward-pointing faces"):
-        write_blockmeshdict(_dart(0.4), tmp_path / "d", cells=100, wall_spacing=None)
+        write_blockmeshdict(dart(0.4), tmp_path / "d", cells=100, wall_spacing=None)
     assert not (tmp_path / "d" / "system" / "blockMeshDict").exists()
-    assert mt.io.rejected_blocks(_dart(0.6)) == [] and mt.io.rejected_blocks(o8_naca0012(p=5)) == []
+    assert mt.io.rejected_blocks(dart(0.6)) == [] and mt.io.rejected_blocks(o8_naca0012(p=5)) == []
 
 
 @needs_foam
@@ -191,7 +180,7 @@ def test_rejected_blocks_is_blockmeshs_own_rule(tmp_path: Path, monkeypatch: pyt
     c = 0.52301, so 0.528 and 0.518 test the rule on both sides of its threshold."""
     import mbtopo.io.openfoam as of
 
-    topo = _dart(c)
+    topo = dart(c)
     monkeypatch.setattr(of, "_check_block_hexes", lambda t: None)
     write_blockmeshdict(topo, tmp_path / "d", cells=100, wall_spacing=None)
     r = subprocess.run(["blockMesh", "-case", str(tmp_path / "d")], env=ENV, capture_output=True, text=True, timeout=120)

@@ -37,13 +37,9 @@ def test_run_from_a_topology_file(tmp_path):
 def test_a_blockmesh_export_blockmesh_would_reject_is_skipped_with_the_reason(tmp_path):
     """One valid block whose corners are a dart blockMesh refuses: the run goes on and the
     summary (and the echo) say why there is no blockMeshDict."""
-    import numpy as np
+    from io_cases import dart
 
-    from mbtopo.geometry import Domain, Loop
-    from mbtopo.topology.build import from_blocks
-
-    pts = np.array([[0, 0], [2, 0], [0.4, 0.4], [0, 2]], dtype=float)
-    from_blocks(Domain(Loop("dart", pts, kind="outer")), pts, np.array([[0, 1, 2, 3]]), 5).save(tmp_path / "t.json")
+    dart(0.4).save(tmp_path / "t.json")
     f = _write(tmp_path, '[topology]\nsource = "t.json"\n[process]\nenabled = false\n'
                          '[grid]\nenabled = false\n[export]\nformats = ["blockmesh"]\n')
     lines: list[str] = []
