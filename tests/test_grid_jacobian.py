@@ -110,3 +110,17 @@ def test_30p30n_automatic_positive_jacobian_at_8000_cells() -> None:
     g = mt.grid.generate(_auto_30p30n(), wall_spacing=WALL, max_cells=8000)
     jmin, smin = min_jacobian(g)
     assert jmin > 0.0 and smin > 0.0, (jmin, smin)
+
+
+@pytest.mark.parametrize("variant", ["A", "B"])
+def test_williams_positive_jacobian_at_20000_cells(variant: str) -> None:
+    """At 20 000 cells Williams A's slot-inlet block stayed folded after both smoothing runs (6
+    cells at the flap nose, least corner Jacobian -6.2e-9: the line leaving the nose ran at
+    about 180 deg to the next wall segment for six cells); the local untangler opens it."""
+    g = mt.grid.generate(shapes.williams(variant), wall_spacing=WALL, max_cells=20_000)
+    jmin, smin = min_jacobian(g)
+    assert jmin > 0.0 and smin > 0.0, f"Williams {variant}: min corner Jacobian {jmin:.3g}, min sine {smin:.3g}"
+    from mbtopo.grid.quality import first_layer_heights
+
+    h = first_layer_heights(g)
+    assert np.allclose(h, WALL, rtol=0.05), (h.min(), h.max())

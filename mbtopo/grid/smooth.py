@@ -338,7 +338,7 @@ def smooth_grid(grid: MultiBlockGrid, layers: str = "line",
         runs.append(r)
     out2 = grid.with_nodes(xy2)
     if _tangled(out2):
-        return out, rep
+        return _untangled(grid, out, rep, fixed, first_layer, anchor, kwargs)
     last = runs[-1]
     return out2, SmoothReport(sum(r.sweeps for r in runs), last.converged, last.last_change,
                               sum(r.rejected for r in runs), sum(r.halved for r in runs), last.n_free,
@@ -347,6 +347,25 @@ def smooth_grid(grid: MultiBlockGrid, layers: str = "line",
 
 #: Sweeps per round of the untangling phase of :func:`smooth_grid` (first layer anchored only).
 UNTANGLE_SWEEPS = 50
+
+
+def _untangled(grid: MultiBlockGrid, out: MultiBlockGrid, rep: SmoothReport, fixed: np.ndarray,
+               first_layer: np.ndarray, anchor: np.ndarray,
+               kwargs: dict[str, object]) -> tuple[MultiBlockGrid, SmoothReport]:
+    """The last resort for a grid both smoothing runs left folded: move the nodes near its
+    folded cells together (:func:`mbtopo.grid.untangle.untangle_nodes`, first layer turning
+    about the wall nodes), then ``UNTANGLE_SWEEPS`` guarded sweeps with the chosen anchors.
+    ``out`` and its report are returned unchanged if folds remain."""
+    from .untangle import untangle_nodes
+
+    xy, left = untangle_nodes(out.nodes(), grid.cells(), fixed, first_layer)
+    if left:
+        return out, rep
+    xy, r = smooth_nodes(xy, grid.cells(), fixed, **{**kwargs, "anchor": anchor, "sweeps": UNTANGLE_SWEEPS})  # type: ignore[arg-type]
+    return grid.with_nodes(xy), SmoothReport(rep.sweeps + r.sweeps, r.converged, r.last_change,
+                                             rep.rejected + r.rejected, rep.halved + r.halved,
+                                             r.n_free, r.n_irregular, rep.floor_jacobian,
+                                             rep.floor_scaled)
 
 
 def _tangled(grid: MultiBlockGrid) -> bool:
