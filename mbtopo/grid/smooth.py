@@ -338,7 +338,7 @@ def smooth_grid(grid: MultiBlockGrid, layers: str = "line",
         runs.append(r)
     out2 = grid.with_nodes(xy2)
     if _tangled(out2):
-        return _untangled(grid, out, rep, fixed, first_layer, anchor, kwargs)
+        return _untangled(grid, out, rep, fixed, first_layer, anchor, kwargs, xy2)
     last = runs[-1]
     return out2, SmoothReport(sum(r.sweeps for r in runs), last.converged, last.last_change,
                               sum(r.rejected for r in runs), sum(r.halved for r in runs), last.n_free,
@@ -350,15 +350,19 @@ UNTANGLE_SWEEPS = 50
 
 
 def _untangled(grid: MultiBlockGrid, out: MultiBlockGrid, rep: SmoothReport, fixed: np.ndarray,
-               first_layer: np.ndarray, anchor: np.ndarray,
-               kwargs: dict[str, object]) -> tuple[MultiBlockGrid, SmoothReport]:
+               first_layer: np.ndarray, anchor: np.ndarray, kwargs: dict[str, object],
+               fallback: np.ndarray) -> tuple[MultiBlockGrid, SmoothReport]:
     """The last resort for a grid both smoothing runs left folded: move the nodes near its
     folded cells together (:func:`mbtopo.grid.untangle.untangle_nodes`, first layer turning
-    about the wall nodes), then ``UNTANGLE_SWEEPS`` guarded sweeps with the chosen anchors.
-    ``out`` and its report are returned unchanged if folds remain."""
+    about the wall nodes), from the first run's result ``out`` and else from the fallback run's
+    nodes ``fallback``, then ``UNTANGLE_SWEEPS`` guarded sweeps with the chosen anchors. ``out``
+    and its report are returned unchanged if folds remain in both."""
     from .untangle import untangle_nodes
 
-    xy, left = untangle_nodes(out.nodes(), grid.cells(), fixed, first_layer)
+    for start in (out.nodes(), fallback):
+        xy, left = untangle_nodes(start, grid.cells(), fixed, first_layer)
+        if not left:
+            break
     if left:
         return out, rep
     xy, r = smooth_nodes(xy, grid.cells(), fixed, **{**kwargs, "anchor": anchor, "sweeps": UNTANGLE_SWEEPS})  # type: ignore[arg-type]
