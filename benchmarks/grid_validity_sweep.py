@@ -1,0 +1,101 @@
+"""Issue 6 (a), measured: grid every gallery and automatic topology at a 1e-5 wall spacing.
+
+``auto``: the nine cases of ``tests/test_autotopo_generate.py`` (``generate`` with its default
+options), each as generated and after the processing of docs/automatic-topology.md (L-BFGS,
+the paper's weights, sliding walls). ``gallery``: every topology the gallery starts from or
+produces (``run_gallery(quick=True)``; ``--full`` for the paper's trial counts), collected by
+wrapping ``mbtopo.gallery.record.process_run``. Each is gridded with
+``mbtopo.grid.generate(wall_spacing=1e-5, max_cells=...)`` at 8000 and 20 000 cells and one
+line is printed per grid: ``ok`` with the least corner Jacobian and sine, or the start of the
+``GridError``. Figures in docs/grid.md ("Issue 6 Must show, session 5").
+Run with ``python benchmarks/grid_validity_sweep.py auto|gallery`` (never by the tests).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests"))
+
+from mbtopo.errors import GridError  # noqa: E402
+from mbtopo.grid import generate as grid  # noqa: E402
+from mbtopo.grid.quality import corner_jacobians  # noqa: E402
+
+CELLS = (8000, 20_000)
+
+
+def check(name: str, topo) -> int:
+    """Grid ``topo`` at each of ``CELLS``; print one line each; the number that failed."""
+    bad = 0
+    for cells in CELLS:
+        t0 = time.process_time()
+        try:
+            g = grid(topo, wall_spacing=1e-5, max_cells=cells)
+            jac = [corner_jacobians(x) for x in g.blocks]
+            r = (f"ok, least corner Jacobian {min(float(j.min()) for j, _ in jac):.2e}, "
+                 f"sine {min(float(s.min()) for _, s in jac):.2e}")
+        except GridError as exc:
+            r, bad = f"FOLDED {str(exc)[:150]}", bad + 1
+        print(f"{name} | {cells} | {r} | {time.process_time() - t0:.1f} s CPU", flush=True)
+    return bad
+
+
+def automatic() -> list[tuple[str, object]]:
+    from autotopo_targets import process
+    from test_autotopo_generate import CASES
+
+    from mbtopo.topology import generate
+
+    out = []
+    for name in sorted(CASES):
+        t = generate(CASES[name]())
+        out += [(f"{name} generated", t), (f"{name} processed", process(t).topology)]
+    return out
+
+
+def gallery(quick: bool) -> list[tuple[str, object]]:
+    import mbtopo.gallery.cases_more as cm
+    import mbtopo.gallery.cases_paper as cp
+    import mbtopo.gallery.record as rec
+    from mbtopo.gallery.run import run_gallery
+
+    kept: list[tuple[str, object]] = []
+    seen: set[int] = set()
+    orig = rec.process_run
+
+    def keep(topology, weights, method, trials, out, stem, title, **kw):
+        r, res = orig(topology, weights, method, trials, out, stem, title, **kw)
+        if id(topology) not in seen:
+            seen.add(id(topology))
+            kept.append((f"{out.name}/{title}: start", topology))
+        kept.append((f"{out.name}/{title}: {method}", res.topology))
+        return r, res
+
+    for m in (rec, cp, cm):
+        m.process_run = keep  # type: ignore[attr-defined]
+    try:
+        with tempfile.TemporaryDirectory() as d:
+            run_gallery(d, quick=quick)
+    finally:
+        for m in (rec, cp, cm):
+            m.process_run = orig  # type: ignore[attr-defined]
+    return kept
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("what", choices=["auto", "gallery"])
+    ap.add_argument("--full", action="store_true", help="the gallery with the paper's trial counts")
+    a = ap.parse_args()
+    topos = automatic() if a.what == "auto" else gallery(quick=not a.full)
+    bad = sum(check(name, t) for name, t in topos)
+    print(f"{len(topos) * len(CELLS) - bad} of {len(topos) * len(CELLS)} grids valid")
+
+
+if __name__ == "__main__":
+    main()
