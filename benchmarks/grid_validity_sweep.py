@@ -45,7 +45,7 @@ def check(name: str, topo) -> int:
     return bad
 
 
-def automatic() -> list[tuple[str, object]]:
+def automatic(cleanup: str = "none") -> list[tuple[str, object]]:
     from autotopo_targets import process
     from test_autotopo_generate import CASES
 
@@ -53,7 +53,7 @@ def automatic() -> list[tuple[str, object]]:
 
     out = []
     for name in sorted(CASES):
-        t = generate(CASES[name]())
+        t = generate(CASES[name](), cleanup=cleanup)
         out += [(f"{name} generated", t), (f"{name} processed", process(t).topology)]
     return out
 
@@ -91,8 +91,10 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("what", choices=["auto", "gallery"])
     ap.add_argument("--full", action="store_true", help="the gallery with the paper's trial counts")
+    ap.add_argument("--cleanup", default="none", choices=["none", "valence", "blocks"],
+                    help="generate(cleanup=...) for the automatic topologies")
     a = ap.parse_args()
-    topos = automatic() if a.what == "auto" else gallery(quick=not a.full)
+    topos = automatic(a.cleanup) if a.what == "auto" else gallery(quick=not a.full)
     bad = sum(check(name, t) for name, t in topos)
     print(f"{len(topos) * len(CELLS) - bad} of {len(topos) * len(CELLS)} grids valid")
 

@@ -390,6 +390,7 @@ def _topology(args: argparse.Namespace) -> int:
     rep = topology_report(topo)
     if args.report:
         atomic_write_text(Path(args.report), json.dumps(rep, indent=1), overwrite=args.force)
-    print(f"topology: {rep['n_blocks']} blocks, {len(rep['singularities'])} singular vertices, "
+    print(f"topology: {rep['n_blocks']} blocks, {len(rep['singularities'])} singular vertices "
+          f"(and {len(rep['boundary_singularities'])} on the boundary), "
           f"valences {rep['valence_histogram']} -> {args.out}")
     return 0

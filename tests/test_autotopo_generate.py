@@ -112,3 +112,33 @@ def test_naca0012_box5_valid_at_every_p():
     dom = Domain.from_files([Path(__file__).parent / "data" / "uiuc_single" / "naca0012.dat"], farfield="box:5")
     for p in (3, 4, 5, 6, 8, 10):
         generate(dom, p=p).validate()
+
+
+def test_boundary_angles_and_singular_boundary_vertices_known_answers() -> None:
+    """The domain's angle at the fixed vertices of an automatic NACA0012 topology: 90 deg at the
+    box corners, 180 deg along the box sides, 360 deg less the trailing-edge angle (from the
+    section's own points) at the trailing edge; a fixed vertex is singular exactly when its block
+    count is not round(angle / 90)."""
+    from mbtopo.topology.generate.report import boundary_angles, boundary_singular_vertices
+
+    sec = naca("0012", n=100)
+    t = generate(Domain.with_farfield([sec], "box:20"))
+    alpha = boundary_angles(t)
+    box = t.domain.outer.points
+    lo, hi = box.min(axis=0), box.max(axis=0)
+    for v in np.flatnonzero(t.vertex_fixed):
+        x = t.vertices[v]
+        on_x, on_y = np.isclose(x[0], [lo[0], hi[0]]).any(), np.isclose(x[1], [lo[1], hi[1]]).any()
+        if on_x and on_y:
+            assert alpha[v] == pytest.approx(90.0, abs=1e-6)
+        elif on_x or on_y:
+            assert alpha[v] == pytest.approx(180.0, abs=1e-6)
+    pts = np.asarray(sec.points)
+    te = int(np.argmax(pts[:, 0]))
+    v_te = int(np.argmin(np.hypot(*(t.vertices - pts[te]).T)))
+    d1, d2 = pts[(te + 1) % len(pts)] - pts[te], pts[te - 1] - pts[te]
+    inside = np.degrees(np.arccos(d1 @ d2 / np.hypot(*d1) / np.hypot(*d2)))
+    assert alpha[v_te] == pytest.approx(360.0 - inside, abs=1e-6)
+    k = np.bincount(t.blocks.ravel(), minlength=t.n_vertices)
+    expect = t.vertex_fixed & (k != np.maximum(1, np.floor(alpha / 90 + 0.5)))
+    np.testing.assert_array_equal(boundary_singular_vertices(t), expect)

@@ -9,6 +9,7 @@ import pytest
 
 from mbtopo.geometry import Domain
 from mbtopo.topology import Topology, examples
+from mbtopo.topology.generate.report import boundary_angles, boundary_singular_vertices
 from mbtopo.topology.report import corner_angles, valence_histogram
 from mbtopo.topology.validate import block_exact_areas, euler_sums
 
@@ -43,7 +44,8 @@ def _interior_shapes(t: Topology, **tf) -> dict:
 def _summary(t: Topology) -> dict:
     return {"errors": len(t.errors()), "n": (t.n_blocks, t.n_curves, t.n_vertices),
             "kinds": [t.curve_kind(c) for c in range(t.n_curves)], "valence": valence_histogram(t),
-            "euler": euler_sums(t), "chords": t.n_chord_classes, "fixed": int(t.vertex_fixed.sum())}
+            "euler": euler_sums(t), "chords": t.n_chord_classes, "fixed": int(t.vertex_fixed.sum()),
+            "boundary_singular": int(boundary_singular_vertices(t).sum())}
 
 
 @pytest.mark.parametrize("tf", TRANSFORMS, ids=lambda tf: ",".join(f"{k}={v}" for k, v in tf.items()))
@@ -61,6 +63,9 @@ def test_similarity_transform(name: str, tf: dict) -> None:
     scale = tf.get("scale", 1.0)
     np.testing.assert_allclose(block_exact_areas(moved), block_exact_areas(t) * scale**2, rtol=1e-9)
     np.testing.assert_allclose(corner_angles(moved), corner_angles(t), atol=1e-7)
+    np.testing.assert_array_equal(boundary_singular_vertices(moved), boundary_singular_vertices(t))
+    # degrees; at 3e6 from the origin a direction over a 1e-3 segment is good to about 1e-5 deg
+    np.testing.assert_allclose(boundary_angles(moved), boundary_angles(t), atol=1e-4)
 
 
 @pytest.mark.parametrize("name", sorted(CASES))

@@ -9,7 +9,8 @@ import numpy as np
 from ..model import Topology
 from ..report import corner_angle_stats, corner_angles, valence_histogram
 
-__all__ = ["singular_vertices", "regular_corner_mask", "topology_report"]
+__all__ = ["singular_vertices", "boundary_singular_vertices", "boundary_angles", "regular_corner_mask",
+           "topology_report"]
 
 
 def singular_vertices(topo: Topology) -> np.ndarray:
@@ -22,6 +23,98 @@ def singular_vertices(topo: Topology) -> np.ndarray:
     0
     """
     return (~topo.vertex_fixed) & (topo.vertex_valence != 4)
+
+
+def boundary_singular_vertices(topo: Topology, angles: np.ndarray | None = None) -> np.ndarray:
+    """Boolean mask of singular boundary vertices: fixed vertices whose number of block corners
+    differs from the regular number for the domain's angle there.
+
+    A fixed vertex where k blocks meet is regular when k = max(1, round(alpha / 90 deg)), alpha
+    being the flow domain's angle at the vertex (:func:`boundary_angles`): two blocks on a smooth
+    wall, one at a box corner, four at a sharp trailing edge. Otherwise its corners cannot all be
+    90 deg however the curves are placed (three blocks on a flat wall average 60 deg), which is
+    what makes an interior vertex of valence other than 4 singular (docs/automatic-topology.md,
+    "Singular boundary vertices").
+
+    Parameters
+    ----------
+    topo : Topology
+    angles : ndarray, shape (n_blocks, 4), optional
+        Block corner angles in degrees (:func:`mbtopo.topology.report.corner_angles`), if already
+        computed.
+
+    Examples
+    --------
+    The O-grid's trailing edge (two blocks in about 344 deg) is singular, its other wall and
+    far-field vertices (two blocks on smooth walls) are not; a block grid has none:
+
+    >>> from mbtopo.topology.examples import block_grid, o8_naca0012
+    >>> t = o8_naca0012(p=10)
+    >>> [int(v) for v in np.flatnonzero(boundary_singular_vertices(t))], t.vertices[0].tolist()
+    ([0], [1.0, 0.0])
+    >>> int(boundary_singular_vertices(block_grid(3, 3)).sum())
+    0
+    """
+    ang = corner_angles(topo) if angles is None else angles
+    k, covered = _corners_at_vertices(topo, ang)
+    alpha = boundary_angles(topo, ang)
+    alpha = np.where(np.isnan(alpha), covered, alpha)  # not between two arcs: what the blocks cover
+    ideal = np.maximum(1, np.floor(alpha / 90.0 + 0.5)).astype(np.int64)
+    return topo.vertex_fixed & (k > 0) & (k != ideal)
+
+
+def boundary_angles(topo: Topology, angles: np.ndarray | None = None) -> np.ndarray:
+    """The flow domain's angle (degrees) at every fixed vertex, from the geometry (NaN elsewhere).
+
+    Measured between the two geometry arcs that leave the vertex (the loop polyline's own
+    directions there, so a smooth wall gives about 180 deg whatever the curve tangents used for
+    the block corners say), on the side the vertex's block corners cover.
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import block_grid
+    >>> a = boundary_angles(block_grid(2, 2))
+    >>> sorted(set(np.round(a[~np.isnan(a)], 6).tolist()))
+    [90.0, 180.0]
+    """
+    _, covered = _corners_at_vertices(topo, corner_angles(topo) if angles is None else angles)
+    dirs: dict[int, list[np.ndarray]] = {}
+    for c in range(topo.n_curves):
+        lp = topo.curve_loop(c)
+        if lp is None:
+            continue
+        li, s0, s1 = lp
+        loop = topo.domain.loops[li]
+        length = loop.arc_length(s0, s1)
+        start = float(loop.wrap(s0))
+        # within half the loop's shortest segment, so the direction is that of the polyline's
+        # segment at the end (and is not lost in rounding far from the origin)
+        step = 0.5 * min(float(np.diff(loop.arclength).min()), length)
+        a, b = loop.point_at(start), loop.point_at(start + length)
+        for v in set(topo.curve_ends(c)):
+            x = topo.vertices[v]
+            if v == topo.curve_ends(c)[0] == topo.curve_ends(c)[1]:  # a closed whole-loop curve
+                dirs.setdefault(v, []).extend([loop.point_at(start + step) - a, loop.point_at(start + length - step) - b])
+            elif np.hypot(*(a - x)) <= np.hypot(*(b - x)):
+                dirs.setdefault(v, []).append(loop.point_at(start + step) - a)
+            else:
+                dirs.setdefault(v, []).append(loop.point_at(start + length - step) - b)
+    out = np.full(topo.n_vertices, np.nan)
+    for v, d in dirs.items():
+        if len(d) != 2 or not topo.vertex_fixed[v]:
+            continue
+        turn = np.degrees(np.arctan2(d[0][0] * d[1][1] - d[0][1] * d[1][0], d[0] @ d[1])) % 360.0
+        out[v] = min((turn, 360.0 - turn), key=lambda t: abs(t - covered[v]))
+    return out
+
+
+def _corners_at_vertices(topo: Topology, angles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per vertex: the number of block corners there and the sum of their angles (degrees)."""
+    k = np.zeros(topo.n_vertices, dtype=np.int64)
+    total = np.zeros(topo.n_vertices)
+    np.add.at(k, topo.blocks.ravel(), 1)
+    np.add.at(total, topo.blocks.ravel(), np.asarray(angles, dtype=np.float64).ravel())
+    return k, total
 
 
 def regular_corner_mask(topo: Topology) -> np.ndarray:
@@ -49,8 +142,11 @@ def topology_report(topo: Topology) -> dict[str, Any]:
     """
     ang = corner_angles(topo)
     sing = np.flatnonzero(singular_vertices(topo))
+    bsing = boundary_singular_vertices(topo, ang)
     reg = regular_corner_mask(topo)
-    nonsing = ~singular_vertices(topo)[topo.blocks]
+    nonsing = ~(singular_vertices(topo) | bsing)[topo.blocks]
+    k, _ = _corners_at_vertices(topo, ang)
+    total = boundary_angles(topo, ang)
     return {
         "valid": not topo.errors(),
         "n_blocks": topo.n_blocks,
@@ -59,6 +155,8 @@ def topology_report(topo: Topology) -> dict[str, Any]:
         "free_valence_histogram": valence_histogram(topo, "free"),
         "singularities": [{"vertex": int(v), "valence": int(topo.vertex_valence[v]),
                            "xy": [float(x) for x in topo.vertices[v]]} for v in sing],
+        "boundary_singularities": [{"vertex": int(v), "blocks": int(k[v]), "angle_deg": float(total[v]),
+                                    "xy": [float(x) for x in topo.vertices[v]]} for v in np.flatnonzero(bsing)],
         "corner_angles_deg": corner_angle_stats(topo),
         "corner_angles_at_non_singular_deg": {"min": float(ang[nonsing].min()), "max": float(ang[nonsing].max())}
         if nonsing.any() else {},
