@@ -76,3 +76,22 @@ def test_inverted_cell_has_negative_minimum() -> None:
     b[1, 1] = [2.5, 2.5]  # pulled past its neighbours: the cell at (0, 0) folds
     q = quality(_one(b))
     assert q["min_jacobian"] < 0 and q["min_scaled_jacobian"] < 0
+
+
+def test_wall_normal_height_of_a_sheared_block() -> None:
+    """Lines leaving a straight wall at 60 deg, first segment 0.01 long: height along the line
+    0.01, wall-normal height 0.01 sin 60 deg (also rotated: the measure is the wall's own)."""
+    from mbtopo.grid.multiblock import MultiBlockGrid, Patch
+    from mbtopo.grid.quality import first_layer_heights, quality
+
+    h, ang = 0.01, np.radians(60.0)
+    i, j = np.meshgrid(np.arange(5.0), np.array([0.0, 1.0, 3.0]), indexing="ij")
+    x = np.stack([i + j * h * np.cos(ang), j * h * np.sin(ang)], axis=-1)
+    c, s = np.cos(0.7), np.sin(0.7)
+    for blk in (x, x @ np.array([[c, s], [-s, c]])):
+        g = MultiBlockGrid([blk], [np.arange(15).reshape(5, 3)], [], [Patch("wall", "wall", 0, 0, 0)])
+        np.testing.assert_allclose(first_layer_heights(g), h, rtol=1e-12)
+        np.testing.assert_allclose(first_layer_heights(g, normal=True), h * np.sin(ang), rtol=1e-12)
+        q = quality(g)
+        assert q["min_wall_height"] == pytest.approx(h, rel=1e-12)
+        assert q["min_wall_normal_height"] == pytest.approx(h * np.sin(ang), rel=1e-12)

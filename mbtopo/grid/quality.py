@@ -185,13 +185,16 @@ def _inner(block: np.ndarray, side: int) -> np.ndarray:
 
 
 def first_layer_heights(grid: MultiBlockGrid, kind: str = "wall", *,
-                        next_to_vertices: bool = False) -> np.ndarray:
+                        next_to_vertices: bool = False, normal: bool = False) -> np.ndarray:
     """Distance from each node of the patches of ``kind`` to the next node inward.
 
     This is the length of the first segment of every grid line that leaves the wall: the
     first-cell height that ``wall_spacing`` asks for. With ``next_to_vertices`` only the two
     patch nodes next to the block vertices at the ends of each patch side (where the corner
-    cells' shapes are set by the topology and the spacing rules meet).
+    cells' shapes are set by the topology and the spacing rules meet). With ``normal`` the
+    distance of the next node from the wall's tangent line at the patch node instead (the
+    tangent from the patch's neighbouring nodes: central differences, one-sided at the ends): the
+    wall-normal height, which is the segment's length times the sine of its angle to the wall.
 
     Examples
     --------
@@ -204,13 +207,22 @@ def first_layer_heights(grid: MultiBlockGrid, kind: str = "wall", *,
     >>> n = sum(p.kind == "wall" for p in g.patches)
     >>> first_layer_heights(g, next_to_vertices=True).shape == (2 * n,)
     True
+    >>> bool(np.all(first_layer_heights(g, normal=True) <= h * (1 + 1e-12)))
+    True
     """
     out = []
     for p in grid.patches:
         if p.kind != kind:
             continue
         blk = grid.blocks[p.block]
-        h = np.hypot(*(_inner(blk, p.side) - side_slice(blk, p.side)).T)
+        wall = side_slice(blk, p.side)
+        rel = _inner(blk, p.side) - wall
+        if normal:
+            t = np.gradient(wall, axis=0)
+            t /= np.maximum(np.hypot(t[:, 0], t[:, 1]), np.finfo(float).tiny)[:, None]
+            h = np.abs(rel[:, 0] * t[:, 1] - rel[:, 1] * t[:, 0])
+        else:
+            h = np.hypot(rel[:, 0], rel[:, 1])
         out.append(h[[1, -2]] if next_to_vertices else h)
     return np.concatenate(out) if out else np.zeros(0)
 
@@ -261,7 +273,10 @@ def quality(grid: MultiBlockGrid) -> dict[str, float]:
         ``max_equiangle_skewness``, ``max_non_orthogonality_deg``/``mean_non_orthogonality_deg``
         (OpenFOAM, internal faces), ``max_skewness`` (OpenFOAM), ``max_aspect_ratio``
         (OpenFOAM), ``max_edge_aspect_ratio``, ``max_expansion_ratio`` (along grid lines inside
-        blocks), ``max_interface_kink_deg``, ``max_interface_spacing_ratio``, and cell, node
+        blocks), ``max_interface_kink_deg``, ``max_interface_spacing_ratio``,
+        ``min_wall_height``/``max_wall_height`` (first-cell heights along the grid lines leaving
+        walls) and ``min_wall_normal_height`` (the least of them measured normal to the wall;
+        all three NaN without wall patches; see :func:`first_layer_heights`), and cell, node
         and block counts.
 
     Examples
@@ -281,6 +296,8 @@ def quality(grid: MultiBlockGrid) -> dict[str, float]:
     fm = face_metrics(grid)
     kink, ratio = interface_smoothness(grid)
     no = fm["non_orthogonality"]
+    wall = first_layer_heights(grid)
+    wall_n = first_layer_heights(grid, normal=True)
     return {
         "n_blocks": float(grid.n_blocks),
         "n_cells": float(grid.n_cells),
@@ -300,4 +317,7 @@ def quality(grid: MultiBlockGrid) -> dict[str, float]:
         "max_expansion_ratio": max(agg("expansion_i", np.max), agg("expansion_j", np.max)),
         "max_interface_kink_deg": float(kink.max()) if kink.size else 0.0,
         "max_interface_spacing_ratio": float(ratio.max()) if ratio.size else 1.0,
+        "min_wall_height": float(wall.min()) if wall.size else float("nan"),
+        "max_wall_height": float(wall.max()) if wall.size else float("nan"),
+        "min_wall_normal_height": float(wall_n.min()) if wall_n.size else float("nan"),
     }
