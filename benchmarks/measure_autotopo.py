@@ -50,7 +50,7 @@ def _grid(topo) -> str:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("-p", type=int, default=6)
+    ap.add_argument("-p", type=int, default=20, help="points per curve (20: generate's default and the targets tests')")
     ap.add_argument("--cases", default=",".join(sorted(CASES)))
     ap.add_argument("--figures", action="store_true")
     ap.add_argument("--o-layer", action="store_true", help="generate(o_layer=True)")

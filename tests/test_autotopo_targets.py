@@ -1,16 +1,19 @@
 """Issue 5 Must-show: every automatic topology, processed with the paper's weights, meets the targets.
 
 Processing: ``optimise(Weights(), method="lbfgs", slide_boundary=True)`` (tests/autotopo_targets.py),
-at p = 6. Targets: still valid; C_t lower; every corner at a non-singular vertex in [30, 150] deg
+of the topology ``generate`` gives with its defaults (p = 20; until session 5 these tests ran at
+p = 6 for speed, where the processed curves turn in steps and the targets were met far less often:
+docs/automatic-topology.md). Targets: still valid; C_t lower; every corner at a non-singular vertex in [30, 150] deg
 (singular: a free vertex of valence other than 4, or a fixed vertex whose number of blocks is not
 the regular one for the domain's angle there, docs/automatic-topology.md "Singular boundary
 vertices"); mean abs(theta - 90) at free 4-valent vertices under 10 deg. Where a target is not met the test is a
 strict xfail whose reason is the figure measured (docs/automatic-topology.md). The multi-element
-cases and the circular far field take 2-55 s each and run with ``-m slow``.
+cases and the circular far field take 12-45 s each and run with ``-m slow``.
 """
 
 from __future__ import annotations
 
+import inspect
 from functools import lru_cache
 
 import pytest
@@ -20,7 +23,7 @@ from test_autotopo_generate import CASES
 
 from mbtopo.topology import generate
 
-P = 6
+P = inspect.signature(generate).parameters["p"].default
 SLOW = {"naca0012_circle", "nlr7301", "williams", "30p30n"}
 
 
@@ -30,24 +33,15 @@ def _run(name: str):
     return topo, process(topo)
 
 
-# Measured misses (p = 6): corners outside [30, 150] at non-singular vertices (count, min, max),
-# and the mean abs(theta - 90) at free 4-valent vertices; None = target met. Every corner that was
-# outside the range at a fixed vertex is at a singular boundary vertex (three blocks on a flat wall,
-# two at a box corner, six at a trailing edge...), so since those count as singular the corner
-# target is met on seven cases; counting every fixed vertex as regular, the misses were 12, 1, 3,
-# 2, 2, 3, 4, 2 and 5 corners in the order below (docs/automatic-topology.md).
+# Measured misses (p = 20): corners outside [30, 150] at non-singular vertices (count, min, max),
+# and the mean abs(theta - 90) at free 4-valent vertices; None = target met. Singular vertices
+# include fixed ones whose block count is not the regular one for their angle (three blocks on a
+# flat wall...); counting every fixed vertex as regular, corners outside were 30P-30N 7, cavity 1,
+# cylinder 1, NACA0012 1, NACA0012 in a circle 0, NLR 7301 2, nozzle 4, RAE2822 0, Williams 4. At p = 6 (before session 5) the corner target was met on 7 cases and
+# the mean one on RAE2822 only (docs/automatic-topology.md).
 MISSED: dict[str, tuple[str | None, str | None]] = {
-    "30p30n": ("5 corners outside [30, 150], min 13.4, max 161.8, all at free 4-valent vertices",
-               "mean abs(theta - 90) at 4-valent vertices 11.6 deg"),
-    "cavity": (None, "12.1 deg"),
-    "circle_channel": (None, "12.3 deg (8.9 before L-BFGS held blocked dofs: C_t 0.088 then, 0.065 now)"),
-    "naca0012": (None, "11.8 deg"),
-    "naca0012_circle": (None, "11.7 deg"),
-    "nlr7301": (None, "11.3 deg"),
-    "nozzle": (None, "12.6 deg"),
-    # mean4 9.6 deg since L-BFGS stops on its window rule, not at a 1e-11 step (10.0 before)
-    "rae2822": ("1 corner outside, max 159.6 at a free 4-valent vertex near (-0.014, 0.023)", None),
-    "williams": (None, "12.5 deg"),
+    "30p30n": ("2 corners outside [30, 150], min 29.3", None),
+    "williams": (None, "mean abs(theta - 90) at 4-valent vertices 10.3 deg"),
 }
 
 
