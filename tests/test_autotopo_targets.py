@@ -3,12 +3,13 @@
 Processing: ``optimise(Weights(), method="lbfgs", slide_boundary=True)`` (tests/autotopo_targets.py),
 of the topology ``generate`` gives with its defaults (p = 20; until session 5 these tests ran at
 p = 6 for speed, where the processed curves turn in steps and the targets were met far less often:
-docs/automatic-topology.md). Targets: still valid; C_t lower; every corner at a non-singular vertex in [30, 150] deg
-(singular: a free vertex of valence other than 4, or a fixed vertex whose number of blocks is not
-the regular one for the domain's angle there, docs/automatic-topology.md "Singular boundary
-vertices"); mean abs(theta - 90) at free 4-valent vertices under 10 deg. Where a target is not met the test is a
-strict xfail whose reason is the figure measured (docs/automatic-topology.md). The multi-element
-cases and the circular far field take 12-45 s each and run with ``-m slow``.
+docs/automatic-topology.md). Targets: still valid; C_t lower; every corner at a non-singular
+vertex in [30, 150] deg (singular: a free vertex of valence other than 4, or a fixed vertex whose
+number of blocks is not the regular one for the domain's angle there, docs/automatic-topology.md
+"Singular boundary vertices"); mean abs(theta - 90) at free 4-valent vertices under 10 deg. Where a
+target is not met the test is a strict xfail whose reason is the figure measured
+(docs/automatic-topology.md). The multi-element cases and the circular far field take 12-45 s each
+and run with ``-m slow``.
 """
 
 from __future__ import annotations
@@ -37,8 +38,9 @@ def _run(name: str):
 # and the mean abs(theta - 90) at free 4-valent vertices; None = target met. Singular vertices
 # include fixed ones whose block count is not the regular one for their angle (three blocks on a
 # flat wall...); counting every fixed vertex as regular, corners outside were 30P-30N 7, cavity 1,
-# cylinder 1, NACA0012 1, NACA0012 in a circle 0, NLR 7301 2, nozzle 4, RAE2822 0, Williams 4. At p = 6 (before session 5) the corner target was met on 7 cases and
-# the mean one on RAE2822 only (docs/automatic-topology.md).
+# cylinder 1, NACA0012 1, NACA0012 in a circle 0, NLR 7301 2, nozzle 4, RAE2822 0, Williams 4.
+# At p = 6 (before session 5) the corner target was met on 7 cases and the mean one on RAE2822
+# only (docs/automatic-topology.md). Williams meets the mean one with early_stop=False (9.81 deg).
 MISSED: dict[str, tuple[str | None, str | None]] = {
     "30p30n": ("2 corners outside [30, 150], min 29.3", None),
     "williams": (None, "mean abs(theta - 90) at 4-valent vertices 10.3 deg"),

@@ -9,8 +9,9 @@ opens one corner closes the next. This pass moves all the nodes near the folded 
 it minimises, with L-BFGS, the sum over their cells' corners of ``max(0, beta - J / ref)**2``,
 ``J`` being the corner's cross product and ``ref`` the product of its two edge lengths at the
 start (so ``J / ref`` starts as the corner's sine, and the penalty is convex in each node on its
-own), which is zero once every corner's ``J`` is at least ``beta * ref``. First-layer nodes anchored to their wall node turn about it at a fixed
-distance, so the first-cell height is kept exactly (docs/grid.md, "Local untangling").
+own), which is zero once every corner's ``J`` is at least ``beta * ref``. First-layer nodes
+anchored to their wall node turn about it at a fixed distance, so the first-cell height is kept
+exactly (docs/grid.md, "Local untangling").
 """
 
 from __future__ import annotations
@@ -140,7 +141,6 @@ def _solve(xy: np.ndarray, quads: np.ndarray, moving: np.ndarray, anchor: np.nda
     """L-BFGS on the nodes ``moving`` of cells ``quads`` (updates ``xy`` in place)."""
     anc = np.full(len(moving), -1, dtype=np.int64) if anchor is None else np.asarray(anchor)[moving]
     turn = anc >= 0
-    free = ~turn
     centre = xy[np.maximum(anc, 0)]
     rel = xy[moving] - centre
     radius = np.hypot(rel[:, 0], rel[:, 1])
@@ -176,7 +176,6 @@ def _solve(xy: np.ndarray, quads: np.ndarray, moving: np.ndarray, anchor: np.nda
         phi = phi0 + u[:, 0]
         out[turn, 0] = radius[turn] * (-np.sin(phi[turn]) * gn[turn, 0] + np.cos(phi[turn]) * gn[turn, 1])
         out[turn, 1] = 0.0
-        out[free] = gn[free] * unit[free, None]
         return f, out.ravel()
 
     res = minimize(fun, np.zeros(2 * len(moving)), jac=True, method="L-BFGS-B",
