@@ -154,7 +154,7 @@ def test_lbfgs_stops_when_progress_says_so() -> None:
         return False
 
     res = optimise(patch(6, 6, p=20, seed=4), progress=stop, outer_iterations=1000, inner_iterations=1_000_000)
-    assert res.status in ("interrupted", "converged")  # converged only if done within 0.25 s
+    assert res.status in ("interrupted", "converged", "budget")  # not interrupted only if done within 0.25 s
     if res.status == "interrupted":
         assert len(calls) == 1
     assert res.final.total < res.initial.total and res.diagnostics["crossings"] == 0
@@ -227,3 +227,16 @@ def test_lbfgs_convergence_rule_stops_a_converged_run_early_at_the_same_cost(cas
     assert abs(h[new.refreshes - 1] - h[new.refreshes - 2]) <= PROCESS_CONV_REL * h[new.refreshes - 1]
     assert new.final.total <= 1.01 * old.final.total
     assert new.topology.errors() == [] and new.diagnostics["crossings"] == 0
+
+
+def test_lbfgs_status_says_whether_the_cost_settled() -> None:
+    """"converged" when C_t after a refresh settles within PROCESS_CONV_REL; "budget" when the
+    outer iterations run out first (it said "converged" either way, so runs stopped by the cap
+    of 10 outer iterations, such as every automatic multi-element topology at p = 20, read as
+    converged)."""
+    from mbtopo.topology.examples import two_block_shape
+
+    done = optimise(two_block_shape(p=10), Weights())
+    assert done.status == "converged" and done.refreshes < 11
+    capped = optimise(two_block_shape(p=10), Weights(), outer_iterations=1)
+    assert capped.status == "budget" and capped.refreshes == 2

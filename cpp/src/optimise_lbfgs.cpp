@@ -285,7 +285,7 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
   e.refresh(opt.respace);
   ++res.refreshes;
   res.history.push_back({0, e.cv, e.cs, e.ce, e.total()});
-  res.status = "converged";
+  res.status = "budget";  // until the outer test passes: every outer iteration used
   const double eps = w.degrees ? opt.eps * kDeg : opt.eps;
   const int64_t nx = model.nc() * model.p() * 2;
   std::vector<double> gx(nx), x, gz, z, zt, xt, gzt, dir;
@@ -300,7 +300,10 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
   bool stop = false;
   for (int64_t outer = 0; outer < opt.outer_iterations && !stop; ++outer) {
     Dofs dofs(model, e);
-    if (dofs.n == 0) break;
+    if (dofs.n == 0) {
+      res.status = "converged";  // nothing free to move
+      break;
+    }
     double hmin = std::numeric_limits<double>::infinity();
     for (int64_t c : model.interior_curves()) hmin = std::min(hmin, e.spacing[c]);
     z.assign(dofs.n, 0.0);
@@ -445,7 +448,10 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
     }
     // converged: C_t after this refresh within conv_rel (early_stop) or 1e-9 of the previous one
     const double outer_rel = opt.early_stop ? opt.conv_rel : 1e-9;
-    if (std::fabs(prev_outer - now_cost) <= outer_rel * std::fabs(now_cost)) break;
+    if (!stop && std::fabs(prev_outer - now_cost) <= outer_rel * std::fabs(now_cost)) {
+      res.status = "converged";
+      break;
+    }
     prev_outer = now_cost;
   }
   res.trials = iters;

@@ -26,7 +26,8 @@ class Result:
         ``trial`` (trials, or L-BFGS iterations, so far), ``cv``, ``cs``, ``ce``, ``total``,
         recorded at every refresh of the lagged scales.
     method, status : str
-        The optimiser; ``"converged"``, ``"budget"`` (all trials used) or ``"interrupted"``.
+        The optimiser; ``"converged"``, ``"budget"`` (all trials used; for L-BFGS, every outer
+        iteration used without C_t settling) or ``"interrupted"``.
     trials, accepted, refreshes, rejected_invalid : int
         Trial moves (iterations for L-BFGS), accepted ones, a-bar/b-bar refreshes, and moves
         rejected only because they would fold or cross.
