@@ -234,3 +234,15 @@ def test_short_wall_normal_sides_named_only_below_the_growth_count() -> None:
     many = np.full(t.n_curves, max(need for _, _, need in short), dtype=np.int64)
     assert not any(_short_wall_normal_sides(t, many, b, 1e-5) for b in range(t.n_blocks))
     assert _short_wall_normal_sides(t, few, 0, None) == []
+
+
+def test_fold_message_names_a_reflex_block_corner() -> None:
+    """A folded block with a corner above 180 deg says so: the Williams A start's slot-inlet
+    block 6 has one (196.8 deg at the flap vertex F_l, (0.99864, -0.01569)); block 0 none."""
+    from mbtopo.gallery import shapes
+    from mbtopo.grid.generate import _reflex_corners
+
+    t = shapes.williams("A")
+    note = _reflex_corners(t, 6)
+    assert "corner above 180 deg (196.8 deg at vertex 18 [0.99864, -0.01569])" in note
+    assert _reflex_corners(t, 0) == ""

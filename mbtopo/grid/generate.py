@@ -181,6 +181,20 @@ def _short_wall_normal_sides(topo: Topology, counts: np.ndarray, block: int,
     return out
 
 
+def _reflex_corners(topo: Topology, block: int) -> str:
+    """A note on the block's corners above 180 deg (a Coons patch folds next to them), or ''."""
+    from ..topology.report import corner_angles
+
+    ang = corner_angles(topo)[block]
+    bad = [(int(topo.blocks[block, k]), float(ang[k])) for k in range(4) if ang[k] > 180.0]
+    if not bad:
+        return ""
+    at = ", ".join(f"{a:.1f} deg at vertex {v} {np.round(topo.vertices[v], 6).tolist()}" for v, a in bad)
+    return (f"; the block has a corner above 180 deg ({at}), which TFI cannot map without "
+            "folding and smoothing may not open: move the vertex or its curves (process the "
+            "topology again, or by another method)")
+
+
 def _check_valid(grid: MultiBlockGrid, topo: Topology | None = None, counts: np.ndarray | None = None,
                  wall_spacing: float | None = None) -> None:
     """Raise GridError naming the first block with an inverted or degenerate cell (and, given
@@ -202,6 +216,8 @@ def _check_valid(grid: MultiBlockGrid, topo: Topology | None = None, counts: np.
                        "cell budget may not carry this wall spacing on this topology; try a larger "
                        "max_cells (or spacing=) or a larger wall_spacing, else check the topology "
                        "with `mbtopo check`")
+            if topo is not None:
+                why += _reflex_corners(topo, b)
             raise GridError(
                 f"block {b}: {int((worst <= 0).sum())} of {worst.size} cells are inverted or "
                 f"degenerate (smallest corner Jacobian {worst.min():.3g} at cell ({i}, {j}), near "
