@@ -83,6 +83,14 @@ def _check(args: argparse.Namespace) -> int:
         print(f"  corner angles {ang['min']:.2f} .. {ang['max']:.2f} deg, mean |90 - angle| "
               f"{ang['mean_abs_dev_from_90']:.2f}, max {ang['max_abs_dev_from_90']:.2f}")
         print(f"  valences {rep['valence_histogram']}, chord classes {rep['n_chord_classes']}")
+        for key, what, n in (("singularities", "free vertices of valence other than 4", "valence"),
+                             ("boundary_singularities", "fixed vertices with other than round(angle/90) blocks",
+                              "blocks")):
+            items = rep[key]
+            if items:
+                shown = "; ".join(f"{d['vertex']} at ({d['xy'][0]:.4g}, {d['xy'][1]:.4g}), {n} {d[n]}"
+                                  for d in items[:5])
+                print(f"  {len(items)} singular: {what} ({shown}{'; ...' if len(items) > 5 else ''})")
         for e in rep["errors"]:
             print(f"  error: {e}")
     return 0 if rep["valid"] else 1

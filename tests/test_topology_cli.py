@@ -22,6 +22,14 @@ def test_check_valid_json(tmp_path: Path, capsys: pytest.CaptureFixture[str]) ->
     ang = rep["corner_angles_deg"]
     assert set(ang) == {"min", "max", "mean_abs_dev_from_90", "max_abs_dev_from_90"}
     assert 0 < ang["min"] <= ang["max"] < 360 and ang["mean_abs_dev_from_90"] <= ang["max_abs_dev_from_90"]
+    # O8: no free vertex of valence other than 4; the trailing edge (two blocks in about 344 deg)
+    # is the one singular boundary vertex
+    assert rep["singularities"] == []
+    assert [(d["vertex"], d["blocks"]) for d in rep["boundary_singularities"]] == [(0, 2)]
+    assert rep["boundary_singularities"][0]["xy"] == [1.0, 0.0]
+    assert main(["check", str(f)]) == 0
+    assert "1 singular: fixed vertices with other than round(angle/90) blocks (0 at (1, 0), blocks 2)" in \
+        capsys.readouterr().out
 
 
 def test_check_invalid_exit_1(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

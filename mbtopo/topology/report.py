@@ -96,8 +96,13 @@ def check_report(topo: Topology) -> dict[str, Any]:
     >>> r = check_report(c3_naca0012(p=10, n=30))
     >>> r["valid"], r["n_blocks"], r["n_free_vertices"], r["valence_histogram"]
     (True, 3, 0, {'2': 2, '3': 3, '5': 1})
+    >>> r["singularities"], r["boundary_singularities"]
+    ([], [])
     """
+    from .generate.report import topology_report
+
     errs = topo.errors()
+    sing = topology_report(topo) if not errs else {"singularities": [], "boundary_singularities": []}
     return {
         "valid": not errs,
         "errors": errs,
@@ -114,4 +119,6 @@ def check_report(topo: Topology) -> dict[str, Any]:
         "euler": euler_sums(topo),
         "diagnostics": diagnostics(topo),
         "domain_area": topo.domain.area,
+        "singularities": sing["singularities"],
+        "boundary_singularities": sing["boundary_singularities"],
     }
