@@ -359,13 +359,14 @@ def _untangled(grid: MultiBlockGrid, out: MultiBlockGrid, rep: SmoothReport, fix
     and its report are returned unchanged if folds remain in both."""
     from .untangle import untangle_nodes
 
+    cells = grid.cells()
     for start in (out.nodes(), fallback):
-        xy, left = untangle_nodes(start, grid.cells(), fixed, first_layer)
+        xy, left = untangle_nodes(start, cells, fixed, first_layer)
         if not left:
             break
     if left:
         return out, rep
-    xy, r = smooth_nodes(xy, grid.cells(), fixed, **{**kwargs, "anchor": anchor, "sweeps": UNTANGLE_SWEEPS})  # type: ignore[arg-type]
+    xy, r = smooth_nodes(xy, cells, fixed, **{**kwargs, "anchor": anchor, "sweeps": UNTANGLE_SWEEPS})  # type: ignore[arg-type]
     return grid.with_nodes(xy), SmoothReport(rep.sweeps + r.sweeps, r.converged, r.last_change,
                                              rep.rejected + r.rejected, rep.halved + r.halved,
                                              r.n_free, r.n_irregular, rep.floor_jacobian,

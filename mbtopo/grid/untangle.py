@@ -48,13 +48,6 @@ def _penalty(p: np.ndarray, beta: float, ref: np.ndarray) -> tuple[float, np.nda
     return f, g
 
 
-def _edge_products(p: np.ndarray) -> np.ndarray:
-    """Product of the two edge lengths at every corner of ``p`` (m, 4, 2), floored above 0."""
-    e = np.hypot(*(np.roll(p, -1, axis=1) - p).transpose(2, 0, 1))
-    prod = e * np.roll(e, 1, axis=1)
-    return np.maximum(prod, np.finfo(float).tiny + 1e-30 * float(prod.max(initial=1.0)))
-
-
 def _rings(cells: np.ndarray, n_nodes: int) -> tuple[np.ndarray, np.ndarray]:
     """CSR of the cells incident to each node: ``cells_of[start[v]:start[v + 1]]``."""
     flat = cells.ravel()
@@ -147,14 +140,17 @@ def _solve(xy: np.ndarray, quads: np.ndarray, moving: np.ndarray, anchor: np.nda
     phi0 = np.arctan2(rel[:, 1], rel[:, 0])
     # each free node moves in units of its shortest cell edge, so the variables are O(1)
     local = np.full(len(xy), np.inf)
-    e = np.hypot(*(np.roll(xy[quads], -1, axis=1) - xy[quads]).transpose(2, 0, 1))
-    np.minimum.at(local, quads.ravel(), np.minimum(e, np.roll(e, 1, axis=1)).ravel())
+    e = np.hypot(*(np.roll(xy[quads], -1, axis=1) - xy[quads]).transpose(2, 0, 1))  # edge k: corner k to k + 1
+    e_prev = np.roll(e, 1, axis=1)
+    np.minimum.at(local, quads.ravel(), np.minimum(e, e_prev).ravel())
     unit = np.where(np.isfinite(local[moving]) & (local[moving] > 0), local[moving], 1.0)
     base = xy[moving].copy()
     where = np.full(len(xy), -1, dtype=np.int64)
     where[moving] = np.arange(len(moving))
     slot = where[quads]
-    ref = _edge_products(xy[quads])
+    # the product of each corner's two edge lengths at the start, floored above 0
+    ref = e * e_prev
+    ref = np.maximum(ref, np.finfo(float).tiny + 1e-30 * float(ref.max(initial=1.0)))
 
     def place(z: np.ndarray) -> np.ndarray:
         u = z.reshape(-1, 2)

@@ -99,10 +99,10 @@ def check_report(topo: Topology) -> dict[str, Any]:
     >>> r["singularities"], r["boundary_singularities"]
     ([], [])
     """
-    from .generate.report import topology_report
+    from .generate.report import singularity_lists
 
     errs = topo.errors()
-    sing = topology_report(topo) if not errs else {"singularities": [], "boundary_singularities": []}
+    sing = singularity_lists(topo) if not errs else {"singularities": [], "boundary_singularities": []}
     return {
         "valid": not errs,
         "errors": errs,

@@ -10,7 +10,7 @@ from ..model import Topology
 from ..report import corner_angle_stats, corner_angles, valence_histogram
 
 __all__ = ["singular_vertices", "boundary_singular_vertices", "boundary_angles", "regular_corner_mask",
-           "topology_report"]
+           "singularity_lists", "topology_report"]
 
 
 def singular_vertices(topo: Topology) -> np.ndarray:
@@ -55,10 +55,20 @@ def boundary_singular_vertices(topo: Topology, angles: np.ndarray | None = None)
     >>> int(boundary_singular_vertices(block_grid(3, 3)).sum())
     0
     """
-    ang = corner_angles(topo) if angles is None else angles
-    k, covered = _corners_at_vertices(topo, ang)
-    alpha = boundary_angles(topo, ang)
-    alpha = np.where(np.isnan(alpha), covered, alpha)  # not between two arcs: what the blocks cover
+    k, alpha = _blocks_and_angles(topo, corner_angles(topo) if angles is None else angles)
+    return _singular_at(topo, k, alpha)
+
+
+def _blocks_and_angles(topo: Topology, angles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per vertex: the number of block corners, and the angle its regularity is judged by (the
+    geometry's, or what the blocks cover where the vertex is not between two arcs)."""
+    k, covered = _corners_at_vertices(topo, angles)
+    alpha = _geometry_angles(topo, covered)
+    return k, np.where(np.isnan(alpha), covered, alpha)
+
+
+def _singular_at(topo: Topology, k: np.ndarray, alpha: np.ndarray) -> np.ndarray:
+    """Fixed vertices whose block count ``k`` is not max(1, round(alpha / 90))."""
     ideal = np.maximum(1, np.floor(alpha / 90.0 + 0.5)).astype(np.int64)
     return topo.vertex_fixed & (k > 0) & (k != ideal)
 
@@ -78,7 +88,13 @@ def boundary_angles(topo: Topology, angles: np.ndarray | None = None) -> np.ndar
     [90.0, 180.0]
     """
     _, covered = _corners_at_vertices(topo, corner_angles(topo) if angles is None else angles)
+    return _geometry_angles(topo, covered)
+
+
+def _geometry_angles(topo: Topology, covered: np.ndarray) -> np.ndarray:
+    """:func:`boundary_angles` given the block corners' sum at each vertex (which side is the flow)."""
     dirs: dict[int, list[np.ndarray]] = {}
+    shortest: dict[int, float] = {}
     for c in range(topo.n_curves):
         lp = topo.curve_loop(c)
         if lp is None:
@@ -89,7 +105,9 @@ def boundary_angles(topo: Topology, angles: np.ndarray | None = None) -> np.ndar
         start = float(loop.wrap(s0))
         # within half the loop's shortest segment, so the direction is that of the polyline's
         # segment at the end (and is not lost in rounding far from the origin)
-        step = 0.5 * min(float(np.diff(loop.arclength).min()), length)
+        if li not in shortest:
+            shortest[li] = float(np.diff(loop.arclength).min())
+        step = 0.5 * min(shortest[li], length)
         a, b = loop.point_at(start), loop.point_at(start + length)
         for v in set(topo.curve_ends(c)):
             x = topo.vertices[v]
@@ -130,6 +148,32 @@ def regular_corner_mask(topo: Topology) -> np.ndarray:
     return reg[topo.blocks]
 
 
+def singularity_lists(topo: Topology) -> dict[str, list[dict[str, Any]]]:
+    """``singularities`` (free vertices of valence other than 4: vertex, valence, xy) and
+    ``boundary_singularities`` (:func:`boundary_singular_vertices`: vertex, blocks, angle_deg, xy).
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import o8_naca0012
+    >>> r = singularity_lists(o8_naca0012(p=10))
+    >>> r["singularities"], [(d["vertex"], d["blocks"]) for d in r["boundary_singularities"]]
+    ([], [(0, 2)])
+    """
+    return _singularities(topo, corner_angles(topo))[2]
+
+
+def _singularities(topo: Topology, angles: np.ndarray) -> tuple[np.ndarray, np.ndarray, dict[str, list[dict[str, Any]]]]:
+    """The free and the boundary singular masks, and :func:`singularity_lists`."""
+    free = singular_vertices(topo)
+    k, alpha = _blocks_and_angles(topo, angles)
+    bsing = _singular_at(topo, k, alpha)
+    return free, bsing, {
+        "singularities": [{"vertex": int(v), "valence": int(topo.vertex_valence[v]),
+                           "xy": topo.vertices[v].tolist()} for v in np.flatnonzero(free)],
+        "boundary_singularities": [{"vertex": int(v), "blocks": int(k[v]), "angle_deg": float(alpha[v]),
+                                    "xy": topo.vertices[v].tolist()} for v in np.flatnonzero(bsing)]}
+
+
 def topology_report(topo: Topology) -> dict[str, Any]:
     """Figures of a topology for ``mbtopo topology --report``.
 
@@ -141,22 +185,16 @@ def topology_report(topo: Topology) -> dict[str, Any]:
     (3, [])
     """
     ang = corner_angles(topo)
-    sing = np.flatnonzero(singular_vertices(topo))
-    bsing = boundary_singular_vertices(topo, ang)
+    free, bsing, lists = _singularities(topo, ang)
     reg = regular_corner_mask(topo)
-    nonsing = ~(singular_vertices(topo) | bsing)[topo.blocks]
-    k, _ = _corners_at_vertices(topo, ang)
-    total = boundary_angles(topo, ang)
+    nonsing = ~(free | bsing)[topo.blocks]
     return {
         "valid": not topo.errors(),
         "n_blocks": topo.n_blocks,
         "n_vertices": topo.n_vertices,
         "valence_histogram": valence_histogram(topo),
         "free_valence_histogram": valence_histogram(topo, "free"),
-        "singularities": [{"vertex": int(v), "valence": int(topo.vertex_valence[v]),
-                           "xy": [float(x) for x in topo.vertices[v]]} for v in sing],
-        "boundary_singularities": [{"vertex": int(v), "blocks": int(k[v]), "angle_deg": float(total[v]),
-                                    "xy": [float(x) for x in topo.vertices[v]]} for v in np.flatnonzero(bsing)],
+        **lists,
         "corner_angles_deg": corner_angle_stats(topo),
         "corner_angles_at_non_singular_deg": {"min": float(ang[nonsing].min()), "max": float(ang[nonsing].max())}
         if nonsing.any() else {},
