@@ -73,3 +73,21 @@ def test_penalty_gradient_matches_central_differences() -> None:
         q[idx] -= 2 * h
         num[idx] = (fp - _penalty(q, 0.5, ref)[0]) / (2 * h)
     assert np.allclose(g, num, rtol=1e-6, atol=1e-7)
+
+
+def test_bad_input_is_a_grid_error_naming_it() -> None:
+    from mbtopo.errors import GridError
+
+    xy, cells, fixed = _patch(3, 0.0, 0)
+    with pytest.raises(GridError, match=r"finite \(n, 2\) node coordinates, got shape \(16, 3\)"):
+        untangle_nodes(np.hstack([xy, xy[:, :1]]), cells, fixed)
+    bad = xy.copy()
+    bad[5, 0] = np.nan
+    with pytest.raises(GridError, match="finite"):
+        untangle_nodes(bad, cells, fixed)
+    with pytest.raises(GridError, match=r"node ids in 0\.\.15"):
+        untangle_nodes(xy, cells + 1, fixed)
+    with pytest.raises(GridError, match=r"one entry per node \(16\)"):
+        untangle_nodes(xy, cells, fixed[:-1])
+    with pytest.raises(GridError, match=r"one entry per node \(16\)"):
+        untangle_nodes(xy, cells, fixed, np.full(3, -1))

@@ -19,6 +19,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import minimize
 
+from ..errors import GridError
+
 __all__ = ["untangle_nodes"]
 
 
@@ -90,6 +92,11 @@ def untangle_nodes(xy: np.ndarray, cells: np.ndarray, fixed: np.ndarray,
     folded : int
         Cells still with a corner Jacobian <= 0.
 
+    Raises
+    ------
+    GridError
+        Bad shapes, node ids out of range or non-finite coordinates.
+
     Examples
     --------
     A 3 x 3 patch whose centre node sits outside its cells:
@@ -106,6 +113,12 @@ def untangle_nodes(xy: np.ndarray, cells: np.ndarray, fixed: np.ndarray,
     xy = np.array(xy, dtype=np.float64)
     cells = np.asarray(cells, dtype=np.int64)
     fixed = np.asarray(fixed, dtype=bool)
+    if xy.ndim != 2 or xy.shape[1] != 2 or not np.isfinite(xy).all():
+        raise GridError(f"untangling needs finite (n, 2) node coordinates, got shape {xy.shape}")
+    if cells.ndim != 2 or cells.shape[1] != 4 or (cells.size and (cells.min() < 0 or cells.max() >= len(xy))):
+        raise GridError(f"untangling needs (m, 4) cells with node ids in 0..{len(xy) - 1}")
+    if fixed.shape != (len(xy),) or (anchor is not None and np.shape(anchor) != (len(xy),)):
+        raise GridError(f"fixed (and anchor) must have one entry per node ({len(xy)})")
     cells_of, start = _rings(cells, len(xy))
 
     def folded() -> np.ndarray:
