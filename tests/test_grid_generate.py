@@ -237,12 +237,50 @@ def test_short_wall_normal_sides_named_only_below_the_growth_count() -> None:
 
 
 def test_fold_message_names_a_reflex_block_corner() -> None:
-    """A folded block with a corner above 180 deg says so: the Williams A start's slot-inlet
-    block 6 has one (196.8 deg at the flap vertex F_l, (0.99864, -0.01569)); block 0 none."""
+    """A folded block with a corner above 180 deg says so. A 3 x 3 lattice with its vertex
+    (1, 1) pulled to (1.7, 1.7): the middle block becomes a dart, its corner there
+    360 - acos(-0.42 / 0.58) = 223.6 deg (the sides to (2, 1) and (1, 2)), its neighbours convex. The angle is C_v's (for a wall curve that
+    wraps round a trailing edge the first segment can be 100 deg off the wall's tangent: the
+    Williams A start's block 6 reads 196.8 deg at its flap vertex by first segments, 93.9 by C_v,
+    and names no corner)."""
     from mbtopo.gallery import shapes
     from mbtopo.grid.generate import _reflex_corners
+    from mbtopo.topology import from_blocks
+    from mbtopo.topology.examples import block_grid
 
-    t = shapes.williams("A")
-    note = _reflex_corners(t, 6)
-    assert "corner above 180 deg (196.8 deg at vertex 18 [0.99864, -0.01569])" in note
-    assert _reflex_corners(t, 0) == ""
+    g = block_grid(3, 3, p=6)
+    xy = g.vertices.copy()
+    v = int(np.flatnonzero((xy == [1.0, 1.0]).all(axis=1))[0])
+    xy[v] = (1.7, 1.7)
+    t = from_blocks(g.domain, xy, g.blocks, 6).validate()
+    expect = 360.0 - np.degrees(np.arccos(-0.42 / 0.58))
+    mid = int(np.flatnonzero([v in blk and (xy[blk] >= 1.0).all() for blk in t.blocks])[0])
+    note = _reflex_corners(t, mid)
+    assert f"corner above 180 deg ({expect:.1f} deg at vertex {v} [1.7, 1.7])" in note, note
+    assert all(_reflex_corners(t, b) == "" for b in range(t.n_blocks) if b != mid)
+    assert _reflex_corners(shapes.williams("A"), 6) == ""
+
+
+def test_wall_layer_falls_back_to_vinokur_where_the_gentle_correction_folds() -> None:
+    """A 22-cell line whose TFI first cell is 7 times too small for the wall spacing (what the
+    annealed Williams A at 8000 cells had): the cubic correction folds it (c0 about 6), so the
+    line gets a Vinokur distribution instead: first cell exactly the wall spacing, monotone, the
+    ends and the far end's interval kept."""
+    from mbtopo.grid.distribution import vinokur
+    from mbtopo.grid.walllayer import _redistribute
+
+    h = 1e-5
+    t = vinokur(22, 1.4e-6 / 0.05, 0.1)
+    line = np.column_stack([0.3 + 0.05 * t, 0.2 + 0.0 * t])  # 0.05 long, first cell 1.4e-6
+    a = t[1]
+    assert (h / 0.05 / a - 1.0) / (1.0 - a) ** 2 > 3.0  # the cubic map's c0: out of its range
+    out = _redistribute(line, h, None)
+    d = np.hypot(*np.diff(out, axis=0).T)
+    assert np.all(d > 0) and abs(d[0] - h) <= 1e-9 * h
+    assert np.array_equal(out[0], line[0]) and np.array_equal(out[-1], line[-1])
+    assert np.allclose(out[:, 1], 0.2)
+    assert d[-1] == pytest.approx(np.hypot(*(line[-1] - line[-2])), rel=1e-8)
+    # both ends on walls: each end cell is the spacing
+    out2 = _redistribute(line, h, h)
+    d2 = np.hypot(*np.diff(out2, axis=0).T)
+    assert np.all(d2 > 0) and abs(d2[0] - h) <= 1e-9 * h and abs(d2[-1] - h) <= 1e-9 * h

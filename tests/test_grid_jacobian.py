@@ -126,22 +126,19 @@ def test_williams_positive_jacobian_at_20000_cells(variant: str) -> None:
     assert np.allclose(h, WALL, rtol=0.05), (h.min(), h.max())
 
 
-def _annealed_a() -> mt.topology.Topology:
+@pytest.fixture(scope="module")
+def annealed_a() -> mt.topology.Topology:
     """Williams A annealed as the quick gallery does (1500 trials per curve, seed 0)."""
     return optimise(shapes.williams("A"), Weights(), "anneal", seed=0, trials_per_curve=1500).topology
 
 
-def test_annealed_williams_a_of_the_quick_gallery_at_8000_cells() -> None:
-    """Folded in block 4 (30 of 198 cells, -2.9e-5) until the local untangler also starts from
-    the fallback run's nodes (from the first run's it leaves 3 cells folded)."""
-    jmin, smin = min_jacobian(mt.grid.generate(_annealed_a(), wall_spacing=WALL, max_cells=8000))
+@pytest.mark.parametrize("cells", [8000, 20_000])
+def test_annealed_williams_a_of_the_quick_gallery(annealed_a, cells) -> None:
+    """Measured before the optimisers refused reflex block corners: annealing opened block 4's
+    corner at the main trailing edge to 223 deg (C_v's angle), and 80 of its 490 cells stayed
+    folded at 20 000 cells (-4.4e-5) whatever smoothing and the local untangler did. At 8000
+    cells it was folded (30 of 198 cells) until the untangler also started from the fallback
+    run's nodes. With the reflex guard the widest corner is 161 deg; at 8000 cells a wall line
+    of 22 cells then needed the Vinokur fallback of the wall-layer correction."""
+    jmin, smin = min_jacobian(mt.grid.generate(annealed_a, wall_spacing=WALL, max_cells=cells))
     assert jmin > 0.0 and smin > 0.0, (jmin, smin)
-
-
-@pytest.mark.xfail(strict=True, raises=mt.errors.GridError,
-                   reason="measured: block 4 of the annealed Williams A (a 202 deg corner at the main "
-                          "trailing edge, its curve 15 turning 553 deg in all beside it) keeps 80 of 490 "
-                          "cells folded at 20 000 cells (-4.4e-5; 47 of 504 with 15 000 trials per curve); "
-                          "the local untangler leaves 5-6 of them")
-def test_annealed_williams_a_of_the_quick_gallery_at_20000_cells() -> None:
-    mt.grid.generate(_annealed_a(), wall_spacing=WALL, max_cells=20_000)

@@ -240,3 +240,26 @@ def test_lbfgs_status_says_whether_the_cost_settled() -> None:
     assert done.status == "converged" and done.refreshes < 11
     capped = optimise(two_block_shape(p=10), Weights(), outer_iterations=1)
     assert capped.status == "budget" and capped.refreshes == 2
+
+
+def _reflex(theta0: np.ndarray, theta: np.ndarray) -> np.ndarray:
+    """Corners (C_v's angle, radians) that end at 180 deg or more although they started below
+    it, or that started at or above it and opened further (the optimisers' reflex bound)."""
+    return np.where(theta0 < np.pi, theta >= np.pi, theta > theta0)
+
+
+@pytest.mark.parametrize("method", ["lbfgs", "random", "anneal"])
+@pytest.mark.parametrize("variant", ["A", "B"])
+def test_no_block_corner_is_opened_to_reflex(variant: str, method: str) -> None:
+    # Measured without the guard: annealing Williams A (1500 trials per curve) opened block 4's
+    # corner at the main trailing edge to 223 deg and its grid folded; L-BFGS on Williams B
+    # swung a corner's tangent through 0 deg to 360 and on round to 76 deg (a fold on the way).
+    from mbtopo.gallery import shapes
+    from mbtopo.process import cost
+
+    t = shapes.williams(variant)
+    kw = {} if method == "lbfgs" else {"trials_per_curve": 1500}
+    r = optimise(t, Weights(), method, seed=0, **kw)
+    th0, th = cost(t).corner_theta, cost(r.topology).corner_theta
+    bad = np.flatnonzero(_reflex(th0, th))
+    assert bad.size == 0, [(int(k), float(np.degrees(th0[k])), float(np.degrees(th[k]))) for k in bad]

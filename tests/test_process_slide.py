@@ -27,11 +27,12 @@ def case(request):
     return request.param, t
 
 
-# Measured shortfalls (reported, not hidden): O8 anneal at 1500 trials per curve ends at 0.03551
-# against 0.03509; C3 anneal returns a state in which no vertex slid. (O8 L-BFGS was one before
-# the convergence rule: one hairpin on the TE interior curve, C_t 0.03583 against 0.03527 fixed;
-# with the rule, the default, it ends valid at 0.03558 against 0.03609 fixed.)
-SHORT = {("o8", "anneal"), ("c3", "anneal")}
+# Measured shortfall (reported, not hidden): C3 anneal returns a state in which no vertex slid.
+# (O8 anneal at 1500 trials per curve was one until the optimisers refused reflex corners:
+# 0.03551 sliding against 0.03509 fixed; now 0.03186 against 0.03444. O8 L-BFGS was one before
+# the convergence rule: one hairpin on the TE interior curve, C_t 0.03583 against 0.03527
+# fixed; with the rule, the default, it ends valid at 0.03561 against 0.03609 fixed.)
+SHORT = {("c3", "anneal")}
 
 
 @pytest.mark.parametrize("method", list(RUN))

@@ -247,6 +247,45 @@ int64_t curve_hairpins(const CostModel& m, const double* x, int64_t c) {
   return n;
 }
 
+std::vector<double> reflex_bounds(const CostModel& m, const double* x, const double* etan) {
+  constexpr double kPi = 3.14159265358979323846;
+  std::vector<double> out(m.corners().size(), std::numeric_limits<double>::infinity());
+  for (size_t k = 0; k < out.size(); ++k) {
+    const Corner& kk = m.corners()[k];
+    if (!(kk.target < kPi)) continue;
+    const double th = m.corner_theta(x, kk, etan);
+    out[k] = th < kPi ? kPi : std::nextafter(th, std::numeric_limits<double>::infinity());
+  }
+  return out;
+}
+
+int64_t reflex_violations(const CostModel& m, const double* x, const std::vector<double>& bound, const double* etan,
+                          std::vector<int64_t>* corners) {
+  int64_t n = 0;
+  for (size_t k = 0; k < bound.size(); ++k) {
+    if (!(m.corner_theta(x, m.corners()[k], etan) >= bound[k])) continue;
+    ++n;
+    if (corners != nullptr) corners->push_back(int64_t(k));
+  }
+  return n;
+}
+
+int64_t curve_kinks(const CostModel& m, const double* x, int64_t c) {
+  const int64_t p = m.p();
+  const double* q = x + c * p * 2;
+  int64_t n = 0;
+  for (int64_t j = 1; j + 1 < p; ++j)
+    if (is_kink(q[2 * j] - q[2 * j - 2], q[2 * j + 1] - q[2 * j - 1], q[2 * j + 2] - q[2 * j], q[2 * j + 3] - q[2 * j + 1]))
+      ++n;
+  return n;
+}
+
+int64_t interior_kinks(const CostModel& m, const double* x) {
+  int64_t n = 0;
+  for (int64_t c : m.interior_curves()) n += curve_kinks(m, x, c);
+  return n;
+}
+
 int64_t interior_hairpins(const CostModel& m, const double* x) {
   int64_t n = 0;
   for (int64_t c : m.interior_curves()) n += curve_hairpins(m, x, c);

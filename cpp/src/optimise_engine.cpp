@@ -123,6 +123,7 @@ TrialEngine::TrialEngine(const CostModel& model, const CostWeights& weights, std
   sl.etan = t.end_tangent;
   sl.s = t.vertex_s.empty() ? std::vector<double>(t.nv, 0.0) : t.vertex_s;
   sl.d.assign(t.nv, 0.0);
+  reflex_bound_ = reflex_bounds(m, x.data(), etan());
 }
 
 void TrialEngine::pair_distances(int64_t i, int k, int64_t jlo, int64_t jhi, double* out) const {
@@ -604,14 +605,19 @@ bool TrialEngine::monotone(const double* q) const {
 bool TrialEngine::valid_local() {
   const double* X = x.data();
   moved_shapes();
-  // no new hairpin: along an interior curve, the joints next to the moved points may not turn
-  // back (consecutive segments with a negative dot product) more often than before the move
+  // no new hairpin and no new kink: along an interior curve, the joints next to the moved
+  // points may not turn back (consecutive segments with a negative dot product) nor turn by
+  // more than 45 deg (is_kink) more often than before the move
+  struct Turns {
+    int64_t hairpins = 0, kinks = 0;
+  };
   auto turns = [&](const double* y, int64_t jlo, int64_t jhi) {
-    int64_t n = 0;
+    Turns n;
     for (int64_t j = jlo; j <= jhi; ++j) {
       const double ax = y[2 * j] - y[2 * j - 2], ay = y[2 * j + 1] - y[2 * j - 1];
       const double bx = y[2 * j + 2] - y[2 * j], by = y[2 * j + 3] - y[2 * j + 1];
-      if (ax * bx + ay * by < 0.0) ++n;
+      if (ax * bx + ay * by < 0.0) ++n.hairpins;
+      if (is_kink(ax, ay, bx, by)) ++n.kinks;
     }
     return n;
   };
@@ -627,8 +633,17 @@ bool TrialEngine::valid_local() {
       old[2 * j] = saved ? saved_xy_[size_t(2 * pt_slot_[pt])] : q[2 * j];
       old[2 * j + 1] = saved ? saved_xy_[size_t(2 * pt_slot_[pt] + 1)] : q[2 * j + 1];
     }
-    if (turns(q, jlo, jhi) > turns(old, jlo, jhi)) return false;
+    const Turns now = turns(q, jlo, jhi), before = turns(old, jlo, jhi);
+    if (now.hairpins > before.hairpins || now.kinks > before.kinks) return false;
   }
+  // no block corner opened to its reflex bound: the corners whose angle the moved points (the
+  // three next to a curve end, as the C_v tangent takes them) or a slid vertex's tangents change
+  for (const Range& r : moved_)
+    for (int e = 0; e < 2; ++e) {
+      if ((e == 0 && r.lo > 2) || (e == 1 && r.hi < p_ - 3)) continue;
+      for (int64_t k : m.end_corners(r.c, e))
+        if (m.corner_theta(X, m.corners()[k], etan()) >= reflex_bound_[k]) return false;
+    }
   // sub-quads next to the moved points, and the signed areas of the blocks touched. The ranges
   // of one strip (block, pair of opposite sides) that overlap or touch are checked as one (the
   // same sub-quads once instead of twice when both sides moved, as at a refresh); a range apart

@@ -222,21 +222,23 @@ constexpr int kBlockedCuts = 4;
 
 // The degrees of freedom held at zero for the rest of an outer iteration because they move a
 // curve that takes part in what makes a trial point invalid (a crossing, a folded block or
-// sub-quad, a new hairpin). Without this, one block closing up against a neighbour stops the
-// line search for every other degree of freedom (measured: L-BFGS "converged" at 3.3 times the
+// sub-quad, a new hairpin or kink, a reflex corner). Without this, one block closing up
+// against a neighbour stops the line search for every other degree of freedom (measured: L-BFGS "converged" at 3.3 times the
 // cost random search reaches on a 213-block automatic topology).
 struct Frozen {
   const CostModel& m;
   const Dofs& dofs;
   std::vector<char> held;
-  std::vector<int64_t> point_base, vertex_base, start_hairpins;
+  std::vector<int64_t> point_base, vertex_base, start_hairpins, start_kinks;
   Frozen(const CostModel& model, const Dofs& d, const double* x)
       : m(model), dofs(d), held(size_t(d.n), 0), point_base(size_t(model.nc()), -1),
-        vertex_base(size_t(model.arrays().nv), -1), start_hairpins(size_t(model.nc()), 0) {
+        vertex_base(size_t(model.arrays().nv), -1), start_hairpins(size_t(model.nc()), 0),
+        start_kinks(size_t(model.nc()), 0) {
     int64_t k = 0;
     for (int64_t c : m.interior_curves()) {
       point_base[c] = k++ * (m.p() - 2);
       start_hairpins[c] = curve_hairpins(m, x, c);
+      start_kinks[c] = curve_kinks(m, x, c);
     }
     k = 0;
     for (int64_t v : m.free_vertices()) vertex_base[v] = d.n_point + 2 * k++;
@@ -246,24 +248,53 @@ struct Frozen {
     held[i] = 1;
     return 1;
   }
-  // Holds every dof that moves a point of an offending curve at the invalid point xbad;
-  // returns how many dofs were newly held.
-  int64_t freeze_offending(const std::vector<double>& xbad) {
-    std::vector<int64_t> curves = invalid_curves(m, xbad.data());
-    for (int64_t c : m.interior_curves())
-      if (curve_hairpins(m, xbad.data(), c) > start_hairpins[c]) curves.push_back(c);
-    const TopologyArrays& t = m.arrays();
+  // Holds every dof that moves a point of curve c.
+  int64_t hold_curve(int64_t c) {
     int64_t added = 0;
-    for (int64_t c : curves) {
+    if (point_base[c] >= 0)
+      for (int64_t j = 0; j + 2 < m.p(); ++j) added += mark(point_base[c] + j);
+    for (int e = 0; e < 2; ++e) added += hold_vertex(m.arrays().curve_ends[2 * c + e]);
+    return added;
+  }
+  int64_t hold_vertex(int64_t v) {
+    int64_t added = 0;
+    if (vertex_base[v] >= 0) added += mark(vertex_base[v]) + mark(vertex_base[v] + 1);
+    if (m.slide_index(v) >= 0) added += mark(dofs.n_slide0 + m.slide_index(v));
+    return added;
+  }
+  // Holds the dofs that set corner k's angle: its vertex and the two points next to it on
+  // each of its curves (what the C_v tangent takes).
+  int64_t hold_corner(int64_t k) {
+    const Corner& kk = m.corners()[size_t(k)];
+    const int64_t p = m.p();
+    int64_t added = 0;
+    for (int side = 0; side < 2; ++side) {
+      const int64_t c = side ? kk.c_in : kk.c_out;
+      const bool start = side ? kk.in_start : kk.out_start;
       if (point_base[c] >= 0)
-        for (int64_t j = 0; j + 2 < m.p(); ++j) added += mark(point_base[c] + j);
-      for (int e = 0; e < 2; ++e) {
-        const int64_t v = t.curve_ends[2 * c + e];
-        if (vertex_base[v] >= 0) added += mark(vertex_base[v]) + mark(vertex_base[v] + 1);
-        if (m.slide_index(v) >= 0) added += mark(dofs.n_slide0 + m.slide_index(v));
-      }
+        for (int64_t j : {int64_t(1), int64_t(2)}) added += mark(point_base[c] + (start ? j : p - 1 - j) - 1);
+      added += hold_vertex(m.arrays().curve_ends[2 * c + (start ? 0 : 1)]);
     }
     return added;
+  }
+  // Holds the dofs of what makes the trial point xbad invalid: every dof that moves a point of
+  // an offending curve (a crossing, a folded block or sub-quad, a new hairpin or kink), and
+  // for a corner opened to its reflex bound the dofs next to it (its whole curves once those
+  // are held already: the curves' other points can turn the C_v tangent too). Returns how
+  // many dofs were newly held.
+  int64_t freeze_offending(const std::vector<double>& xbad, const std::vector<double>& reflex_bound, const double* etan) {
+    std::vector<int64_t> curves = invalid_curves(m, xbad.data()), corners;
+    for (int64_t c : m.interior_curves())
+      if (curve_hairpins(m, xbad.data(), c) > start_hairpins[c] || curve_kinks(m, xbad.data(), c) > start_kinks[c])
+        curves.push_back(c);
+    int64_t added = 0;
+    for (int64_t c : curves) added += hold_curve(c);
+    reflex_violations(m, xbad.data(), reflex_bound, etan, &corners);
+    int64_t near = 0;
+    for (int64_t k : corners) near += hold_corner(k);
+    if (near == 0)
+      for (int64_t k : corners) added += hold_curve(m.corners()[size_t(k)].c_out) + hold_curve(m.corners()[size_t(k)].c_in);
+    return added + near;
   }
   void apply(std::vector<double>& g) const {
     for (size_t i = 0; i < g.size(); ++i)
@@ -308,8 +339,11 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
     for (int64_t c : model.interior_curves()) hmin = std::min(hmin, e.spacing[c]);
     z.assign(dofs.n, 0.0);
     dofs.apply(z, x, &st);
-    // a step may not add hairpins to interior curves (the local test of the trial engine)
-    const int64_t hairpins_allowed = interior_hairpins(model, x.data());
+    // a step may not add hairpins or kinks to interior curves (the local test of the trial engine)
+    const int64_t hairpins_allowed = interior_hairpins(model, x.data()), kinks_allowed = interior_kinks(model, x.data());
+    // nor open a block corner to its reflex bound
+    const std::vector<double> reflex_bound = reflex_bounds(model, x.data(), sliding ? etan_of(st) : nullptr);
+    std::vector<double> etan_bad;
     double f = model.gradient(x.data(), w, e.abar, e.bbar, eps, gx.data(), sliding ? etan_of(st) : nullptr);
     const double fscale = 1.0 / std::max(std::fabs(f), 1e-300);
     dofs.pull_back(gx, gz, z);
@@ -362,9 +396,12 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
         for (size_t i = 0; i < zt.size(); ++i) zt[i] += step * dir[i];
         dofs.project(zt);
         dofs.apply(zt, xt, &st);
-        if (!is_valid(model, xt.data()) || interior_hairpins(model, xt.data()) > hairpins_allowed) {
+        if (!is_valid(model, xt.data()) || interior_hairpins(model, xt.data()) > hairpins_allowed ||
+            interior_kinks(model, xt.data()) > kinks_allowed ||
+            reflex_violations(model, xt.data(), reflex_bound, sliding ? etan_of(st) : nullptr) > 0) {
           ++n_invalid;
           xbad = xt;
+          etan_bad = st.etan;
           continue;
         }
         ft = model.gradient(xt.data(), w, e.abar, e.bbar, eps, gx.data(), sliding ? etan_of(st) : nullptr);
@@ -375,7 +412,8 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
       }
       // blocked by validity: hold what the invalid trial point moved into trouble, restart the
       // memory and go on with the other degrees of freedom
-      const bool refrozen = n_invalid > 0 && (!found || cut_used >= kBlockedCuts) && frozen.freeze_offending(xbad) > 0;
+      const bool refrozen = n_invalid > 0 && (!found || cut_used >= kBlockedCuts) &&
+                           frozen.freeze_offending(xbad, reflex_bound, sliding && !etan_bad.empty() ? etan_bad.data() : nullptr) > 0;
       if (refrozen) {
         S.clear(); Y.clear(); R.clear();
         frozen.apply(gz);

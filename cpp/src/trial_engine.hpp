@@ -124,6 +124,7 @@ class TrialEngine {
   std::vector<double> vwt_;      // p: 1 - k/(p-1), the share of a vertex move at point k from it
   std::vector<double> seg_;      // nc*(p-1): current segment lengths of every curve
   std::vector<double> new_seg_;  // per moved slot, p-1: segment lengths after the move (moved_length)
+  std::vector<double> reflex_bound_;  // per corner: the angle no move may take it to (reflex_bounds)
   std::vector<double> hair_buf_;         // 2p: one curve's points before the move (valid_local)
   std::vector<double> cos2_;  // cos^2 section weights, [(w - 1) * (p + 1) + |j - j_c|]
   void pair_distances(int64_t i, int k, int64_t jlo, int64_t jhi, double* out) const;

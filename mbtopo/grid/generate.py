@@ -183,9 +183,16 @@ def _short_wall_normal_sides(topo: Topology, counts: np.ndarray, block: int,
 
 def _reflex_corners(topo: Topology, block: int) -> str:
     """A note on the block's corners above 180 deg (a Coons patch folds next to them), or ''."""
+    from ..process import cost
     from ..topology.report import corner_angles
 
+    # C_v's angle (the curve tangent, the exact wall tangent) where the cost has the corner:
+    # what the grid's edges leave the corner along; the first segments of a wall curve that
+    # wraps round a trailing edge can be 100 deg off it
     ang = corner_angles(topo)[block]
+    cb = cost(topo)
+    on = np.asarray(cb.corner_block) == block
+    ang[np.asarray(cb.corner_index)[on]] = np.degrees(np.asarray(cb.corner_theta)[on])
     bad = [(int(topo.blocks[block, k]), float(ang[k])) for k in range(4) if ang[k] > 180.0]
     if not bad:
         return ""

@@ -45,13 +45,42 @@ def _redistribute(line: np.ndarray, h0: float, h1: float | None) -> np.ndarray:
         c0, c1 = np.linalg.solve(m, [d0 - a, 1.0 - d1 - b])
     f = t + c0 * t * (1 - t) ** 2 - c1 * t * t * (1 - t)
     if not np.all(np.diff(f) > 0):
-        raise GridError(f"cannot re-distribute a grid line of {n} cells to a first cell of {h0:.6g} "
-                        f"(correction factors {c0:.3g}, {c1:.3g} fold it); add cells to this line")
+        # the TFI spacing is too far from the wall spacing for a gentle correction (it folds
+        # for c outside (-1, 3)): a fresh Vinokur distribution instead, with the wall spacing
+        # at the wall and the line's own last interval (or the other wall's) at the far end
+        f = _vinokur_line(n, d0, min(h1 / length, cap) if h1 is not None else 1.0 - t[-2])
+        if f is None:
+            raise GridError(f"cannot re-distribute a grid line of {n} cells to a first cell of {h0:.6g} "
+                            f"(correction factors {c0:.3g}, {c1:.3g} fold it, and no Vinokur "
+                            f"distribution gives it); add cells to this line")
     f[0], f[-1] = 0.0, 1.0
     q = f * length
     out = np.column_stack([np.interp(q, s, line[:, 0]), np.interp(q, s, line[:, 1])])
     out[0], out[-1] = line[0], line[-1]
     return out
+
+
+def _vinokur_line(n: int, d0: float, d1: float) -> np.ndarray | None:
+    """Two-sided Vinokur nodes on [0, 1] whose first interval is ``d0`` and last ``d1`` (both
+    normalised, to 1e-10 relative), or None if there are none.
+
+    Vinokur prescribes end slopes, not intervals: both slopes are corrected by the ratio of
+    the wanted to the obtained interval until the intervals match."""
+    from .distribution import vinokur
+
+    s0, s1 = d0, float(np.clip(d1, 1e-12, 0.999))
+    d1 = s1
+    try:
+        for _ in range(100):
+            f = vinokur(n, s0, s1)
+            e0, e1 = f[1], 1.0 - f[-2]
+            if abs(e0 - d0) <= 1e-10 * d0 and abs(e1 - d1) <= 1e-10 * d1:
+                return f if np.all(np.diff(f) > 0) else None
+            s0 = float(np.clip(s0 * d0 / e0, 1e-15, 0.999))
+            s1 = float(np.clip(s1 * d1 / e1, 1e-15, 0.999))
+    except GridError:
+        return None
+    return None
 
 
 def enforce_wall_spacing(grid: MultiBlockGrid, wall_spacing: float) -> MultiBlockGrid:
@@ -86,9 +115,14 @@ def enforce_wall_spacing(grid: MultiBlockGrid, wall_spacing: float) -> MultiBloc
             h0 = wall_spacing if lo in sides else None
             h1 = wall_spacing if hi in sides else None
             for i in range(1, rows.shape[0] - 1):
-                if h0 is None:
-                    assert h1 is not None
-                    rows[i, ::-1] = _redistribute(rows[i, ::-1], h1, None)
-                else:
-                    rows[i, :] = _redistribute(rows[i, :], h0, h1)
+                try:
+                    if h0 is None:
+                        assert h1 is not None
+                        rows[i, ::-1] = _redistribute(rows[i, ::-1], h1, None)
+                    else:
+                        rows[i, :] = _redistribute(rows[i, :], h0, h1)
+                except GridError as exc:
+                    along = "j" if lo == 0 else "i"
+                    raise GridError(f"block {b}, grid line {along} at {'i' if lo == 0 else 'j'} = {i} "
+                                    f"(off wall side {lo if h0 is not None else hi}): {exc}") from None
     return MultiBlockGrid(blocks, grid.node_ids, grid.interfaces, grid.patches)

@@ -2,6 +2,7 @@
 // Validity of a processed topology: no crossing curves, no folded block, positive sub-quads.
 #pragma once
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -70,6 +71,29 @@ bool is_valid(const CostModel& m, const double* x);
 std::vector<int64_t> invalid_curves(const CostModel& m, const double* x);
 // Consecutive segments of curve c with a negative dot product (a hairpin).
 int64_t curve_hairpins(const CostModel& m, const double* x, int64_t c);
+// The angle (as C_v measures it: corner_theta, with the exact tangents etan if given) each
+// corner of CostModel::corners() may not reach, from the corners at x (the start of a run):
+// 180 deg for a corner whose target is below 180 deg, its angle at x if it is already reflex
+// there (it may open no further), +inf for a corner whose target is 180 deg or more. A Coons
+// patch folds next to a reflex corner and elliptic smoothing cannot open it (the corner node
+// is fixed or shared), so the optimisers refuse any move that takes a corner to its bound.
+std::vector<double> reflex_bounds(const CostModel& m, const double* x, const double* etan);
+// The corners at x at or beyond their bound; with `corners`, their indices are appended.
+int64_t reflex_violations(const CostModel& m, const double* x, const std::vector<double>& bound, const double* etan,
+                          std::vector<int64_t>* corners = nullptr);
+// A kink: a joint of a curve where the next segment turns by more than 45 deg from the last
+// (segments a and b). Grid lines that follow a curve through kinks fold: annealing the
+// Williams sections made their slot curves meander, joint after joint turning just under the
+// hairpin limit (90 deg), and the grids of those blocks folded (docs/cost-function.md).
+inline bool is_kink(double ax, double ay, double bx, double by) {
+  const double d = ax * bx + ay * by;  // d < cos45 |a| |b|, without the square root
+  return d < 0.0 || 2.0 * d * d < (ax * ax + ay * ay) * (bx * bx + by * by);
+}
+// Kinks of curve c.
+int64_t curve_kinks(const CostModel& m, const double* x, int64_t c);
+// Kinks on interior curves (exterior curves never move). Optimisers refuse any step that makes
+// this larger than at the start, as for hairpins.
+int64_t interior_kinks(const CostModel& m, const double* x);
 // Consecutive segments with a negative dot product, on interior curves only (exterior curves
 // never move). Optimisers refuse any step that makes this larger than at the start.
 int64_t interior_hairpins(const CostModel& m, const double* x);
