@@ -82,7 +82,7 @@ CurveTerm CostModel::curve_term(const double* x, int64_t i, double abar, double 
   return r;
 }
 
-double CostModel::corner_theta(const double* x, const Corner& k, const double* etan) const {
+void CostModel::corner_turn(const double* x, const Corner& k, const double* etan, double& cross, double& dot) const {
   const int64_t p = t_.p;
   double ux, uy, wx, wy;
   if (k.out_exact) {
@@ -97,7 +97,14 @@ double CostModel::corner_theta(const double* x, const Corner& k, const double* e
   } else {
     end_tangent(x + k.c_in * p * 2, p, k.in_start, wx, wy);
   }
-  double th = std::atan2(ux * wy - uy * wx, ux * wx + uy * wy);
+  cross = ux * wy - uy * wx;
+  dot = ux * wx + uy * wy;
+}
+
+double CostModel::corner_theta(const double* x, const Corner& k, const double* etan) const {
+  double cross, dot;
+  corner_turn(x, k, etan, cross, dot);
+  double th = std::atan2(cross, dot);
   if (th < 0.0) th += 2.0 * kPi;
   return th;
 }

@@ -259,11 +259,23 @@ std::vector<double> reflex_bounds(const CostModel& m, const double* x, const dou
   return out;
 }
 
+bool corner_at_bound(const CostModel& m, const double* x, const Corner& k, double bound, const double* etan) {
+  constexpr double kPi = 3.14159265358979323846;
+  if (bound == std::numeric_limits<double>::infinity()) return false;
+  if (bound != kPi) return m.corner_theta(x, k, etan) >= bound;
+  // theta = atan2(cross, dot), taken into [0, 2 pi), is at least pi exactly when atan2 is
+  // negative (not -0) or pi: cross < 0, or cross = +-0 with dot < 0 or dot = -0 (NaN: never)
+  double cross, dot;
+  m.corner_turn(x, k, etan, cross, dot);
+  if (cross < 0.0) return true;
+  return cross == 0.0 && (dot < 0.0 || (dot == 0.0 && std::signbit(dot)));
+}
+
 int64_t reflex_violations(const CostModel& m, const double* x, const std::vector<double>& bound, const double* etan,
                           std::vector<int64_t>* corners) {
   int64_t n = 0;
   for (size_t k = 0; k < bound.size(); ++k) {
-    if (!(m.corner_theta(x, m.corners()[k], etan) >= bound[k])) continue;
+    if (!corner_at_bound(m, x, m.corners()[k], bound[k], etan)) continue;
     ++n;
     if (corners != nullptr) corners->push_back(int64_t(k));
   }

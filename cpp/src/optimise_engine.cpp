@@ -642,7 +642,7 @@ bool TrialEngine::valid_local() {
     for (int e = 0; e < 2; ++e) {
       if ((e == 0 && r.lo > 2) || (e == 1 && r.hi < p_ - 3)) continue;
       for (int64_t k : m.end_corners(r.c, e))
-        if (m.corner_theta(X, m.corners()[k], etan()) >= reflex_bound_[k]) return false;
+        if (corner_at_bound(m, X, m.corners()[k], reflex_bound_[k], etan())) return false;
     }
   // sub-quads next to the moved points, and the signed areas of the blocks touched. The ranges
   // of one strip (block, pair of opposite sides) that overlap or touch are checked as one (the

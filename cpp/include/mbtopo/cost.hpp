@@ -136,6 +136,9 @@ class CostModel {
   // With etan non-null (nc*2*2, as TopologyArrays::end_tangent) the exact tangents of exterior
   // sides are read from it instead of the corner (their values after boundary vertices slid).
   double corner_theta(const double* x, const Corner& k, const double* etan) const;
+  // The cross and dot products of corner_theta's two tangents (out, then in): theta is
+  // atan2(cross, dot) taken into [0, 2 pi).
+  void corner_turn(const double* x, const Corner& k, const double* etan, double& cross, double& dot) const;
   // |theta - target|^1.1 in the chosen unit; eps > 0 smooths the cusp: (d^2+eps^2)^0.55 - eps^1.1.
   double corner_cost(double theta, double target, bool degrees, double eps) const;
 

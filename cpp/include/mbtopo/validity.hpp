@@ -78,6 +78,9 @@ int64_t curve_hairpins(const CostModel& m, const double* x, int64_t c);
 // patch folds next to a reflex corner and elliptic smoothing cannot open it (the corner node
 // is fixed or shared), so the optimisers refuse any move that takes a corner to its bound.
 std::vector<double> reflex_bounds(const CostModel& m, const double* x, const double* etan);
+// Whether corner k's angle at x is at or beyond its bound (as reflex_bounds gives it): for
+// the bound 180 deg from the sign of the tangents' cross product, without the arctangent.
+bool corner_at_bound(const CostModel& m, const double* x, const Corner& k, double bound, const double* etan);
 // The corners at x at or beyond their bound; with `corners`, their indices are appended.
 int64_t reflex_violations(const CostModel& m, const double* x, const std::vector<double>& bound, const double* etan,
                           std::vector<int64_t>* corners = nullptr);
