@@ -7,7 +7,10 @@ produces (``run_gallery(quick=True)``; ``--full`` for the paper's trial counts),
 wrapping ``mbtopo.gallery.record.process_run``. Each is gridded with
 ``mbtopo.grid.generate(wall_spacing=1e-5, max_cells=...)`` at 8000 and 20 000 cells and one
 line is printed per grid: ``ok`` with the least corner Jacobian and sine, or the start of the
-``GridError``. Figures in docs/grid.md ("Issue 6 Must show, session 5").
+``GridError``. ``--smoothing`` also compares each grid with its TFI grid (the same intervals,
+before smoothing): the minimum Jacobian and scaled Jacobian (``quality``) must not fall and the
+worst orthogonality (``max_orthogonality_deg``) must not grow; a line says which did. Figures in
+docs/grid.md ("Issue 6 Must show", sessions 5 and 6).
 Run with ``python benchmarks/grid_validity_sweep.py auto|gallery`` (never by the tests).
 """
 
@@ -29,8 +32,38 @@ from mbtopo.grid.quality import corner_jacobians  # noqa: E402
 CELLS = (8000, 20_000)
 
 
-def check(name: str, topo) -> int:
-    """Grid ``topo`` at each of ``CELLS``; print one line each; the number that failed."""
+def _smoothing(topo, cells: int, g) -> str:
+    """How the smoothed grid ``g`` compares with the TFI grid of the same intervals, by the
+    rules of tests/test_grid_smooth_gallery.py: the minimum Jacobian and scaled Jacobian
+    (``quality``) may not fall, the worst orthogonality (largest abs(angle - 90) at a node) over
+    the nodes the smoother moves must fall, and where the overall worst does not fall it must be
+    at a node the smoother cannot move."""
+    from test_grid_smooth_gallery import _movable, _worst
+
+    from mbtopo.grid import algebraic_grid, assign_intervals, quality
+    from mbtopo.grid.walllayer import enforce_wall_spacing
+
+    n = assign_intervals(topo, max_cells=cells, wall_spacing=1e-5)
+    g0 = enforce_wall_spacing(algebraic_grid(topo, n, 1e-5), 1e-5)
+    q0, q1 = quality(g0), quality(g)
+    worse = [k for k in ("min_jacobian", "min_scaled_jacobian") if q1[k] < q0[k]]
+    mov = _movable(g0)
+    (m0, _), (m1, _) = _worst(g0, mov), _worst(g, mov)
+    (w0, _), (w1, node) = _worst(g0), _worst(g)
+    if not m1 < m0:
+        worse.append("worst over the moved nodes")
+    if w1 >= w0 and mov[node]:
+        worse.append("overall worst, at a moved node")
+    return (f"; smoothing: min Jacobian {q0['min_jacobian']:.2e} -> {q1['min_jacobian']:.2e}, scaled "
+            f"{q0['min_scaled_jacobian']:.2e} -> {q1['min_scaled_jacobian']:.2e}, worst orthogonality "
+            f"over the moved nodes {m0:.3f} -> {m1:.3f}, overall {w0:.3f} -> {w1:.3f} deg"
+            + (" (at a fixed node)" if w1 >= w0 else "")
+            + (f", WORSE: {', '.join(worse)}" if worse else ", none worse"))
+
+
+def check(name: str, topo, smoothing: bool = False) -> int:
+    """Grid ``topo`` at each of ``CELLS``; print one line each; the number that failed (folded
+    or, with ``smoothing``, worse than its TFI grid)."""
     bad = 0
     for cells in CELLS:
         t0 = time.process_time()
@@ -39,6 +72,9 @@ def check(name: str, topo) -> int:
             jac = [corner_jacobians(x) for x in g.blocks]
             r = (f"ok, least corner Jacobian {min(float(j.min()) for j, _ in jac):.2e}, "
                  f"sine {min(float(s.min()) for _, s in jac):.2e}")
+            if smoothing:
+                r += _smoothing(topo, cells, g)
+                bad += "WORSE" in r
         except GridError as exc:
             r, bad = f"FOLDED {str(exc)[:150]}", bad + 1
         print(f"{name} | {cells} | {r} | {time.process_time() - t0:.1f} s CPU", flush=True)
@@ -93,10 +129,13 @@ def main() -> None:
     ap.add_argument("--full", action="store_true", help="the gallery with the paper's trial counts")
     ap.add_argument("--cleanup", default="none", choices=["none", "valence", "blocks"],
                     help="generate(cleanup=...) for the automatic topologies")
+    ap.add_argument("--smoothing", action="store_true",
+                    help="also compare each grid with its TFI grid (Jacobians, worst orthogonality)")
     a = ap.parse_args()
     topos = automatic(a.cleanup) if a.what == "auto" else gallery(quick=not a.full)
-    bad = sum(check(name, t) for name, t in topos)
-    print(f"{len(topos) * len(CELLS) - bad} of {len(topos) * len(CELLS)} grids valid")
+    bad = sum(check(name, t, a.smoothing) for name, t in topos)
+    what = "valid and no worse than TFI" if a.smoothing else "valid"
+    print(f"{len(topos) * len(CELLS) - bad} of {len(topos) * len(CELLS)} grids {what}")
 
 
 if __name__ == "__main__":

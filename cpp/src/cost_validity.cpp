@@ -215,6 +215,7 @@ Diagnostics diagnose(const CostModel& m, const double* x) {
   const int64_t p = m.p();
   d.crossings = count_crossings(m, x, false);
   for (int64_t c = 0; c < m.nc(); ++c) d.hairpins += curve_hairpins(m, x, c);
+  d.kinks = interior_kinks(m, x);
   d.min_block_area = std::numeric_limits<double>::infinity();
   d.min_subquad_area = std::numeric_limits<double>::infinity();
   for (int64_t b = 0; b < m.arrays().nb; ++b) {

@@ -37,7 +37,8 @@ class Result:
         CPU time of the calling thread during the kernel call: the kernel is single-threaded
         and runs in that thread, so this is its time on one core, free of other jobs' load.
     diagnostics : dict
-        ``crossings``, ``hairpins``, ``min_block_area``, ``min_subquad_area`` of the result, and
+        ``crossings``, ``hairpins``, ``kinks``, ``min_block_area``, ``min_subquad_area`` of the
+        result (:func:`mbtopo.process.optimise.diagnostics`), and
         where the minima are: ``min_block``, ``min_subquad_block``, ``min_subquad_side`` (0 for
         the sides 0/2 strip, 1 for 1/3).
     """
@@ -80,5 +81,5 @@ class Result:
                 lines.append(f"|angle - 90| {label:<9s} mean {dev.mean():.2f}  max {dev.max():.2f} deg")
         lines.append(f"{self.method}: {self.status}, {self.trials} trials, {self.accepted} accepted, "
                      f"{self.seconds:.3f} s; crossings {self.diagnostics['crossings']}, "
-                     f"hairpins {self.diagnostics['hairpins']}")
+                     f"hairpins {self.diagnostics['hairpins']}, kinks {self.diagnostics['kinks']}")
         return "\n".join(lines)
