@@ -7,9 +7,12 @@ produces (``run_gallery(quick=True)``; ``--full`` for the paper's trial counts),
 wrapping ``mbtopo.gallery.record.process_run``. Each is gridded with
 ``mbtopo.grid.generate(wall_spacing=1e-5, max_cells=...)`` at 8000 and 20 000 cells and one
 line is printed per grid: ``ok`` with the least corner Jacobian and sine, or the start of the
-``GridError``. ``--smoothing`` also compares each grid with its TFI grid (the same intervals,
+``GridError``, and the largest distance between coincident interface nodes over the grid's
+extent (``UNMATCHED`` above 1e-12). ``--smoothing`` also compares each grid with its TFI grid (the same intervals,
 before smoothing): the minimum Jacobian and scaled Jacobian (``quality``) must not fall and the
-worst orthogonality (``max_orthogonality_deg``) must not grow; a line says which did. Figures in
+worst orthogonality must improve over the nodes the smoother moves (where the overall worst
+does not, it must be at a node it cannot move), and the first-cell heights must be within 5 %
+of the wall spacing; a line says what failed. Figures in
 docs/grid.md ("Issue 6 Must show", sessions 5 and 6).
 Run with ``python benchmarks/grid_validity_sweep.py auto|gallery`` (never by the tests).
 """
@@ -25,6 +28,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 
+import numpy as np  # noqa: E402
+
 from mbtopo.errors import GridError  # noqa: E402
 from mbtopo.grid import generate as grid  # noqa: E402
 from mbtopo.grid.quality import corner_jacobians  # noqa: E402
@@ -37,7 +42,8 @@ def _smoothing(topo, cells: int, g) -> str:
     rules of tests/test_grid_smooth_gallery.py: the minimum Jacobian and scaled Jacobian
     (``quality``) may not fall, the worst orthogonality (largest abs(angle - 90) at a node) over
     the nodes the smoother moves must fall, and where the overall worst does not fall it must be
-    at a node the smoother cannot move."""
+    at a node the smoother cannot move; the first-cell height along every grid line leaving a
+    wall must be within 5 % of the wall spacing."""
     from test_grid_smooth_gallery import _movable, _worst
 
     from mbtopo.grid import algebraic_grid, assign_intervals, quality
@@ -54,10 +60,14 @@ def _smoothing(topo, cells: int, g) -> str:
         worse.append("worst over the moved nodes")
     if w1 >= w0 and mov[node]:
         worse.append("overall worst, at a moved node")
+    h = (q1["min_wall_height"] / 1e-5, q1["max_wall_height"] / 1e-5)  # NaN without walls
+    if h[0] < 0.95 or h[1] > 1.05:
+        worse.append("wall spacing off by more than 5 %")
     return (f"; smoothing: min Jacobian {q0['min_jacobian']:.2e} -> {q1['min_jacobian']:.2e}, scaled "
             f"{q0['min_scaled_jacobian']:.2e} -> {q1['min_scaled_jacobian']:.2e}, worst orthogonality "
             f"over the moved nodes {m0:.3f} -> {m1:.3f}, overall {w0:.3f} -> {w1:.3f} deg"
             + (" (at a fixed node)" if w1 >= w0 else "")
+            + ("" if h[0] != h[0] else f", first-cell heights {h[0]:.6f}-{h[1]:.6f} of 1e-5")
             + (f", WORSE: {', '.join(worse)}" if worse else ", none worse"))
 
 
@@ -72,6 +82,9 @@ def check(name: str, topo, smoothing: bool = False) -> int:
             jac = [corner_jacobians(x) for x in g.blocks]
             r = (f"ok, least corner Jacobian {min(float(j.min()) for j, _ in jac):.2e}, "
                  f"sine {min(float(s.min()) for _, s in jac):.2e}")
+            mis = g.interface_mismatch() / float(np.ptp(g.nodes(), axis=0).max())
+            r += f", interfaces {mis:.1e}" + ("" if mis <= 1e-12 else " UNMATCHED")
+            bad += mis > 1e-12
             if smoothing:
                 r += _smoothing(topo, cells, g)
                 bad += "WORSE" in r

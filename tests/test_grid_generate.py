@@ -284,3 +284,65 @@ def test_wall_layer_falls_back_to_vinokur_where_the_gentle_correction_folds() ->
     out2 = _redistribute(line, h, h)
     d2 = np.hypot(*np.diff(out2, axis=0).T)
     assert np.all(d2 > 0) and abs(d2[0] - h) <= 1e-9 * h and abs(d2[-1] - h) <= 1e-9 * h
+
+
+def test_interior_curve_nodes_keep_the_end_intervals_of_their_distribution() -> None:
+    """Interval assignment measures an interior curve by its polyline; the grid's edge is the
+    spline through it, longer where it bends. Given the polyline's length, spline_nodes keeps
+    the first and last intervals at t[1] L and (1 - t[-2]) L (the wall spacing, on a wall
+    line); without it they stretch with the spline (0.7 % on this quarter circle of 5 points,
+    5.3 % on the annealed Williams A slot curve)."""
+    from mbtopo.grid.distribution import cluster
+    from mbtopo.grid.edges import spline_nodes
+
+    th = np.linspace(0.0, np.pi / 2, 5)
+    pts = np.column_stack([np.cos(th), np.sin(th)])
+    length = float(np.hypot(*np.diff(pts, axis=0).T).sum())
+    t = cluster(20, 1e-3, 2e-3)
+
+    def ends(q: np.ndarray) -> np.ndarray:
+        d = np.hypot(*np.diff(q, axis=0).T)
+        return np.array([d[0] / (1e-3 * length), d[-1] / (2e-3 * length)])
+
+    kept = ends(spline_nodes(pts, t, length=length))
+    assert np.all(np.abs(kept - 1.0) < 1e-3), kept
+    assert np.all(ends(spline_nodes(pts, t)) > 1.005)
+    q = spline_nodes(pts, t, length=length)
+    assert np.all(np.diff(np.unwrap(np.arctan2(q[:, 1], q[:, 0]))) > 0)  # still in order
+    assert np.array_equal(q[0], pts[0]) and np.array_equal(q[-1], pts[-1])
+
+
+def _l_shaped_body():  # type: ignore[no-untyped-def]
+    """An L-shaped body in a box: its inner corner (0.5, 0.5) is a 90 deg corner of the flow
+    domain, one block with two wall sides (automatic topology, p = 10)."""
+    from mbtopo.geometry import Domain, Loop
+    from mbtopo.topology import generate as autotopo
+
+    corners = np.array([(0, 0), (2, 0), (2, 1), (1, 1), (1, 2), (0, 2)], dtype=float) * 0.5
+    s = np.linspace(0.0, 1.0, 8, endpoint=False)[:, None]
+    pts = np.vstack([a + (b - a) * s for a, b in zip(corners, np.roll(corners, -1, axis=0))])
+    return autotopo(Domain.with_farfield([Loop("ell", pts, kind="element")], "box:4"), p=10)
+
+
+def test_two_wall_block_corner_takes_the_wall_spacing_on_both_walls() -> None:
+    """Rule 1c: the two wall curves that are adjacent sides of the block in the L's inner
+    corner are each the other's wall-normal line, so both take the wall spacing there. Without
+    the rule (measured) their first interval at the corner is 0.031, uniform, against 1e-4 (and
+    at these settings the grid folds elsewhere, block 4 near (1.87, 1.90), with the cell counts
+    the rule changes)."""
+    from mbtopo.grid.spacing import wall_locked_ends
+
+    t = _l_shaped_body()
+    v = int(np.argmin(np.hypot(*(t.vertices - [0.5, 0.5]).T)))
+    at_v = [c for c in range(t.n_curves) if v in t.curve_ends(c) and t.curve_kind(c) == "exterior"]
+    assert len(at_v) == 2
+    locked = wall_locked_ends(t)
+    assert all(locked[c, t.curve_ends(c).index(v)] for c in at_v)
+    g = generate(t, wall_spacing=1e-4, max_cells=4000)
+    assert min(float(corner_jacobians(x)[0].min()) for x in g.blocks) > 0.0
+    for c in at_v:  # each wall's first interval at the corner is the wall spacing
+        b = next(b for b, _ in t.curve_blocks(c))
+        side = next(k for k, (cc, _) in enumerate(t.block_sides(b)) if cc == c)
+        w = side_slice(g.blocks[b], side)
+        end = w[[0, 1]] if np.allclose(w[0], t.vertices[v]) else w[[-1, -2]]
+        assert np.allclose(end[0], t.vertices[v]) and np.hypot(*(end[1] - end[0])) == pytest.approx(1e-4, rel=1e-6)

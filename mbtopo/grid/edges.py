@@ -20,7 +20,7 @@ if TYPE_CHECKING:
 __all__ = ["spline_nodes", "curve_nodes"]
 
 
-def spline_nodes(points: np.ndarray, t: np.ndarray, *,
+def spline_nodes(points: np.ndarray, t: np.ndarray, *, length: float | None = None,
                  samples: int = constants.SPLINE_ARCLENGTH_SAMPLES) -> np.ndarray:
     """Nodes at normalised arclengths ``t`` on a chord-length cubic spline through ``points``.
 
@@ -30,6 +30,13 @@ def spline_nodes(points: np.ndarray, t: np.ndarray, *,
         The polyline; the spline passes through every point (not-a-knot ends).
     t : ndarray, shape (m,)
         Increasing normalised arclength from 0 to 1.
+    length : float, optional
+        The length ``t`` was laid out for (the polyline's, as interval assignment measures
+        curves). Given, the first and last intervals keep their lengths ``t[1] * length`` and
+        ``(1 - t[-2]) * length`` on the spline, which is longer than its polyline where the
+        curve bends (by 5 % on the annealed Williams slot curve, where the first cell then missed
+        the wall spacing by as much): t is re-mapped by ``F(t) = t + c0 t (1 - t)^2 - c1 t^2
+        (1 - t)`` (as the wall layer does), kept only if F is increasing.
     samples : int
         Samples per segment used to measure the spline's arclength.
 
@@ -59,12 +66,29 @@ def spline_nodes(points: np.ndarray, t: np.ndarray, *,
                        np.arange(len(u)), u)
         q = sp(uu)
         s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(q, axis=0).T))])
+        if length is not None and len(t) > 3 and s[-1] > 0:
+            t = _keep_end_intervals(np.asarray(t, dtype=np.float64), length / s[-1])
         s /= s[-1]
         out = sp(np.interp(t, s, uu))
     out = np.array(out, dtype=np.float64)
     out[0] = pts[0]
     out[-1] = pts[-1]
     return out
+
+
+def _keep_end_intervals(t: np.ndarray, ratio: float) -> np.ndarray:
+    """``t`` re-mapped so its first and last intervals are ``ratio`` times what they were."""
+    a, b = t[1], t[-2]
+    m = np.array([[a * (1 - a) ** 2, -a * a * (1 - a)], [b * (1 - b) ** 2, -b * b * (1 - b)]])
+    try:
+        c0, c1 = np.linalg.solve(m, [ratio * a - a, 1.0 - ratio * (1.0 - b) - b])
+    except np.linalg.LinAlgError:
+        return t
+    f = t + c0 * t * (1 - t) ** 2 - c1 * t * t * (1 - t)
+    if not np.all(np.diff(f) > 0):
+        return t
+    f[0], f[-1] = 0.0, 1.0
+    return f
 
 
 def curve_nodes(topo: Topology, curve_id: int, t: np.ndarray) -> np.ndarray:
@@ -98,7 +122,8 @@ def curve_nodes(topo: Topology, curve_id: int, t: np.ndarray) -> np.ndarray:
     v0, v1 = topo.curve_ends(curve_id)
     lp = topo.curve_loop(curve_id)
     if lp is None:
-        out = spline_nodes(topo.points_of(curve_id), t)
+        pts = topo.points_of(curve_id)
+        out = spline_nodes(pts, t, length=float(np.hypot(*np.diff(pts, axis=0).T).sum()))
     else:
         li, s0, s1 = lp
         loop = topo.domain.loops[li]

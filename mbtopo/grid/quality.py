@@ -39,23 +39,27 @@ def corner_jacobians(block: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def node_orthogonality(block: np.ndarray) -> np.ndarray:
-    """Angle between r_xi and r_eta at every node, in degrees (90 is orthogonal).
+    """Angle from r_xi to r_eta at every node, counter-clockwise, in degrees (90 is orthogonal).
 
-    Central differences inside the block, one-sided on its edges.
+    Central differences inside the block, one-sided on its edges. The angle is signed, in
+    (-180, 180]: where the grid folds (r_xi x r_eta < 0) it is negative, so ``abs(angle - 90)``
+    exceeds 90 there and a folded grid's worst orthogonality is worse than any valid grid's (an
+    unsigned angle reads a folded node like a valid one: the same arccos for either side). A
+    node with a zero-length difference reads 0.
 
     Examples
     --------
     >>> b = np.stack(np.meshgrid([0.0, 1, 2], [0.0, 1], indexing="ij"), axis=-1)
     >>> node_orthogonality(b).ravel().tolist()
     [90.0, 90.0, 90.0, 90.0, 90.0, 90.0]
+    >>> node_orthogonality(b[:, ::-1]).ravel().tolist()  # the eta direction reversed: folded
+    [-90.0, -90.0, -90.0, -90.0, -90.0, -90.0]
     """
     rx = np.gradient(block, axis=0)
     re = np.gradient(block, axis=1)
     dot = (rx * re).sum(-1)
-    nrm = np.hypot(*np.moveaxis(rx, -1, 0)) * np.hypot(*np.moveaxis(re, -1, 0))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        c = np.clip(np.where(nrm > 0, dot / nrm, 1.0), -1.0, 1.0)
-    return np.degrees(np.arccos(c))
+    cross = rx[..., 0] * re[..., 1] - rx[..., 1] * re[..., 0]
+    return np.degrees(np.arctan2(cross, dot))
 
 
 def cell_metrics(block: np.ndarray) -> dict[str, np.ndarray]:
@@ -269,7 +273,8 @@ def quality(grid: MultiBlockGrid) -> dict[str, float]:
         ``min_jacobian`` (smallest corner Jacobian J_k of any cell, an area-like quantity; > 0
         means no inverted or degenerate cell), ``min_scaled_jacobian`` (smallest corner sine),
         ``min_jacobian_ratio``, ``max_orthogonality_deg`` (largest |angle(r_xi, r_eta) - 90|
-        at any node), ``min_angle_deg``/``max_angle_deg`` (cell corners),
+        at any node, the angle signed: above 90 deg where the grid folds; see
+        :func:`node_orthogonality`), ``min_angle_deg``/``max_angle_deg`` (cell corners),
         ``max_equiangle_skewness``, ``max_non_orthogonality_deg``/``mean_non_orthogonality_deg``
         (OpenFOAM, internal faces), ``max_skewness`` (OpenFOAM), ``max_aspect_ratio``
         (OpenFOAM), ``max_edge_aspect_ratio``, ``max_expansion_ratio`` (along grid lines inside

@@ -10,6 +10,8 @@ point to point. The end spacing at each end of a curve is chosen by these rules 
    A wall curve at a flat block corner (at least ``constants.GRID_FLAT_CORNER_DEG``, e.g. the
    172 deg corners of an O-grid's inner blocks at a sharp trailing edge) whose other side is
    such a wall-normal line gets ``wall_spacing`` there too, so the corner cell is not a sliver.
+   Two wall curves that are adjacent sides of one block at a (not flat) corner both get
+   ``wall_spacing`` there (rule 1c): each is the other's wall-normal line at that corner.
 2. Continuation: at a vertex, the curve that shares no block with this one continues the same
    grid line through the vertex (unique at a regular vertex). A free end starts from the
    continuation's spacing; then, for ``passes`` rounds, every end that is not a wall-normal end
@@ -161,7 +163,31 @@ def wall_locked_ends(topo: Topology, cont: dict[tuple[int, int], tuple[int, int]
                 for e, ve in enumerate(topo.curve_ends(c)):
                     if ve == v:
                         locked[c, e] = True
+    # Rule 1c: two wall curves that are adjacent sides of one block at a corner (below
+    # GRID_FLAT_CORNER_DEG; a cove or a blunt trailing edge) are each the other's wall-normal
+    # line there: the grid lines leaving one wall start along the other, so both take the wall
+    # spacing at that corner (the 2 x 2-cell corner blocks of the automatic 30P-30N topology had
+    # first cells of 0.006-0.014 there at a wall spacing of 1e-5).
+    for b in range(topo.n_blocks):
+        sides = topo.block_sides(b)
+        for s in range(4):
+            v = int(topo.blocks[b][s])
+            c, c2 = sides[s][0], sides[s - 1][0]
+            if (ang[b, s] >= constants.GRID_FLAT_CORNER_DEG or c == c2 or not _is_wall_vertex(topo, v)
+                    or topo.curve_kind(c) != "exterior" or topo.curve_kind(c2) != "exterior"
+                    or not (_on_wall(topo, c) and _on_wall(topo, c2))):
+                continue
+            for cc in (c, c2):
+                for e, ve in enumerate(topo.curve_ends(cc)):
+                    if ve == v:
+                        locked[cc, e] = True
     return locked
+
+
+def _on_wall(topo: Topology, c: int) -> bool:
+    """Whether exterior curve ``c`` lies on an element loop (a wall, not the far field)."""
+    lp = topo.curve_loop(c)
+    return lp is not None and topo.domain.loops[lp[0]].kind == "element"
 
 
 def curve_distributions(topo: Topology, counts: np.ndarray, wall_spacing: float | None, *,
@@ -213,7 +239,7 @@ def curve_distributions(topo: Topology, counts: np.ndarray, wall_spacing: float 
         if lp is None:
             continue
         for e, v in enumerate(topo.curve_ends(c)):
-            if (c, e) in cont:
+            if (c, e) in cont or locked[c, e]:  # locked: rule 1c at a two-wall block corner
                 continue
             hs = [lengths[c2] / counts[c2] for c2 in range(nc)
                   for v2 in topo.curve_ends(c2) if v2 == v

@@ -18,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import GridError
+from .distribution import cluster
 from .multiblock import MultiBlockGrid
 
 __all__ = ["enforce_wall_spacing"]
@@ -47,40 +48,19 @@ def _redistribute(line: np.ndarray, h0: float, h1: float | None) -> np.ndarray:
     if not np.all(np.diff(f) > 0):
         # the TFI spacing is too far from the wall spacing for a gentle correction (it folds
         # for c outside (-1, 3)): a fresh Vinokur distribution instead, with the wall spacing
-        # at the wall and the line's own last interval (or the other wall's) at the far end
-        f = _vinokur_line(n, d0, min(h1 / length, cap) if h1 is not None else 1.0 - t[-2])
-        if f is None:
+        # at the wall and the line's own last interval (or the other wall's) at the far end, both
+        # exact (cluster corrects Vinokur's end slopes until the intervals match)
+        try:
+            f = cluster(n, d0, min(h1 / length, cap) if h1 is not None else 1.0 - t[-2])
+        except GridError as exc:
             raise GridError(f"cannot re-distribute a grid line of {n} cells to a first cell of {h0:.6g} "
-                            f"(correction factors {c0:.3g}, {c1:.3g} fold it, and no Vinokur "
-                            f"distribution gives it); add cells to this line")
+                            f"(correction factors {c0:.3g}, {c1:.3g} fold it, and {exc}); add cells "
+                            "to this line") from None
     f[0], f[-1] = 0.0, 1.0
     q = f * length
     out = np.column_stack([np.interp(q, s, line[:, 0]), np.interp(q, s, line[:, 1])])
     out[0], out[-1] = line[0], line[-1]
     return out
-
-
-def _vinokur_line(n: int, d0: float, d1: float) -> np.ndarray | None:
-    """Two-sided Vinokur nodes on [0, 1] whose first interval is ``d0`` and last ``d1`` (both
-    normalised, to 1e-10 relative), or None if there are none.
-
-    Vinokur prescribes end slopes, not intervals: both slopes are corrected by the ratio of
-    the wanted to the obtained interval until the intervals match."""
-    from .distribution import vinokur
-
-    s0, s1 = d0, float(np.clip(d1, 1e-12, 0.999))
-    d1 = s1
-    try:
-        for _ in range(100):
-            f = vinokur(n, s0, s1)
-            e0, e1 = f[1], 1.0 - f[-2]
-            if abs(e0 - d0) <= 1e-10 * d0 and abs(e1 - d1) <= 1e-10 * d1:
-                return f if np.all(np.diff(f) > 0) else None
-            s0 = float(np.clip(s0 * d0 / e0, 1e-15, 0.999))
-            s1 = float(np.clip(s1 * d1 / e1, 1e-15, 0.999))
-    except GridError:
-        return None
-    return None
 
 
 def enforce_wall_spacing(grid: MultiBlockGrid, wall_spacing: float) -> MultiBlockGrid:
