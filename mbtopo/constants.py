@@ -171,6 +171,12 @@ PROCESS_PROGRESS_SECONDS = 0.25
 #: reach the line's length from the wall spacing at this geometric growth ratio per cell. 1.2 is
 #: the usual upper limit for smoothness of near-wall grids (ALGORITHMS.md 6.4: < 1.2-1.3).
 GRID_MAX_GROWTH = 1.2
+#: Rule 1c of mbtopo.grid.spacing (two wall curves at a block corner both take the wall
+#: spacing there) applies to a wall curve only if its cells reach its length from the wall
+#: spacing at this growth ratio: with fewer, the column of cells along the other wall is a
+#: sliver (the 30P-30N gallery cove block, 3 cells a side: aspect ratio 9463, which checkMesh
+#: fails).
+GRID_TWO_WALL_GROWTH = 2.0
 
 #: Largest grid (cells) mbtopo.grid.generate builds. TFI and smoothing hold about 200 bytes per
 #: node in temporaries, so 2e7 cells need ~4 GB; a larger request (a tiny spacing= by mistake)

@@ -330,14 +330,14 @@ def test_two_wall_block_corner_takes_the_wall_spacing_on_both_walls() -> None:
     the rule (measured) their first interval at the corner is 0.031, uniform, against 1e-4 (and
     at these settings the grid folds elsewhere, block 4 near (1.87, 1.90), with the cell counts
     the rule changes)."""
-    from mbtopo.grid.spacing import wall_locked_ends
+    from mbtopo.grid.spacing import two_wall_corner_ends
 
     t = _l_shaped_body()
     v = int(np.argmin(np.hypot(*(t.vertices - [0.5, 0.5]).T)))
     at_v = [c for c in range(t.n_curves) if v in t.curve_ends(c) and t.curve_kind(c) == "exterior"]
     assert len(at_v) == 2
-    locked = wall_locked_ends(t)
-    assert all(locked[c, t.curve_ends(c).index(v)] for c in at_v)
+    two = two_wall_corner_ends(t)
+    assert all(two[c, t.curve_ends(c).index(v)] for c in at_v) and int(two.sum()) == 2
     g = generate(t, wall_spacing=1e-4, max_cells=4000)
     assert min(float(corner_jacobians(x)[0].min()) for x in g.blocks) > 0.0
     for c in at_v:  # each wall's first interval at the corner is the wall spacing
@@ -346,3 +346,25 @@ def test_two_wall_block_corner_takes_the_wall_spacing_on_both_walls() -> None:
         w = side_slice(g.blocks[b], side)
         end = w[[0, 1]] if np.allclose(w[0], t.vertices[v]) else w[[-1, -2]]
         assert np.allclose(end[0], t.vertices[v]) and np.hypot(*(end[1] - end[0])) == pytest.approx(1e-4, rel=1e-6)
+
+
+def test_every_first_layer_node_is_anchored_to_its_wall_node() -> None:
+    """wall_layer_anchors goes level by level over all walls: in the L's corner block, whose
+    two sides are walls, the lines from the first wall used to anchor the second wall's
+    first-layer nodes to their own deeper nodes (14 of 86 first-layer nodes), and smoothing then
+    moved those off their wall (the 30P-30N gallery cove block: first cells 1e-5 -> 3.1e-3)."""
+    from mbtopo.grid import algebraic_grid, assign_intervals
+    from mbtopo.grid.quality import _inner
+    from mbtopo.grid.smooth import wall_layer_anchors
+
+    t = _l_shaped_body()
+    g = algebraic_grid(t, assign_intervals(t, max_cells=4000, wall_spacing=1e-4), 1e-4)
+    anchor = wall_layer_anchors(g)
+    wall = np.zeros(g.n_nodes, dtype=bool)
+    for p in g.patches:
+        if p.kind == "wall":
+            wall[side_slice(g.node_ids[p.block], p.side)] = True
+    first = np.unique(np.concatenate([_inner(g.node_ids[p.block], p.side)[1:-1] for p in g.patches
+                                      if p.kind == "wall"]))
+    first = first[~wall[first]]
+    assert first.size > 50 and np.all(anchor[first] >= 0) and np.all(wall[anchor[first]])

@@ -282,9 +282,11 @@ _GALLERY_1E5 = ("measured (82 blocks, 20 000 cells, ws = 1e-5; blockMesh interpo
                 "not run): Failed 1 mesh checks, 1 incorrectly oriented face pyramid near (1.1305, -0.1399) at "
                 "the flap's blunt trailing edge (skewness 3.49 passes), where a 5-cell flap wall curve ends at "
                 "1.55e-5 against an opposite side of 0.0453")
-_GALLERY_PROCESSED = ("measured (processed with optimise(topo, Weights(), method='lbfgs'), C_t 0.1137 with the "
-                      "L-BFGS convergence rule, 20 000 cells, ws = 1e-4): Failed 2 mesh checks, 1 non-orthogonality "
-                      "error (max 103.0 deg) and 1 incorrectly oriented face pyramid; skewness 3.66 passes (before "
+_GALLERY_PROCESSED = ("measured (processed with optimise(topo, Weights(), method='lbfgs'), C_t 0.1192 since the "
+                      "optimisers refuse kinks and reflex corners, 20 000 cells, ws = 1e-4): Failed 2 mesh checks, "
+                      "1 non-orthogonality error and 1 incorrectly oriented face pyramid; skewness 3.61 passes "
+                      "(C_t 0.1137, max 103.0 deg and skewness 3.66 with the L-BFGS convergence rule before them; "
+                      "before "
                       "the convergence rule: 103.9 deg and a face near (0.874, 0.031) between the main trailing edge "
                       "and the flap, skewness 3.80; 13.1 on 39-40 faces before rule 5)")
 

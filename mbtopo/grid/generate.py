@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .. import constants
-from ..errors import GridError
+from ..errors import GridError, MbtopoError
 from .edges import curve_nodes
 from .intervals import assign_intervals, total_cells
 from .multiblock import Interface, MultiBlockGrid, Patch, side_slice
@@ -189,10 +189,15 @@ def _reflex_corners(topo: Topology, block: int) -> str:
     # C_v's angle (the curve tangent, the exact wall tangent) where the cost has the corner:
     # what the grid's edges leave the corner along; the first segments of a wall curve that
     # wraps round a trailing edge can be 100 deg off it
+    # (first segments where the cost cannot be evaluated: this note must not replace the error)
     ang = corner_angles(topo)[block]
-    cb = cost(topo)
-    on = np.asarray(cb.corner_block) == block
-    ang[np.asarray(cb.corner_index)[on]] = np.degrees(np.asarray(cb.corner_theta)[on])
+    try:
+        cb = cost(topo)
+    except MbtopoError:
+        cb = None
+    if cb is not None:
+        on = np.asarray(cb.corner_block) == block
+        ang[np.asarray(cb.corner_index)[on]] = np.degrees(np.asarray(cb.corner_theta)[on])
     bad = [(int(topo.blocks[block, k]), float(ang[k])) for k in range(4) if ang[k] > 180.0]
     if not bad:
         return ""

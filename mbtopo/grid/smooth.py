@@ -243,6 +243,7 @@ def wall_layer_anchors(grid: MultiBlockGrid, layers: str = "line") -> np.ndarray
     for p in grid.patches:
         if p.kind == "wall":
             wall_node[side_slice(grid.node_ids[p.block], p.side)] = True
+    chains = []  # per wall patch: its lines' node ids [along side, away from the wall], depths
     for p in grid.patches:
         if p.kind != "wall":
             continue
@@ -273,10 +274,19 @@ def wall_layer_anchors(grid: MultiBlockGrid, layers: str = "line") -> np.ndarray
             ok = seg < tang[:, None]
             depth = np.where(ok.all(1), seg.shape[1] - 1, np.argmin(ok, axis=1))
             depth = np.clip(depth, 1, seg.shape[1] - 1)
-        for k in range(1, int(depth.max(initial=0)) + 1):
+        chains.append((lid, depth))
+    # level by level over all walls, so that a node on lines from two walls (a block with two
+    # wall sides) is anchored on the line where it is nearer a wall: a first-layer node always
+    # to its wall node (patch by patch, the first wall's deeper chain nodes took the second
+    # wall's first-layer nodes, and smoothing moved those off their wall: the 30P-30N cove
+    # block's first cells went 1e-5 -> 3.1e-3)
+    for k in range(1, max((int(d.max(initial=0)) for _, d in chains), default=0) + 1):
+        for lid, depth in chains:
             rows = np.flatnonzero(depth >= k)
+            if rows.size == 0:
+                continue
             node, below = lid[rows, k], lid[rows, k - 1]
-            free = anchor[node] < 0  # a node on lines from two walls keeps its first anchor
+            free = anchor[node] < 0  # at the same level, the first wall's anchor is kept
             anchor[node[free]] = below[free]
     return anchor
 

@@ -11,7 +11,9 @@ point to point. The end spacing at each end of a curve is chosen by these rules 
    172 deg corners of an O-grid's inner blocks at a sharp trailing edge) whose other side is
    such a wall-normal line gets ``wall_spacing`` there too, so the corner cell is not a sliver.
    Two wall curves that are adjacent sides of one block at a (not flat) corner both get
-   ``wall_spacing`` there (rule 1c): each is the other's wall-normal line at that corner.
+   ``wall_spacing`` there (rule 1c, :func:`two_wall_corner_ends`): each is the other's
+   wall-normal line at that corner; only a curve with the cells to grow from it at
+   ``constants.GRID_TWO_WALL_GROWTH`` (else the cells along the other wall are slivers).
 2. Continuation: at a vertex, the curve that shares no block with this one continues the same
    grid line through the vertex (unique at a regular vertex). A free end starts from the
    continuation's spacing; then, for ``passes`` rounds, every end that is not a wall-normal end
@@ -43,12 +45,12 @@ import numpy as np
 from .. import constants
 from ..errors import GridError
 from .distribution import cluster
-from .intervals import curve_lengths
+from .intervals import curve_lengths, growth_count
 
 if TYPE_CHECKING:
     from ..topology import Topology
 
-__all__ = ["continuations", "curve_distributions", "wall_locked_ends"]
+__all__ = ["continuations", "curve_distributions", "two_wall_corner_ends", "wall_locked_ends"]
 
 #: Largest end interval, as a multiple of the uniform interval 1/n, an end may be given (a
 #: wall spacing coarser than the uniform cell of its curve is reduced to that cell).
@@ -163,11 +165,30 @@ def wall_locked_ends(topo: Topology, cont: dict[tuple[int, int], tuple[int, int]
                 for e, ve in enumerate(topo.curve_ends(c)):
                     if ve == v:
                         locked[c, e] = True
-    # Rule 1c: two wall curves that are adjacent sides of one block at a corner (below
-    # GRID_FLAT_CORNER_DEG; a cove or a blunt trailing edge) are each the other's wall-normal
-    # line there: the grid lines leaving one wall start along the other, so both take the wall
-    # spacing at that corner (the 2 x 2-cell corner blocks of the automatic 30P-30N topology had
-    # first cells of 0.006-0.014 there at a wall spacing of 1e-5).
+    return locked
+
+
+def two_wall_corner_ends(topo: Topology) -> np.ndarray:
+    """``(n_curves, 2)`` mask of rule 1c: the ends of wall curves that are adjacent sides of one
+    block at a corner below ``GRID_FLAT_CORNER_DEG`` (a cove corner), where each is the other's
+    wall-normal line (the grid lines leaving one wall start along the other).
+
+    :func:`curve_distributions` gives such an end the wall spacing when the curve has the cells
+    to grow from it (``GRID_TWO_WALL_GROWTH``). Block 659 of the automatic 30P-30N topology (a
+    90 deg corner, 3-4 cells a side) had first cells of 0.007-0.009 there at a wall spacing of
+    1e-5; an L-shaped body's corner 0.031 against 1e-4. At a flat two-wall corner locking both
+    walls made the corner cell degenerate (a zero corner Jacobian), so flat corners are left out.
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import o8_naca0012
+    >>> bool(two_wall_corner_ends(o8_naca0012(p=5)).any())  # no block has two wall sides
+    False
+    """
+    from ..topology.report import corner_angles
+
+    ang = corner_angles(topo)
+    out = np.zeros((topo.n_curves, 2), dtype=bool)
     for b in range(topo.n_blocks):
         sides = topo.block_sides(b)
         for s in range(4):
@@ -180,8 +201,8 @@ def wall_locked_ends(topo: Topology, cont: dict[tuple[int, int], tuple[int, int]
             for cc in (c, c2):
                 for e, ve in enumerate(topo.curve_ends(cc)):
                     if ve == v:
-                        locked[cc, e] = True
-    return locked
+                        out[cc, e] = True
+    return out
 
 
 def _on_wall(topo: Topology, c: int) -> bool:
@@ -232,6 +253,11 @@ def curve_distributions(topo: Topology, counts: np.ndarray, wall_spacing: float 
     into = _into(cont)
     partners = {k: [cont[k]] if k in cont else into[k] for k in set(cont) | set(into)}
     locked = wall_locked_ends(topo, cont) if wall_spacing is not None else np.zeros((nc, 2), dtype=bool)
+    if wall_spacing is not None:  # rule 1c, where the wall curve can grow from the spacing
+        two = two_wall_corner_ends(topo)
+        for c in np.flatnonzero(two.any(axis=1)):
+            if counts[c] >= growth_count(lengths[c], wall_spacing, constants.GRID_TWO_WALL_GROWTH):
+                locked[c] |= two[c]
     target = np.where(locked, wall_spacing if wall_spacing is not None else np.nan, np.nan)
     # Rule 3: exterior ends without a continuation.
     for c in range(nc):
