@@ -188,7 +188,8 @@ int main() {
   {
     // a move of many curves (the size of a refresh's re-spacing, whose crossing candidates
     // come from a grid): the local validity test agrees with the whole-topology test whenever
-    // the move adds no hairpin (the one condition only the local test has); both outcomes occur
+    // the move adds no hairpin or kink and opens no corner to its reflex bound (the conditions
+    // only the local test has; the L-BFGS step tests them separately); both outcomes occur
     const int64_t p = 12;
     mbtopo::CostModel pm(patch(4, p));
     mbtopo::TrialEngine e(pm, w, pm.arrays().points);
@@ -196,6 +197,9 @@ int main() {
     mbtopo::Rng rng(5);
     const auto& ic = pm.interior_curves();
     const int64_t hairpins0 = mbtopo::interior_hairpins(pm, e.x.data());
+    const int64_t kinks0 = mbtopo::interior_kinks(pm, e.x.data());
+    const double* etan = pm.arrays().end_tangent.empty() ? nullptr : pm.arrays().end_tangent.data();
+    const std::vector<double> bound = mbtopo::reflex_bounds(pm, e.x.data(), etan);
     int passed = 0, rejected = 0, disagree = 0;
     for (int trial = 0; trial < 400; ++trial) {
       e.begin();
@@ -211,7 +215,8 @@ int main() {
       }
       e.delta();
       bool local = e.valid_local();
-      if (mbtopo::interior_hairpins(pm, e.x.data()) == hairpins0) {
+      if (mbtopo::interior_hairpins(pm, e.x.data()) == hairpins0 && mbtopo::interior_kinks(pm, e.x.data()) == kinks0 &&
+          mbtopo::reflex_violations(pm, e.x.data(), bound, etan) == 0) {
         if (local != mbtopo::is_valid(pm, e.x.data())) ++disagree;
         (local ? passed : rejected) += 1;
       }
