@@ -223,8 +223,9 @@ constexpr int kBlockedCuts = 4;
 // The degrees of freedom held at zero for the rest of an outer iteration because they move a
 // curve that takes part in what makes a trial point invalid (a crossing, a folded block or
 // sub-quad, a new hairpin or kink, a reflex corner). Without this, one block closing up
-// against a neighbour stops the line search for every other degree of freedom (measured: L-BFGS "converged" at 3.3 times the
-// cost random search reaches on a 213-block automatic topology).
+// against a neighbour stops the line search for every other degree of freedom (measured:
+// L-BFGS "converged" at 3.3 times the cost random search reaches on a 213-block automatic
+// topology).
 struct Frozen {
   const CostModel& m;
   const Dofs& dofs;
@@ -272,7 +273,8 @@ struct Frozen {
       const int64_t c = side ? kk.c_in : kk.c_out;
       const bool start = side ? kk.in_start : kk.out_start;
       if (point_base[c] >= 0)
-        for (int64_t j : {int64_t(1), int64_t(2)}) added += mark(point_base[c] + (start ? j : p - 1 - j) - 1);
+        for (int64_t j = 1; j <= std::min<int64_t>(2, p - 2); ++j)  // interior points only (p = 3: one)
+          added += mark(point_base[c] + (start ? j : p - 1 - j) - 1);
       added += hold_vertex(m.arrays().curve_ends[2 * c + (start ? 0 : 1)]);
     }
     return added;
