@@ -263,3 +263,26 @@ def test_no_block_corner_is_opened_to_reflex(variant: str, method: str) -> None:
     th0, th = cost(t).corner_theta, cost(r.topology).corner_theta
     bad = np.flatnonzero(_reflex(th0, th))
     assert bad.size == 0, [(int(k), float(np.degrees(th0[k])), float(np.degrees(th[k]))) for k in bad]
+
+
+def test_kink_count_agrees_between_python_and_the_kernel() -> None:
+    """count_kinks (numpy) and the kernel's diagnostics count the same joints, on topologies
+    with and without kinks (a jittered lattice at p = 5, its processed version, annealed
+    Williams A)."""
+    from mbtopo.gallery import shapes
+    from mbtopo.process.optimise import diagnostics
+    from mbtopo.topology.examples import block_grid
+    from mbtopo.topology.validate import count_kinks
+
+    rng = np.random.default_rng(3)
+    t = block_grid(4, 3, p=5, jitter=0.2, seed=1)
+    pts = t.kernel_arrays()["points"]
+    inner = [c for c in range(t.n_curves) if t.curve_loop(c) is None]
+    for c in inner:
+        pts[c, 1:-1] += rng.uniform(-0.08, 0.08, size=(3, 2))
+    bent = t.with_points(pts)
+    cases = [t, bent, optimise(bent, Weights(), "lbfgs").topology,
+             optimise(shapes.williams("A"), Weights(), "anneal", seed=0, trials_per_curve=300).topology]
+    counts = [count_kinks(x) for x in cases]
+    assert counts == [diagnostics(x)["kinks"] for x in cases]
+    assert counts[0] == 0 and counts[1] > 0

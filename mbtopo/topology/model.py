@@ -552,7 +552,7 @@ class Topology:
         return self
 
     def diagnostics(self) -> dict[str, float | int]:
-        """Counts of crossings and hairpins and the smallest block area.
+        """Counts of crossings, hairpins and kinks, and the smallest block area.
 
         See :func:`mbtopo.topology.validate.diagnostics`.
         """

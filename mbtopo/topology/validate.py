@@ -1,4 +1,4 @@
-"""Validity checks of a Topology and run diagnostics (crossings, hairpins, block areas).
+"""Validity checks of a Topology and run diagnostics (crossings, hairpins, kinks, block areas).
 
 The crossing search bins all curve segments into a uniform grid and tests candidate pairs in
 one vectorised pass, so that validating ~100 blocks at p = 40 costs milliseconds.
@@ -17,7 +17,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from .model import Topology
 
 __all__ = ["topology_errors", "diagnostics", "block_areas", "block_exact_areas", "find_crossings",
-           "count_hairpins", "euler_sums"]
+           "count_hairpins", "count_kinks", "euler_sums"]
 
 _MAX_LISTED = 5
 
@@ -274,6 +274,31 @@ def count_hairpins(topo: Topology) -> int:
     return int(((d[:, :-1] * d[:, 1:]).sum(axis=2) < 0).sum())
 
 
+def count_kinks(topo: Topology) -> int:
+    """Number of joints of interior curves where the next segment turns more than 45 deg.
+
+    The optimisers never add one (docs/cost-function.md, Validity): grid lines that follow a
+    curve through kinks fold.
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import two_block_shape
+    >>> t = two_block_shape(p=6, amp=0.0)
+    >>> count_kinks(t)
+    0
+    >>> c = next(c for c in range(t.n_curves) if t.curve_loop(c) is None)
+    >>> pts = t.kernel_arrays()["points"]
+    >>> pts[c, 2, 0] += 0.3  # one point pushed sideways: three joints turn 56, 113 and 56 deg
+    >>> count_kinks(t.with_points(pts))
+    3
+    """
+    interior = np.array([topo.curve_loop(c) is None for c in range(topo.n_curves)], dtype=bool)
+    d = np.diff(topo.curve_points[interior], axis=1)
+    dot = (d[:, :-1] * d[:, 1:]).sum(axis=2)
+    n2 = (d[:, :-1] ** 2).sum(axis=2) * (d[:, 1:] ** 2).sum(axis=2)
+    return int(((dot < 0) | (2.0 * dot * dot < n2)).sum())
+
+
 def euler_sums(topo: Topology) -> dict[str, int]:
     """The two Euler counts of ALGORITHMS.md §4.6 and what they should equal.
 
@@ -382,7 +407,8 @@ def diagnostics(topo: Topology) -> dict[str, float | int]:
     dict
         ``crossings`` (segment pairs that cross, saturating at
         ``constants.MAX_CROSSINGS_LISTED``), ``hairpins`` (consecutive segments with a
-        negative dot product), ``min_block_area`` and ``min_area_block`` (signed polyline
+        negative dot product), ``kinks`` (joints of interior curves turning more than 45 deg,
+        :func:`count_kinks`), ``min_block_area`` and ``min_area_block`` (signed polyline
         areas), ``negative_blocks`` (blocks with area <= 0).
 
     Examples
@@ -396,6 +422,7 @@ def diagnostics(topo: Topology) -> dict[str, float | int]:
     return {
         "crossings": len(find_crossings(topo)),
         "hairpins": count_hairpins(topo),
+        "kinks": count_kinks(topo),
         "min_block_area": float(areas.min()),
         "min_area_block": int(areas.argmin()),
         "negative_blocks": int((areas <= 0).sum()),
