@@ -368,3 +368,14 @@ def test_every_first_layer_node_is_anchored_to_its_wall_node() -> None:
                                       if p.kind == "wall"]))
     first = first[~wall[first]]
     assert first.size > 50 and np.all(anchor[first] >= 0) and np.all(wall[anchor[first]])
+
+
+def test_wall_layer_says_so_when_one_node_cannot_give_both_wall_cells() -> None:
+    """A 2-cell line between two walls: one interior node cannot make both end cells the wall
+    spacing. That was numpy's LinAlgError (a singular 2 x 2 system); it is a GridError saying
+    why, and enforce_wall_spacing adds the block and the line."""
+    from mbtopo.grid.walllayer import _redistribute
+
+    line = np.column_stack([np.linspace(0.0, 1.0, 3), np.zeros(3)])
+    with pytest.raises(GridError, match="2 cells.*one interior node cannot give both end cells"):
+        _redistribute(line, 1e-3, 1e-3)

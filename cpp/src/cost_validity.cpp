@@ -214,8 +214,8 @@ Diagnostics diagnose(const CostModel& m, const double* x) {
   Diagnostics d;
   const int64_t p = m.p();
   d.crossings = count_crossings(m, x, false);
-  for (int64_t c = 0; c < m.nc(); ++c) d.hairpins += curve_hairpins(m, x, c);
-  d.kinks = interior_kinks(m, x);
+  for (int64_t c = 0; c < m.nc(); ++c) d.hairpins += curve_turns(m, x, c).hairpins;
+  d.kinks = interior_turns(m, x).kinks;
   d.min_block_area = std::numeric_limits<double>::infinity();
   d.min_subquad_area = std::numeric_limits<double>::infinity();
   for (int64_t b = 0; b < m.arrays().nb; ++b) {
@@ -236,14 +236,16 @@ Diagnostics diagnose(const CostModel& m, const double* x) {
   return d;
 }
 
-int64_t curve_hairpins(const CostModel& m, const double* x, int64_t c) {
-  const int64_t p = m.p();
-  const double* q = x + c * p * 2;
-  int64_t n = 0;
-  for (int64_t j = 1; j + 1 < p; ++j) {
-    double ax = q[2 * j] - q[2 * j - 2], ay = q[2 * j + 1] - q[2 * j - 1];
-    double bx = q[2 * j + 2] - q[2 * j], by = q[2 * j + 3] - q[2 * j + 1];
-    if (ax * bx + ay * by < 0.0) ++n;
+Turns curve_turns(const CostModel& m, const double* x, int64_t c) {
+  return joint_turns(x + c * m.p() * 2, 1, m.p() - 2);
+}
+
+Turns interior_turns(const CostModel& m, const double* x) {
+  Turns n;
+  for (int64_t c : m.interior_curves()) {
+    const Turns t = curve_turns(m, x, c);
+    n.hairpins += t.hairpins;
+    n.kinks += t.kinks;
   }
   return n;
 }
@@ -280,28 +282,6 @@ int64_t reflex_violations(const CostModel& m, const double* x, const std::vector
     ++n;
     if (corners != nullptr) corners->push_back(int64_t(k));
   }
-  return n;
-}
-
-int64_t curve_kinks(const CostModel& m, const double* x, int64_t c) {
-  const int64_t p = m.p();
-  const double* q = x + c * p * 2;
-  int64_t n = 0;
-  for (int64_t j = 1; j + 1 < p; ++j)
-    if (is_kink(q[2 * j] - q[2 * j - 2], q[2 * j + 1] - q[2 * j - 1], q[2 * j + 2] - q[2 * j], q[2 * j + 3] - q[2 * j + 1]))
-      ++n;
-  return n;
-}
-
-int64_t interior_kinks(const CostModel& m, const double* x) {
-  int64_t n = 0;
-  for (int64_t c : m.interior_curves()) n += curve_kinks(m, x, c);
-  return n;
-}
-
-int64_t interior_hairpins(const CostModel& m, const double* x) {
-  int64_t n = 0;
-  for (int64_t c : m.interior_curves()) n += curve_hairpins(m, x, c);
   return n;
 }
 

@@ -608,19 +608,6 @@ bool TrialEngine::valid_local() {
   // no new hairpin and no new kink: along an interior curve, the joints next to the moved
   // points may not turn back (consecutive segments with a negative dot product) nor turn by
   // more than 45 deg (is_kink) more often than before the move
-  struct Turns {
-    int64_t hairpins = 0, kinks = 0;
-  };
-  auto turns = [&](const double* y, int64_t jlo, int64_t jhi) {
-    Turns n;
-    for (int64_t j = jlo; j <= jhi; ++j) {
-      const double ax = y[2 * j] - y[2 * j - 2], ay = y[2 * j + 1] - y[2 * j - 1];
-      const double bx = y[2 * j + 2] - y[2 * j], by = y[2 * j + 3] - y[2 * j + 1];
-      if (ax * bx + ay * by < 0.0) ++n.hairpins;
-      if (is_kink(ax, ay, bx, by)) ++n.kinks;
-    }
-    return n;
-  };
   double* old = hair_buf_.data();  // the curve's points jlo-1 .. jhi+1 before the move
   for (const Range& r : moved_) {
     if (!interior_mask_[r.c]) continue;
@@ -633,7 +620,7 @@ bool TrialEngine::valid_local() {
       old[2 * j] = saved ? saved_xy_[size_t(2 * pt_slot_[pt])] : q[2 * j];
       old[2 * j + 1] = saved ? saved_xy_[size_t(2 * pt_slot_[pt] + 1)] : q[2 * j + 1];
     }
-    const Turns now = turns(q, jlo, jhi), before = turns(old, jlo, jhi);
+    const Turns now = joint_turns(q, jlo, jhi), before = joint_turns(old, jlo, jhi);
     if (now.hairpins > before.hairpins || now.kinks > before.kinks) return false;
   }
   // no block corner opened to its reflex bound: the corners whose angle the moved points (the

@@ -238,8 +238,9 @@ struct Frozen {
     int64_t k = 0;
     for (int64_t c : m.interior_curves()) {
       point_base[c] = k++ * (m.p() - 2);
-      start_hairpins[c] = curve_hairpins(m, x, c);
-      start_kinks[c] = curve_kinks(m, x, c);
+      const Turns t = curve_turns(m, x, c);
+      start_hairpins[c] = t.hairpins;
+      start_kinks[c] = t.kinks;
     }
     k = 0;
     for (int64_t v : m.free_vertices()) vertex_base[v] = d.n_point + 2 * k++;
@@ -286,9 +287,10 @@ struct Frozen {
   // many dofs were newly held.
   int64_t freeze_offending(const std::vector<double>& xbad, const std::vector<double>& reflex_bound, const double* etan) {
     std::vector<int64_t> curves = invalid_curves(m, xbad.data()), corners;
-    for (int64_t c : m.interior_curves())
-      if (curve_hairpins(m, xbad.data(), c) > start_hairpins[c] || curve_kinks(m, xbad.data(), c) > start_kinks[c])
-        curves.push_back(c);
+    for (int64_t c : m.interior_curves()) {
+      const Turns t = curve_turns(m, xbad.data(), c);
+      if (t.hairpins > start_hairpins[c] || t.kinks > start_kinks[c]) curves.push_back(c);
+    }
     int64_t added = 0;
     for (int64_t c : curves) added += hold_curve(c);
     reflex_violations(m, xbad.data(), reflex_bound, etan, &corners);
@@ -342,7 +344,7 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
     z.assign(dofs.n, 0.0);
     dofs.apply(z, x, &st);
     // a step may not add hairpins or kinks to interior curves (the local test of the trial engine)
-    const int64_t hairpins_allowed = interior_hairpins(model, x.data()), kinks_allowed = interior_kinks(model, x.data());
+    const Turns turns_allowed = interior_turns(model, x.data());
     // nor open a block corner to its reflex bound
     const std::vector<double> reflex_bound = reflex_bounds(model, x.data(), sliding ? etan_of(st) : nullptr);
     std::vector<double> etan_bad;
@@ -398,9 +400,13 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
         for (size_t i = 0; i < zt.size(); ++i) zt[i] += step * dir[i];
         dofs.project(zt);
         dofs.apply(zt, xt, &st);
-        if (!is_valid(model, xt.data()) || interior_hairpins(model, xt.data()) > hairpins_allowed ||
-            interior_kinks(model, xt.data()) > kinks_allowed ||
-            reflex_violations(model, xt.data(), reflex_bound, sliding ? etan_of(st) : nullptr) > 0) {
+        bool invalid = !is_valid(model, xt.data());
+        if (!invalid) {
+          const Turns turns = interior_turns(model, xt.data());
+          invalid = turns.hairpins > turns_allowed.hairpins || turns.kinks > turns_allowed.kinks ||
+                    reflex_violations(model, xt.data(), reflex_bound, sliding ? etan_of(st) : nullptr) > 0;
+        }
+        if (invalid) {
           ++n_invalid;
           xbad = xt;
           etan_bad = st.etan;

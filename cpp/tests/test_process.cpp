@@ -196,8 +196,7 @@ int main() {
     e.refresh(false);
     mbtopo::Rng rng(5);
     const auto& ic = pm.interior_curves();
-    const int64_t hairpins0 = mbtopo::interior_hairpins(pm, e.x.data());
-    const int64_t kinks0 = mbtopo::interior_kinks(pm, e.x.data());
+    const mbtopo::Turns turns0 = mbtopo::interior_turns(pm, e.x.data());
     const double* etan = pm.arrays().end_tangent.empty() ? nullptr : pm.arrays().end_tangent.data();
     const std::vector<double> bound = mbtopo::reflex_bounds(pm, e.x.data(), etan);
     int passed = 0, rejected = 0, disagree = 0;
@@ -215,7 +214,8 @@ int main() {
       }
       e.delta();
       bool local = e.valid_local();
-      if (mbtopo::interior_hairpins(pm, e.x.data()) == hairpins0 && mbtopo::interior_kinks(pm, e.x.data()) == kinks0 &&
+      const mbtopo::Turns turns = mbtopo::interior_turns(pm, e.x.data());
+      if (turns.hairpins == turns0.hairpins && turns.kinks == turns0.kinks &&
           mbtopo::reflex_violations(pm, e.x.data(), bound, etan) == 0) {
         if (local != mbtopo::is_valid(pm, e.x.data())) ++disagree;
         (local ? passed : rejected) += 1;

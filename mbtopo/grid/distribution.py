@@ -14,7 +14,7 @@ from scipy.optimize import brentq
 from .. import constants
 from ..errors import GridError
 
-__all__ = ["uniform", "vinokur", "vinokur_map", "cluster", "end_spacings"]
+__all__ = ["uniform", "vinokur", "vinokur_map", "cluster", "end_spacings", "end_remap"]
 
 
 def _check_n(n: int) -> int:
@@ -205,6 +205,45 @@ def vinokur(n: int, s0: float | None = None, s1: float | None = None) -> np.ndar
         raise GridError(f"Vinokur distribution with n={n}, s0={s0}, s1={s1} is not increasing "
                         "in float64 (spacing below rounding); use fewer intervals or larger spacing")
     return t
+
+
+def end_remap(t: np.ndarray, d0: float, d1: float | None = None) -> tuple[np.ndarray, float, float] | None:
+    """``t`` re-mapped by ``F(t) = t + c0 t (1 - t)^2 - c1 t^2 (1 - t)`` so that its first
+    interval becomes ``d0`` and, given ``d1``, its last ``d1`` (``c1 = 0`` without it).
+
+    F fixes 0 and 1, scales the intervals near 0 by about ``1 + c0`` and near 1 by ``1 + c1``,
+    and is increasing for ``-1 < c0, c1 < 3``: the caller checks that the result increases.
+    Used by the wall layer (a TFI line's first cell made the wall spacing) and by the interior
+    edges (a distribution's end intervals kept on a spline longer than its polyline).
+
+    Returns
+    -------
+    (ndarray, c0, c1), or None
+        None when both ends are asked for with one interior node (the two conditions are then
+        one equation in two unknowns).
+
+    Examples
+    --------
+    >>> f, c0, c1 = end_remap(np.linspace(0.0, 1.0, 11), 0.05, 0.2)
+    >>> [round(float(f[1]), 12), round(float(1 - f[-2]), 12), bool(np.all(np.diff(f) > 0))]
+    [0.05, 0.2, True]
+    >>> end_remap(np.array([0.0, 0.5, 1.0]), 0.1, 0.1) is None
+    True
+    """
+    a = t[1]
+    if d1 is None:
+        c0, c1 = (d0 / a - 1.0) / (1.0 - a) ** 2, 0.0
+    else:
+        b = t[-2]
+        # F(a) = d0 and 1 - F(b) = d1: linear in (c0, c1)
+        m = np.array([[a * (1 - a) ** 2, -a * a * (1 - a)], [b * (1 - b) ** 2, -b * b * (1 - b)]])
+        try:
+            c0, c1 = (float(c) for c in np.linalg.solve(m, [d0 - a, 1.0 - d1 - b]))
+        except np.linalg.LinAlgError:
+            return None
+    f = t + c0 * t * (1 - t) ** 2 - c1 * t * t * (1 - t)
+    f[0], f[-1] = 0.0, 1.0
+    return f, c0, c1
 
 
 def end_spacings(t: np.ndarray) -> tuple[float, float]:

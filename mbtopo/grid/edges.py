@@ -13,6 +13,7 @@ from scipy.interpolate import CubicSpline
 
 from .. import constants
 from ..errors import GridError
+from .distribution import end_remap
 
 if TYPE_CHECKING:
     from ..topology import Topology
@@ -77,18 +78,10 @@ def spline_nodes(points: np.ndarray, t: np.ndarray, *, length: float | None = No
 
 
 def _keep_end_intervals(t: np.ndarray, ratio: float) -> np.ndarray:
-    """``t`` re-mapped so its first and last intervals are ``ratio`` times what they were."""
-    a, b = t[1], t[-2]
-    m = np.array([[a * (1 - a) ** 2, -a * a * (1 - a)], [b * (1 - b) ** 2, -b * b * (1 - b)]])
-    try:
-        c0, c1 = np.linalg.solve(m, [ratio * a - a, 1.0 - ratio * (1.0 - b) - b])
-    except np.linalg.LinAlgError:
-        return t
-    f = t + c0 * t * (1 - t) ** 2 - c1 * t * t * (1 - t)
-    if not np.all(np.diff(f) > 0):
-        return t
-    f[0], f[-1] = 0.0, 1.0
-    return f
+    """``t`` re-mapped so its first and last intervals are ``ratio`` times what they were
+    (``t`` itself where the map would not increase)."""
+    r = end_remap(t, ratio * t[1], ratio * (1.0 - t[-2]))
+    return t if r is None or not np.all(np.diff(r[0]) > 0) else r[0]
 
 
 def curve_nodes(topo: Topology, curve_id: int, t: np.ndarray) -> np.ndarray:

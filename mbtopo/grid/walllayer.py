@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import GridError
-from .distribution import cluster
+from .distribution import cluster, end_remap
 from .multiblock import MultiBlockGrid
 
 __all__ = ["enforce_wall_spacing"]
@@ -34,28 +34,22 @@ def _redistribute(line: np.ndarray, h0: float, h1: float | None) -> np.ndarray:
     t = s / length
     cap = 1.0 / n  # as in spacing.py: never coarser than the uniform cell
     d0 = min(h0 / length, cap)
-    a = t[1]
-    if h1 is None:
-        c0 = (d0 / a - 1.0) / (1.0 - a) ** 2
-        c1 = 0.0
-    else:
-        d1 = min(h1 / length, cap)
-        b = t[-2]
-        # F(a) = d0 and 1 - F(b) = d1: linear in (c0, c1)
-        m = np.array([[a * (1 - a) ** 2, -a * a * (1 - a)], [b * (1 - b) ** 2, -b * b * (1 - b)]])
-        c0, c1 = np.linalg.solve(m, [d0 - a, 1.0 - d1 - b])
-    f = t + c0 * t * (1 - t) ** 2 - c1 * t * t * (1 - t)
-    if not np.all(np.diff(f) > 0):
+    d1 = None if h1 is None else min(h1 / length, cap)
+    r = end_remap(t, d0, d1)
+    f = None if r is None else r[0]
+    if f is None or not np.all(np.diff(f) > 0):
         # the TFI spacing is too far from the wall spacing for a gentle correction (it folds
-        # for c outside (-1, 3)): a fresh Vinokur distribution instead, with the wall spacing
-        # at the wall and the line's own last interval (or the other wall's) at the far end, both
-        # exact (cluster corrects Vinokur's end slopes until the intervals match)
+        # for c outside (-1, 3)), or one interior node is asked for both ends: a fresh Vinokur
+        # distribution instead, with the wall spacing at the wall and the line's own last
+        # interval (or the other wall's) at the far end, both exact (cluster corrects
+        # Vinokur's end slopes until the intervals match)
+        why = ("one interior node cannot give both end cells" if r is None
+               else f"correction factors {r[1]:.3g}, {r[2]:.3g} fold it")
         try:
-            f = cluster(n, d0, min(h1 / length, cap) if h1 is not None else 1.0 - t[-2])
+            f = cluster(n, d0, d1 if d1 is not None else 1.0 - t[-2])
         except GridError as exc:
             raise GridError(f"cannot re-distribute a grid line of {n} cells to a first cell of {h0:.6g} "
-                            f"(correction factors {c0:.3g}, {c1:.3g} fold it, and {exc}); add cells "
-                            "to this line") from None
+                            f"({why}, and {exc}); add cells to this line") from None
     f[0], f[-1] = 0.0, 1.0
     q = f * length
     out = np.column_stack([np.interp(q, s, line[:, 0]), np.interp(q, s, line[:, 1])])
@@ -102,7 +96,6 @@ def enforce_wall_spacing(grid: MultiBlockGrid, wall_spacing: float) -> MultiBloc
                     else:
                         rows[i, :] = _redistribute(rows[i, :], h0, h1)
                 except GridError as exc:
-                    along = "j" if lo == 0 else "i"
-                    raise GridError(f"block {b}, grid line {along} at {'i' if lo == 0 else 'j'} = {i} "
-                                    f"(off wall side {lo if h0 is not None else hi}): {exc}") from None
+                    raise GridError(f"block {b}, grid line {i} of those leaving wall side "
+                                    f"{lo if h0 is not None else hi}: {exc}") from None
     return MultiBlockGrid(blocks, grid.node_ids, grid.interfaces, grid.patches)

@@ -70,8 +70,6 @@ bool is_valid(const CostModel& m, const double* x);
 // block whose area is not positive, the two sides of a strip with a sub-quad whose area is not
 // positive, both curves of every crossing. Empty iff is_valid.
 std::vector<int64_t> invalid_curves(const CostModel& m, const double* x);
-// Consecutive segments of curve c with a negative dot product (a hairpin).
-int64_t curve_hairpins(const CostModel& m, const double* x, int64_t c);
 // The angle (as C_v measures it: corner_theta, with the exact tangents etan if given) each
 // corner of CostModel::corners() may not reach, from the corners at x (the start of a run):
 // 180 deg for a corner whose target is below 180 deg, its angle at x if it is already reflex
@@ -93,13 +91,25 @@ inline bool is_kink(double ax, double ay, double bx, double by) {
   const double d = ax * bx + ay * by;  // d < cos45 |a| |b|, without the square root
   return d < 0.0 || 2.0 * d * d < (ax * ax + ay * ay) * (bx * bx + by * by);
 }
-// Kinks of curve c.
-int64_t curve_kinks(const CostModel& m, const double* x, int64_t c);
-// Kinks on interior curves (exterior curves never move). Optimisers refuse any step that makes
-// this larger than at the start, as for hairpins.
-int64_t interior_kinks(const CostModel& m, const double* x);
-// Consecutive segments with a negative dot product, on interior curves only (exterior curves
-// never move). Optimisers refuse any step that makes this larger than at the start.
-int64_t interior_hairpins(const CostModel& m, const double* x);
+// Hairpins (consecutive segments with a negative dot product) and kinks (is_kink) at the
+// joints jlo..jhi of the polyline q (joint j: points j - 1, j, j + 1).
+struct Turns {
+  int64_t hairpins = 0, kinks = 0;
+};
+inline Turns joint_turns(const double* q, int64_t jlo, int64_t jhi) {
+  Turns n;
+  for (int64_t j = jlo; j <= jhi; ++j) {
+    const double ax = q[2 * j] - q[2 * j - 2], ay = q[2 * j + 1] - q[2 * j - 1];
+    const double bx = q[2 * j + 2] - q[2 * j], by = q[2 * j + 3] - q[2 * j + 1];
+    if (ax * bx + ay * by < 0.0) ++n.hairpins;
+    if (is_kink(ax, ay, bx, by)) ++n.kinks;
+  }
+  return n;
+}
+// joint_turns over every joint of curve c.
+Turns curve_turns(const CostModel& m, const double* x, int64_t c);
+// Hairpins and kinks summed over the interior curves (exterior curves never move). Optimisers
+// refuse any step that makes either larger than at the start.
+Turns interior_turns(const CostModel& m, const double* x);
 
 }  // namespace mbtopo
