@@ -114,3 +114,19 @@ def test_exact_pairing_on_a_real_layout_is_an_exact_cover() -> None:
     assert sorted(ends) == sorted(tris)
     sides = [e for c in picked for e in c[3]]
     assert len(sides) == len(set(sides))
+
+
+def test_pair_across_a_smooth_wall_vertex_is_refused() -> None:
+    """Two triangles that share the one interior edge of wall vertex 1 (on a wall that bends by
+    54 deg over its two edges there): merged, the quad's corner at 1 is 126 deg between the
+    chords, within the pairing's 60 deg of 90, but the block corner, measured along the
+    wall's tangents, is flat. With the wall edges and the smooth vertex given, the pair is
+    refused; at a loop feature (vertex 1 not smooth) it is still merged."""
+    from mbtopo.topology.generate.quads import pair_triangles
+
+    xy = np.array([[-0.0431, -0.0851], [-0.0395, -0.1028], [-0.0267, -0.1087], [-0.0296, -0.0957]])
+    tri = np.array([[3, 0, 1], [2, 3, 1]])
+    walls = {(0, 1), (1, 2)}
+    assert pair_triangles(xy, tri, walls) == [[1, 2, 3, 0]]
+    assert pair_triangles(xy, tri, walls, walls, smooth={1}) == [[3, 0, 1], [2, 3, 1]]
+    assert pair_triangles(xy, tri, walls, walls, smooth={0, 2}) == [[1, 2, 3, 0]]

@@ -50,6 +50,24 @@ def test_valid_topology(name: str) -> None:
     assert e["chi"] == 1 - len(dom.elements) and e["singularity"] == 4 * e["chi"], e
     rep = topology_report(topo)
     assert rep["valid"] and rep["n_blocks"] == topo.n_blocks
+    assert _flat_two_wall_corners(topo) == []
+
+
+def _flat_two_wall_corners(topo) -> list[tuple[int, float]]:
+    """(block, angle) of block corners of at least 150 deg between two sides on element loops:
+    no grid line could leave the wall there. The 30P-30N topology had one, 176.7 deg (block
+    463 at p = 20, first cells 1419x the wall spacing at 1e-5), from a triangle pair merged at a
+    coarsely sampled, curved stretch of the main element (pair_triangles judged the chords)."""
+    from mbtopo.topology.report import corner_angles
+
+    ang, out = corner_angles(topo), []
+    for b in range(topo.n_blocks):
+        sides = topo.block_sides(b)
+        for s in range(4):
+            walls = [topo.curve_loop(c) for c in (sides[s][0], sides[s - 1][0])]
+            if ang[b, s] >= 150.0 and all(w is not None and topo.domain.loops[w[0]].kind == "element" for w in walls):
+                out.append((b, round(float(ang[b, s]), 1)))
+    return out
 
 
 def test_wake_reaches_far_field_from_sharp_te() -> None:

@@ -42,7 +42,7 @@ def _run(name: str):
 # At p = 6 (before session 5) the corner target was met on 7 cases and the mean one on RAE2822
 # only (docs/automatic-topology.md). Williams meets the mean one with early_stop=False (9.81 deg).
 MISSED: dict[str, tuple[str | None, str | None]] = {
-    "30p30n": ("2 corners outside [30, 150], min 29.3", None),
+    "30p30n": ("2 corners outside [30, 150], min 28.8", None),
     "williams": (None, "mean abs(theta - 90) at 4-valent vertices 10.3 deg"),
 }
 

@@ -348,6 +348,36 @@ def test_two_wall_block_corner_takes_the_wall_spacing_on_both_walls() -> None:
         assert np.allclose(end[0], t.vertices[v]) and np.hypot(*(end[1] - end[0])) == pytest.approx(1e-4, rel=1e-6)
 
 
+def test_two_wall_corner_curves_keep_their_growth_minimum_on_a_short_budget() -> None:
+    """At 1e-5 and 1000 cells the budget cannot afford the wall-normal lines' growth minima,
+    which are dropped; the two wall curves at the L's inner corner keep theirs (the cells to
+    grow from the wall spacing at ratio GRID_TWO_WALL_GROWTH), so rule 1c gives both the wall
+    spacing at the corner. Dropped with the others (before), they had 8 cells each and a first
+    cell at the corner of 0.088, 8837 times the spacing."""
+    from mbtopo import constants
+    from mbtopo.grid import assign_intervals
+    from mbtopo.grid.intervals import curve_lengths, growth_count
+    from mbtopo.grid.spacing import two_wall_corner_ends, wall_locked_ends
+
+    t = _l_shaped_body()
+    n = assign_intervals(t, max_cells=1000, wall_spacing=1e-5)
+    L = curve_lengths(t)
+    normal = [c for c, ends in enumerate(wall_locked_ends(t)) if t.curve_kind(c) == "interior" and ends.any()]
+    assert any(n[c] < growth_count(L[c], 1e-5, constants.GRID_MAX_GROWTH) for c in normal)  # dropped
+    two = two_wall_corner_ends(t)
+    at_v = np.flatnonzero(two.any(axis=1))
+    assert len(at_v) == 2
+    assert all(n[c] >= growth_count(L[c], 1e-5, constants.GRID_TWO_WALL_GROWTH) for c in at_v)
+    g = generate(t, wall_spacing=1e-5, max_cells=1000)
+    for c in at_v:
+        v = t.curve_ends(c)[int(np.flatnonzero(two[c])[0])]
+        b = next(b for b, _ in t.curve_blocks(c))
+        side = next(k for k, (cc, _) in enumerate(t.block_sides(b)) if cc == c)
+        w = side_slice(g.blocks[b], side)
+        end = w[[0, 1]] if np.allclose(w[0], t.vertices[v]) else w[[-1, -2]]
+        assert np.allclose(end[0], t.vertices[v]) and np.hypot(*(end[1] - end[0])) == pytest.approx(1e-5, rel=1e-6)
+
+
 def test_every_first_layer_node_is_anchored_to_its_wall_node() -> None:
     """wall_layer_anchors goes level by level over all walls: in the L's corner block, whose
     two sides are walls, the lines from the first wall used to anchor the second wall's

@@ -118,9 +118,11 @@ def assign_intervals(topo: Topology, *, spacing: float | None = None,
         First-cell height on wall-normal lines. A class holding a curve with a wall-spaced end
         on a wall-normal line) then gets at least the :func:`growth_count` that reaches the
         curve's length from this first cell at ``max_growth`` (from both walls to the middle
-        when it joins two). If the budget cannot afford these minima they are
-        dropped (the plain length-based counts are used), except that a curve wall-spaced at
-        both ends (:func:`mbtopo.grid.spacing.wall_locked_ends`, which also counts wall curves
+        when it joins two), and a wall curve that is a side of a block with another wall side
+        at a corner (:func:`mbtopo.grid.spacing.two_wall_corner_ends`, rule 1c) the count
+        that grows from this first cell to its length at ``GRID_TWO_WALL_GROWTH``. If the
+        budget cannot afford these minima they are dropped, the wall-normal ones first (the
+        plain length-based counts are used), except that a curve wall-spaced at both ends (:func:`mbtopo.grid.spacing.wall_locked_ends`, which also counts wall curves
         at flat block corners) always gets at least 3 cells: with 2, its two end cells would have to make up
         the whole length.
     max_growth : float
@@ -156,15 +158,19 @@ def assign_intervals(topo: Topology, *, spacing: float | None = None,
     lmax = np.zeros(nk)
     np.maximum.at(lmax, classes, lengths)
 
-    gmin = np.zeros(nk, dtype=np.int64)
+    gmin = np.zeros(nk, dtype=np.int64)  # growth minima of wall-normal lines
+    cmin = np.zeros(nk, dtype=np.int64)  # and of wall curves at two-wall block corners
     fmin = np.full(nk, int(n_min), dtype=np.int64)
     if wall_spacing is not None:
         if not (math.isfinite(wall_spacing) and wall_spacing > 0):
             raise TopologyError(f"wall_spacing must be a positive length, got {wall_spacing!r}")
         if not max_growth > 1.0:
             raise TopologyError(f"max_growth must be above 1, got {max_growth!r}")
-        from .spacing import wall_locked_ends
+        from .spacing import two_wall_corner_ends, wall_locked_ends
 
+        for c in np.flatnonzero(two_wall_corner_ends(topo).any(axis=1)):
+            k = int(classes[c])
+            cmin[k] = max(cmin[k], growth_count(float(lengths[c]), wall_spacing, constants.GRID_TWO_WALL_GROWTH))
         for c, ends in enumerate(wall_locked_ends(topo)):
             k, length = int(classes[c]), float(lengths[c])
             if ends.all():  # 3 cells at the very least: 2 end cells cannot make up the length
@@ -176,13 +182,15 @@ def assign_intervals(topo: Topology, *, spacing: float | None = None,
             else:
                 g = growth_count(length, wall_spacing, max_growth)
             gmin[k] = max(gmin[k], g)
-    use_growth = [True]
+    use_growth = [True, True]  # gmin, cmin: dropped in this order when the budget is short
 
     def at(h: float) -> np.ndarray:
         with np.errstate(over="ignore"):
             kc = np.maximum(fmin, np.ceil(lmax / h - 1e-9)).astype(np.int64)
         if use_growth[0]:
             kc = np.maximum(kc, gmin)
+        if use_growth[1]:
+            kc = np.maximum(kc, cmin)
         for k, (n, _) in hard.items():
             kc[k] = n
         return kc[classes]
@@ -196,9 +204,10 @@ def assign_intervals(topo: Topology, *, spacing: float | None = None,
         raise TopologyError(f"max_cells must be a whole number >= 1, got {max_cells!r}")
     hi = float(lmax.max()) * 2.0 + 1.0  # every free class at n_min
     least = total_cells(topo, at(hi))
-    if least > max_cells and gmin.any():
-        use_growth[0] = False
-        least = total_cells(topo, at(hi))
+    for tier, minima in enumerate((gmin, cmin)):
+        if least > max_cells and minima.any():
+            use_growth[tier] = False
+            least = total_cells(topo, at(hi))
     if least > max_cells:
         raise TopologyError(f"max_cells={max_cells} is below the {least} cells that the hard "
                             f"counts and n_min={n_min} already need")

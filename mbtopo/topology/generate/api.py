@@ -168,7 +168,13 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
     xy, vl, vs, tri, cset = triangulate(domain, verts, holes)
     if len(tri) == 0:
         raise TopologyError("generate: the triangulation has no triangle inside the domain")
-    faces = pair_triangles(xy, tri, cset)
+    wall_edges, smooth = set(), set()
+    for li, ss in enumerate(verts.loop_s):
+        ids = [int(np.flatnonzero((vl == li) & (vs == s))[0]) for s in ss]
+        wall_edges.update((min(u, v), max(u, v)) for u, v in zip(ids, ids[1:] + ids[:1]))
+        feats = domain.loops[li].arclength[domain.loops[li].features]
+        smooth.update(v for v, s in zip(ids, ss) if not np.any(np.abs(feats - s) <= 1e-12 * domain.loops[li].length))
+    faces = pair_triangles(xy, tri, cset, wall_edges, smooth)
     if layers:
         xy, vl, vs, faces, cset = attach_layers(domain, layers, xy, vl, vs, verts.loop_s, faces, cset)
     walls = {}

@@ -17,11 +17,18 @@ def _angles(poly: np.ndarray) -> np.ndarray:
     return np.degrees(np.mod(np.arctan2(cross, (nxt * prv).sum(axis=1)), 2 * np.pi))
 
 
-def pair_triangles(xy: np.ndarray, tri: np.ndarray, constraints: set[tuple[int, int]]) -> list[list[int]]:
+def pair_triangles(xy: np.ndarray, tri: np.ndarray, constraints: set[tuple[int, int]],
+                   walls: set[tuple[int, int]] = frozenset(), smooth: set[int] = frozenset()) -> list[list[int]]:
     """Faces (CCW vertex lists of 3 or 4) after greedily merging triangle pairs into quads.
 
     A pair across an unconstrained edge is merged when the quad is convex with every corner
-    within ``AUTOTOPO_PAIR_MAX_DEV_DEG`` of 90 degrees, best pairs first.
+    within ``AUTOTOPO_PAIR_MAX_DEV_DEG`` of 90 degrees, best pairs first. A corner at a vertex
+    of ``smooth`` (wall vertices that are not loop features) between two ``walls`` edges
+    (sorted pairs) is taken as flat, whatever its chords say: the block corner there is
+    measured along the wall's tangents, and the wall goes straight on. Where a coarsely
+    sampled wall bends (the 30P-30N main element's leading edge: 126 deg between the chords,
+    176.7 deg between the tangents) such a pair made a block with two wall sides at a flat
+    corner, where no grid line leaves the wall (first cells 1419x the wall spacing).
 
     Examples
     --------
@@ -43,7 +50,9 @@ def pair_triangles(xy: np.ndarray, tri: np.ndarray, constraints: set[tuple[int, 
         d = int(tri[t2, (k2 + 2) % 3])
         quad = [a, d, b, c]
         ang = _angles(xy[quad])
-        if (ang >= 180.0).any():
+        if (ang >= 180.0).any() or any(
+                quad[k] in smooth and (min(quad[k - 1], quad[k]), max(quad[k - 1], quad[k])) in walls
+                and (min(quad[k], quad[k - 3]), max(quad[k], quad[k - 3])) in walls for k in range(4)):
             continue
         dev = float(np.abs(ang - 90.0).max())
         if dev <= constants.AUTOTOPO_PAIR_MAX_DEV_DEG:
