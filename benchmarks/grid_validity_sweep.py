@@ -10,8 +10,9 @@ line is printed per grid: ``ok`` with the least corner Jacobian and sine, or the
 ``GridError``, and the largest distance between coincident interface nodes over the grid's
 extent (``UNMATCHED`` above 1e-12). ``--smoothing`` also compares each grid with its TFI grid (the same intervals,
 before smoothing): the minimum Jacobian and scaled Jacobian (``quality``) must not fall and the
-worst orthogonality must improve over the nodes the smoother moves (where the overall worst
-does not, it must be at a node it cannot move), and the first-cell heights must be within 5 %
+worst orthogonality must improve over the nodes the smoother moves, the overall worst may not
+grow (where it stays, it must be at a node the smoother cannot move; until session 7 it could
+grow at such a node), and the first-cell heights must be within 5 %
 of the wall spacing; a line says what failed. Figures in
 docs/grid.md ("Issue 6 Must show", sessions 5 and 6).
 Run with ``python benchmarks/grid_validity_sweep.py auto|gallery`` (never by the tests).
@@ -41,8 +42,8 @@ def _smoothing(topo, cells: int, g) -> str:
     """How the smoothed grid ``g`` compares with the TFI grid of the same intervals, by the
     rules of tests/test_grid_smooth_gallery.py: the minimum Jacobian and scaled Jacobian
     (``quality``) may not fall, the worst orthogonality (largest abs(angle - 90) at a node) over
-    the nodes the smoother moves must fall, and where the overall worst does not fall it must be
-    at a node the smoother cannot move; the first-cell height along every grid line leaving a
+    the nodes the smoother moves must fall, and the overall worst may not grow (where it stays it
+    must be at a node the smoother cannot move); the first-cell height along every grid line leaving a
     wall must be within 5 % of the wall spacing."""
     from test_grid_smooth_gallery import _movable, _worst
 
@@ -58,8 +59,8 @@ def _smoothing(topo, cells: int, g) -> str:
     (w0, _), (w1, node) = _worst(g0), _worst(g)
     if not m1 < m0:
         worse.append("worst over the moved nodes")
-    if w1 >= w0 and mov[node]:
-        worse.append("overall worst, at a moved node")
+    if w1 > w0 or (w1 == w0 and mov[node]):
+        worse.append("overall worst grew" if w1 > w0 else "overall worst, at a moved node")
     h = (q1["min_wall_height"] / 1e-5, q1["max_wall_height"] / 1e-5)  # NaN without walls
     if h[0] < 0.95 or h[1] > 1.05:
         worse.append("wall spacing off by more than 5 %")

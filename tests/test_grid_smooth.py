@@ -144,3 +144,35 @@ def test_guard_keeps_a_quarter_of_every_cells_least_corner_sine() -> None:
     assert np.abs(out - flat).max() > 0.1 / (n - 1)  # it does smooth
     floor = np.maximum(0.25 * s0, s0.min())
     assert np.all(s1 >= floor * (1 - 1e-9)), float((s1 / floor).min())
+
+
+def test_holding_keeps_every_node_within_the_starting_worst_orthogonality() -> None:
+    """The automatic nozzle at 8000 cells: smoothing alone turned a wall line until its first
+    segment lay nearly along the wall (a free node 15 -> 84.3 deg off orthogonal, the starting
+    grid's worst over free nodes 82.2) and left a corner of a valence-5 block vertex at 84.5
+    against the start's overall worst 82.7. smooth_grid holds the free nodes near such nodes
+    at their starting positions and smooths again: afterwards no node is worse than the
+    start's worst, the worst over the free nodes has fallen, the Jacobian minima have not, and
+    the first-cell heights are kept."""
+    from autotopo_cases import nozzle
+
+    from mbtopo.grid.quality import node_orthogonality_deviation
+    from mbtopo.grid.smooth import _smooth_grid
+    from mbtopo.topology import generate as auto
+
+    g0 = generate(auto(nozzle()), wall_spacing=1e-5, max_cells=8000, smooth=False)
+    fixed = np.zeros(g0.n_nodes, dtype=bool)
+    fixed[g0.boundary_nodes()] = True
+    st = _core.build_stencil(np.ascontiguousarray(g0.cells(), dtype=np.int64), g0.n_nodes, fixed.astype(np.uint8))
+    free = np.zeros(g0.n_nodes, dtype=bool)
+    free[np.asarray(st.free_nodes)] = True
+    d0 = node_orthogonality_deviation(g0)
+    plain = node_orthogonality_deviation(_smooth_grid(g0, "line", np.zeros(g0.n_nodes, dtype=bool), {})[0])
+    assert plain[free].max() > d0[free].max() and plain.max() > d0.max()  # what the holding is for
+    g1, rep = smooth_grid(g0)
+    d1 = node_orthogonality_deviation(g1)
+    assert rep.held > 0
+    assert d1[free].max() < d0[free].max() and d1.max() <= d0.max()
+    q0, q1 = quality(g0), quality(g1)
+    assert q1["min_jacobian"] >= q0["min_jacobian"] and q1["min_scaled_jacobian"] >= q0["min_scaled_jacobian"]
+    np.testing.assert_allclose(first_layer_heights(g1), first_layer_heights(g0), rtol=1e-9)

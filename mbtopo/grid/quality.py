@@ -7,7 +7,7 @@ import numpy as np
 from .multiblock import MultiBlockGrid, side_slice
 
 __all__ = ["quality", "corner_jacobians", "cell_metrics", "face_metrics", "first_layer_heights",
-           "interface_smoothness", "node_orthogonality"]
+           "interface_smoothness", "node_orthogonality", "node_orthogonality_deviation"]
 
 
 def corner_jacobians(block: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -60,6 +60,22 @@ def node_orthogonality(block: np.ndarray) -> np.ndarray:
     dot = (rx * re).sum(-1)
     cross = rx[..., 0] * re[..., 1] - rx[..., 1] * re[..., 0]
     return np.degrees(np.arctan2(cross, dot))
+
+
+def node_orthogonality_deviation(grid: MultiBlockGrid) -> np.ndarray:
+    """Per grid node, the largest ``abs(angle - 90)`` (degrees, :func:`node_orthogonality`) over
+    the blocks that hold it: shape ``(n_nodes,)``.
+
+    Examples
+    --------
+    >>> b = np.stack(np.meshgrid([0.0, 1, 2], [0.0, 1], indexing="ij"), axis=-1)
+    >>> node_orthogonality_deviation(MultiBlockGrid([b], [np.arange(6).reshape(3, 2)], [], [])).tolist()
+    [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    """
+    out = np.zeros(grid.n_nodes)
+    for x, ids in zip(grid.blocks, grid.node_ids):
+        np.maximum.at(out, ids.ravel(), np.abs(node_orthogonality(x) - 90.0).ravel())
+    return out
 
 
 def cell_metrics(block: np.ndarray) -> dict[str, np.ndarray]:

@@ -24,7 +24,9 @@ class SmoothReport:
 
     ``floor_jacobian`` and ``floor_scaled`` are the minimum corner Jacobian and minimum scaled
     Jacobian (corner sine) over the cells that touch free nodes before smoothing; the guard
-    keeps both minima from decreasing. ``n_irregular`` counts non-fixed nodes left fixed
+    keeps both minima from decreasing. ``held`` counts the free nodes :func:`smooth_grid` kept
+    at their starting position so that no node's orthogonality ends worse than the starting
+    grid's worst. ``n_irregular`` counts non-fixed nodes left fixed
     because they do not have four incident cells closing round them.
 
     Examples
@@ -42,6 +44,7 @@ class SmoothReport:
     n_irregular: int
     floor_jacobian: float
     floor_scaled: float
+    held: int = 0
 
 
 def smooth_nodes(xy: np.ndarray, cells: np.ndarray, fixed: np.ndarray, *, control: bool = True,
@@ -307,6 +310,14 @@ def smooth_grid(grid: MultiBlockGrid, layers: str = "line",
     anchored, then the remaining sweeps with the chosen anchors; that result is returned if it
     is valid, the first one otherwise (docs/grid.md, "Untangling fallback").
 
+    With the guard on and the smoothed grid valid, no node may end with a worse orthogonality
+    (``abs(angle - 90)``, :func:`mbtopo.grid.quality.node_orthogonality_deviation`) than the
+    starting grid's worst, and the worst over the free nodes must fall: where smoothing
+    leaves nodes that break this, the free nodes within ``HOLD_RINGS`` grid edges of them are
+    held at their starting positions and the grid is smoothed again from the start, for at
+    most ``HOLD_ROUNDS`` rounds (``held`` in the report); if that does not clear them the first
+    result is returned (docs/grid.md, "Holding the worst orthogonality").
+
     Examples
     --------
     >>> from mbtopo.topology.examples import two_block_shape
@@ -316,7 +327,83 @@ def smooth_grid(grid: MultiBlockGrid, layers: str = "line",
     >>> rep.n_free > 0 and g1.interface_mismatch() == 0.0
     True
     """
+    out, rep = _smooth_grid(grid, layers, np.zeros(grid.n_nodes, dtype=bool), kwargs)
+    if "anchor" in kwargs or not kwargs.get("guard", True) or _tangled(out):
+        return out, rep
+    return _hold_orthogonality(grid, layers, kwargs, out, rep)
+
+
+#: Rounds and reach (grid edges) of the holding of :func:`smooth_grid`.
+HOLD_ROUNDS = 8
+HOLD_RINGS = 2
+
+
+def _hold_orthogonality(grid: MultiBlockGrid, layers: str, kwargs: dict[str, object], out: MultiBlockGrid,
+                        rep: SmoothReport) -> tuple[MultiBlockGrid, SmoothReport]:
+    """Smooth again with the free nodes near the nodes whose orthogonality ``out`` made worse
+    than the starting grid's worst held where they started (see :func:`smooth_grid`).
+
+    Winslow smoothing does not bound the largest angle deviation: on the automatic nozzle it
+    turned a wall line (first-layer nodes anchored, turning about their wall nodes) until its
+    first segment lay almost along the wall, 15 -> 84 deg, and at block vertices of valence 3
+    and 5 it moved the first nodes of the block edges until a corner cell was 6 deg."""
+    from scipy import sparse
+
+    from .quality import node_orthogonality_deviation
+
     fixed = np.zeros(grid.n_nodes, dtype=bool)
+    fixed[grid.boundary_nodes()] = True
+    cells = grid.cells()
+    st = _core.build_stencil(np.ascontiguousarray(cells, dtype=np.int64), grid.n_nodes, fixed.astype(np.uint8))
+    free = np.zeros(grid.n_nodes, dtype=bool)
+    free[np.asarray(st.free_nodes)] = True
+    d0 = node_orthogonality_deviation(grid)
+    worst_free, worst = float(d0[free].max(initial=0.0)), float(d0.max(initial=0.0))
+    edges = np.vstack([cells[:, [k, (k + 1) % 4]] for k in range(4)])
+    adj = sparse.coo_matrix((np.ones(len(edges), dtype=np.int8), (edges[:, 0], edges[:, 1])),
+                            shape=(grid.n_nodes, grid.n_nodes)).tocsr()
+    adj = adj + adj.T
+    # never held: nodes of the starting grid's folded cells and their neighbours (held there,
+    # the fold would stay: the gallery 30P-30N after random search, 8000 cells)
+    p = grid.nodes()[cells]
+    u, v = np.roll(p, -1, axis=1) - p, np.roll(p, 1, axis=1) - p
+    jac = u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
+    movable = np.ones(grid.n_nodes, dtype=bool)
+    folded = np.zeros(grid.n_nodes, dtype=bool)
+    folded[cells[(jac <= 0).any(axis=1)].ravel()] = True
+    movable[folded | (adj @ folded.astype(np.int8) > 0)] = False
+    held = np.zeros(grid.n_nodes, dtype=bool)
+    now, now_rep = out, rep
+    for k in range(HOLD_ROUNDS + 1):
+        d1 = node_orthogonality_deviation(now)
+        bad = (free & (d1 >= worst_free)) | (d1 > worst)
+        if not bad.any():
+            return now, _with_held(now_rep, int(held.sum()))
+        if k == HOLD_ROUNDS:
+            break
+        near = bad
+        for _ in range(HOLD_RINGS):
+            near = near | (adj @ near.astype(np.int8) > 0)
+        grow = near & ~fixed & ~held & movable
+        if not grow.any():
+            break
+        held |= grow
+        now, now_rep = _smooth_grid(grid, layers, held, kwargs)
+        if _tangled(now):
+            break
+    return out, rep
+
+
+def _with_held(rep: SmoothReport, held: int) -> SmoothReport:
+    return SmoothReport(rep.sweeps, rep.converged, rep.last_change, rep.rejected, rep.halved, rep.n_free,
+                        rep.n_irregular, rep.floor_jacobian, rep.floor_scaled, held)
+
+
+def _smooth_grid(grid: MultiBlockGrid, layers: str, held: np.ndarray,
+                 kwargs: dict[str, object]) -> tuple[MultiBlockGrid, SmoothReport]:
+    """:func:`smooth_grid` without the holding: ``held`` nodes are fixed as well."""
+    kwargs = dict(kwargs)
+    fixed = held.copy()
     fixed[grid.boundary_nodes()] = True
     kwargs.setdefault("sweeps", 500)
     kwargs.setdefault("omega", 1.5)
