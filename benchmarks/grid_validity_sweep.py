@@ -1,7 +1,7 @@
 """Issue 6 (a), measured: grid every gallery and automatic topology at a 1e-5 wall spacing.
 
 ``auto``: the nine cases of ``tests/test_autotopo_generate.py`` (``generate`` with its default
-options), each as generated and after the processing of docs/automatic-topology.md (L-BFGS,
+options; ``--o-layer`` and ``--cleanup`` for its other layouts), each as generated and after the processing of docs/automatic-topology.md (L-BFGS,
 the paper's weights, sliding walls). ``gallery``: every topology the gallery starts from or
 produces (``run_gallery(quick=True)``; ``--full`` for the paper's trial counts), collected by
 wrapping ``mbtopo.gallery.record.process_run``. Each is gridded with
@@ -95,7 +95,7 @@ def check(name: str, topo, smoothing: bool = False) -> int:
     return bad
 
 
-def automatic(cleanup: str = "none") -> list[tuple[str, object]]:
+def automatic(cleanup: str = "none", o_layer: bool = False) -> list[tuple[str, object]]:
     from autotopo_targets import process
     from test_autotopo_generate import CASES
 
@@ -103,7 +103,7 @@ def automatic(cleanup: str = "none") -> list[tuple[str, object]]:
 
     out = []
     for name in sorted(CASES):
-        t = generate(CASES[name](), cleanup=cleanup)
+        t = generate(CASES[name](), cleanup=cleanup, o_layer=o_layer)
         out += [(f"{name} generated", t), (f"{name} processed", process(t).topology)]
     return out
 
@@ -143,10 +143,11 @@ def main() -> None:
     ap.add_argument("--full", action="store_true", help="the gallery with the paper's trial counts")
     ap.add_argument("--cleanup", default="none", choices=["none", "valence", "blocks"],
                     help="generate(cleanup=...) for the automatic topologies")
+    ap.add_argument("--o-layer", action="store_true", help="generate(o_layer=True) for the automatic topologies")
     ap.add_argument("--smoothing", action="store_true",
                     help="also compare each grid with its TFI grid (Jacobians, worst orthogonality)")
     a = ap.parse_args()
-    topos = automatic(a.cleanup) if a.what == "auto" else gallery(quick=not a.full)
+    topos = automatic(a.cleanup, a.o_layer) if a.what == "auto" else gallery(quick=not a.full)
     bad = sum(check(name, t, a.smoothing) for name, t in topos)
     what = "valid and no worse than TFI" if a.smoothing else "valid"
     print(f"{len(topos) * len(CELLS) - bad} of {len(topos) * len(CELLS)} grids {what}")

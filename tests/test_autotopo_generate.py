@@ -57,7 +57,8 @@ def _flat_two_wall_corners(topo) -> list[tuple[int, float]]:
     """(block, angle) of block corners of at least 150 deg between two sides on element loops:
     no grid line could leave the wall there. The 30P-30N topology had one, 176.7 deg (block
     463 at p = 20, first cells 1419x the wall spacing at 1e-5), from a triangle pair merged at a
-    coarsely sampled, curved stretch of the main element (pair_triangles judged the chords)."""
+    coarsely sampled, curved stretch of the slat's lower surface (pair_triangles judged the
+    chords)."""
     from mbtopo.topology.report import corner_angles
 
     ang, out = corner_angles(topo), []

@@ -149,7 +149,7 @@ def test_guard_keeps_a_quarter_of_every_cells_least_corner_sine() -> None:
 def test_holding_keeps_every_node_within_the_starting_worst_orthogonality() -> None:
     """The automatic nozzle at 8000 cells: smoothing alone turned a wall line until its first
     segment lay nearly along the wall (a free node 15 -> 84.3 deg off orthogonal, the starting
-    grid's worst over free nodes 82.2) and left a corner of a valence-5 block vertex at 84.5
+    grid's worst over free nodes 82.2) and left a corner of a valence-3 block vertex at 84.5
     against the start's overall worst 82.7. smooth_grid holds the free nodes near such nodes
     at their starting positions and smooths again: afterwards no node is worse than the
     start's worst, the worst over the free nodes has fallen, the Jacobian minima have not, and

@@ -265,6 +265,30 @@ def test_no_block_corner_is_opened_to_reflex(variant: str, method: str) -> None:
     assert bad.size == 0, [(int(k), float(np.degrees(th0[k])), float(np.degrees(th[k]))) for k in bad]
 
 
+def _chord_monotone(q: np.ndarray) -> bool:
+    return bool((np.diff(q, axis=0) @ (q[-1] - q[0]) > 0).all())
+
+
+@pytest.mark.parametrize("variant", ["A", "B"])
+def test_annealing_bends_no_interior_curve_into_a_u_turn(variant: str) -> None:
+    """Every interior curve of the Williams starts advances along its chord; annealed with the
+    full gallery's 15 000 trials per curve (seed 0), each still does, and the grid is valid at
+    8000 cells. Measured before the u-turn rule: the slot curve (curve 15, 0.022 long from the
+    main element's trailing edge to the flap) became a U 0.104 long (155 deg net turning, every
+    joint just under the kink limit), and block 4 folded (9 of 198 cells on A, 5 of 207 on B)."""
+    from mbtopo.gallery import shapes
+    from mbtopo.grid import generate
+
+    t = shapes.williams(variant)
+    inner = [c for c in range(t.n_curves) if t.curve_kind(c) == "interior"]
+    assert all(_chord_monotone(np.asarray(t.curve_points[c])) for c in inner)
+    r = optimise(t, Weights(), "anneal", seed=0, trials_per_curve=15_000)
+    bent = [c for c in inner if not _chord_monotone(np.asarray(r.topology.curve_points[c]))]
+    assert bent == []
+    g = generate(r.topology, wall_spacing=1e-5, max_cells=8000)  # raises GridError where it folds
+    assert g.n_cells > 0
+
+
 def test_kink_count_agrees_between_python_and_the_kernel() -> None:
     """count_kinks (numpy) and the kernel's diagnostics count the same joints, on topologies
     with and without kinks (a jittered lattice at p = 5, its processed version, annealed

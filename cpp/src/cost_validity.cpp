@@ -237,7 +237,9 @@ Diagnostics diagnose(const CostModel& m, const double* x) {
 }
 
 Turns curve_turns(const CostModel& m, const double* x, int64_t c) {
-  return joint_turns(x + c * m.p() * 2, 1, m.p() - 2);
+  Turns t = joint_turns(x + c * m.p() * 2, 1, m.p() - 2);
+  t.uturns = chord_monotone(x + c * m.p() * 2, m.p()) ? 0 : 1;
+  return t;
 }
 
 Turns interior_turns(const CostModel& m, const double* x) {
@@ -246,6 +248,7 @@ Turns interior_turns(const CostModel& m, const double* x) {
     const Turns t = curve_turns(m, x, c);
     n.hairpins += t.hairpins;
     n.kinks += t.kinks;
+    n.uturns += t.uturns;
   }
   return n;
 }

@@ -595,26 +595,23 @@ double TrialEngine::delta() {
   return w.kv * d_cv_ + w.ks * d_cs_ + w.ke * d_ce_;
 }
 
-bool TrialEngine::monotone(const double* q) const {
-  const double dx = q[2 * p_ - 2] - q[0], dy = q[2 * p_ - 1] - q[1];
-  for (int64_t j = 0; j + 1 < p_; ++j)
-    if (!((q[2 * j + 2] - q[2 * j]) * dx + (q[2 * j + 3] - q[2 * j + 1]) * dy > 0.0)) return false;
-  return true;
-}
+bool TrialEngine::monotone(const double* q) const { return chord_monotone(q, p_); }
 
 bool TrialEngine::valid_local() {
   const double* X = x.data();
   moved_shapes();
   // no new hairpin and no new kink: along an interior curve, the joints next to the moved
   // points may not turn back (consecutive segments with a negative dot product) nor turn by
-  // more than 45 deg (is_kink) more often than before the move
-  double* old = hair_buf_.data();  // the curve's points jlo-1 .. jhi+1 before the move
+  // more than 45 deg (is_kink) more often than before the move; and no new u-turn: a curve
+  // monotone along its chord before the move stays so (chord_monotone; a moved end changes
+  // the chord, so the whole curve is tested, before and after)
+  double* old = hair_buf_.data();  // the curve's points before the move
   for (const Range& r : moved_) {
     if (!interior_mask_[r.c]) continue;
     const int64_t base = r.c * p_;
     const int64_t jlo = std::max<int64_t>(1, r.lo - 1), jhi = std::min<int64_t>(p_ - 2, r.hi + 1);
     const double* q = X + 2 * base;
-    for (int64_t j = jlo - 1; j <= jhi + 1; ++j) {
+    for (int64_t j = 0; j < p_; ++j) {
       const int64_t pt = base + j;
       const bool saved = pt_stamp_[pt] == stamp_;
       old[2 * j] = saved ? saved_xy_[size_t(2 * pt_slot_[pt])] : q[2 * j];
@@ -622,6 +619,7 @@ bool TrialEngine::valid_local() {
     }
     const Turns now = joint_turns(q, jlo, jhi), before = joint_turns(old, jlo, jhi);
     if (now.hairpins > before.hairpins || now.kinks > before.kinks) return false;
+    if (!chord_monotone(q, p_) && chord_monotone(old, p_)) return false;
   }
   // no block corner opened to its reflex bound: the corners whose angle the moved points (the
   // three next to a curve end, as the C_v tangent takes them) or a slid vertex's tangents change

@@ -230,17 +230,18 @@ struct Frozen {
   const CostModel& m;
   const Dofs& dofs;
   std::vector<char> held;
-  std::vector<int64_t> point_base, vertex_base, start_hairpins, start_kinks;
+  std::vector<int64_t> point_base, vertex_base, start_hairpins, start_kinks, start_uturns;
   Frozen(const CostModel& model, const Dofs& d, const double* x)
       : m(model), dofs(d), held(size_t(d.n), 0), point_base(size_t(model.nc()), -1),
         vertex_base(size_t(model.arrays().nv), -1), start_hairpins(size_t(model.nc()), 0),
-        start_kinks(size_t(model.nc()), 0) {
+        start_kinks(size_t(model.nc()), 0), start_uturns(size_t(model.nc()), 0) {
     int64_t k = 0;
     for (int64_t c : m.interior_curves()) {
       point_base[c] = k++ * (m.p() - 2);
       const Turns t = curve_turns(m, x, c);
       start_hairpins[c] = t.hairpins;
       start_kinks[c] = t.kinks;
+      start_uturns[c] = t.uturns;
     }
     k = 0;
     for (int64_t v : m.free_vertices()) vertex_base[v] = d.n_point + 2 * k++;
@@ -289,7 +290,7 @@ struct Frozen {
     std::vector<int64_t> curves = invalid_curves(m, xbad.data()), corners;
     for (int64_t c : m.interior_curves()) {
       const Turns t = curve_turns(m, xbad.data(), c);
-      if (t.hairpins > start_hairpins[c] || t.kinks > start_kinks[c]) curves.push_back(c);
+      if (t.hairpins > start_hairpins[c] || t.kinks > start_kinks[c] || t.uturns > start_uturns[c]) curves.push_back(c);
     }
     int64_t added = 0;
     for (int64_t c : curves) added += hold_curve(c);
@@ -343,7 +344,8 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
     for (int64_t c : model.interior_curves()) hmin = std::min(hmin, e.spacing[c]);
     z.assign(dofs.n, 0.0);
     dofs.apply(z, x, &st);
-    // a step may not add hairpins or kinks to interior curves (the local test of the trial engine)
+    // a step may not add hairpins, kinks or u-turns to interior curves (the local test of the
+    // trial engine)
     const Turns turns_allowed = interior_turns(model, x.data());
     // nor open a block corner to its reflex bound
     const std::vector<double> reflex_bound = reflex_bounds(model, x.data(), sliding ? etan_of(st) : nullptr);
@@ -404,6 +406,7 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
         if (!invalid) {
           const Turns turns = interior_turns(model, xt.data());
           invalid = turns.hairpins > turns_allowed.hairpins || turns.kinks > turns_allowed.kinks ||
+                    turns.uturns > turns_allowed.uturns ||
                     reflex_violations(model, xt.data(), reflex_bound, sliding ? etan_of(st) : nullptr) > 0;
         }
         if (invalid) {

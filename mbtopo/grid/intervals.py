@@ -121,10 +121,11 @@ def assign_intervals(topo: Topology, *, spacing: float | None = None,
         when it joins two), and a wall curve that is a side of a block with another wall side
         at a corner (:func:`mbtopo.grid.spacing.two_wall_corner_ends`, rule 1c) the count
         that grows from this first cell to its length at ``GRID_TWO_WALL_GROWTH``. If the
-        budget cannot afford these minima they are dropped, the wall-normal ones first (the
-        plain length-based counts are used), except that a curve wall-spaced at both ends (:func:`mbtopo.grid.spacing.wall_locked_ends`, which also counts wall curves
-        at flat block corners) always gets at least 3 cells: with 2, its two end cells would have to make up
-        the whole length.
+        budget cannot afford these minima they are dropped, the wall-normal ones first, then
+        the two-wall ones (the plain length-based counts are used), except that a curve
+        wall-spaced at both ends (:func:`mbtopo.grid.spacing.wall_locked_ends`, which also
+        counts wall curves at flat block corners) always gets at least 3 cells: with 2, its
+        two end cells would have to make up the whole length.
     max_growth : float
         Largest cell-to-cell growth ratio on wall-normal lines for the minimum above.
 

@@ -345,8 +345,9 @@ def _hold_orthogonality(grid: MultiBlockGrid, layers: str, kwargs: dict[str, obj
 
     Winslow smoothing does not bound the largest angle deviation: on the automatic nozzle it
     turned a wall line (first-layer nodes anchored, turning about their wall nodes) until its
-    first segment lay almost along the wall, 15 -> 84 deg, and at block vertices of valence 3
-    and 5 it moved the first nodes of the block edges until a corner cell was 6 deg."""
+    first segment lay almost along the wall, 15 -> 84.3 deg off orthogonal, and at a block
+    vertex of valence 3, which it keeps fixed, it moved the first nodes of the block edges until
+    a corner read 84.5 deg off (the starting grid's worst: 82.7)."""
     from scipy import sparse
 
     from .quality import node_orthogonality_deviation

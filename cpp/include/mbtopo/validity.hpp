@@ -92,10 +92,23 @@ inline bool is_kink(double ax, double ay, double bx, double by) {
   return d < 0.0 || 2.0 * d * d < (ax * ax + ay * ay) * (bx * bx + by * by);
 }
 // Hairpins (consecutive segments with a negative dot product) and kinks (is_kink) at the
-// joints jlo..jhi of the polyline q (joint j: points j - 1, j, j + 1).
+// joints jlo..jhi of the polyline q (joint j: points j - 1, j, j + 1); for whole curves
+// (curve_turns, interior_turns) also u-turns: curves not monotone along their chord.
 struct Turns {
-  int64_t hairpins = 0, kinks = 0;
+  int64_t hairpins = 0, kinks = 0, uturns = 0;
 };
+// Whether every segment of the polyline q of n points advances along its chord (a positive dot
+// product with last point - first point). A curve that is not has turned back on itself over
+// several joints: annealing the Williams sections at the paper's trial counts bent the short
+// slot curve from the main element's trailing edge to the flap into a U of nine joints, each
+// just under the kink limit, 155 deg of net turning and five times the curve's length, and
+// the grid of its block folded. Such a curve also cannot cross itself.
+inline bool chord_monotone(const double* q, int64_t n) {
+  const double dx = q[2 * n - 2] - q[0], dy = q[2 * n - 1] - q[1];
+  for (int64_t j = 0; j + 1 < n; ++j)
+    if (!((q[2 * j + 2] - q[2 * j]) * dx + (q[2 * j + 3] - q[2 * j + 1]) * dy > 0.0)) return false;
+  return true;
+}
 inline Turns joint_turns(const double* q, int64_t jlo, int64_t jhi) {
   Turns n;
   for (int64_t j = jlo; j <= jhi; ++j) {
@@ -106,10 +119,10 @@ inline Turns joint_turns(const double* q, int64_t jlo, int64_t jhi) {
   }
   return n;
 }
-// joint_turns over every joint of curve c.
+// joint_turns over every joint of curve c, and whether it is a u-turn (not chord_monotone).
 Turns curve_turns(const CostModel& m, const double* x, int64_t c);
-// Hairpins and kinks summed over the interior curves (exterior curves never move). Optimisers
-// refuse any step that makes either larger than at the start.
+// Hairpins, kinks and u-turns summed over the interior curves (exterior curves never move).
+// Optimisers refuse any step that makes one of them larger than at the start.
 Turns interior_turns(const CostModel& m, const double* x);
 
 }  // namespace mbtopo

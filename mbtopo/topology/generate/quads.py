@@ -26,9 +26,10 @@ def pair_triangles(xy: np.ndarray, tri: np.ndarray, constraints: set[tuple[int, 
     of ``smooth`` (wall vertices that are not loop features) between two ``walls`` edges
     (sorted pairs) is taken as flat, whatever its chords say: the block corner there is
     measured along the wall's tangents, and the wall goes straight on. Where a coarsely
-    sampled wall bends (the 30P-30N main element's leading edge: 126 deg between the chords,
-    176.7 deg between the tangents) such a pair made a block with two wall sides at a flat
-    corner, where no grid line leaves the wall (first cells 1419x the wall spacing).
+    sampled wall bends (the 30P-30N slat's lower surface near its leading edge: 126 deg
+    between the chords, 176.7 deg between the tangents) such a pair made a block with two wall
+    sides at a flat corner, where no grid line leaves the wall (first cells 1419x the wall
+    spacing).
 
     Examples
     --------
