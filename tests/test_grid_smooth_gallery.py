@@ -173,16 +173,17 @@ def test_irregular_vertices_move_and_stay_fixed_without_relaxation(grids) -> Non
 
 @pytest.mark.slow  # the annealing takes a few seconds; williams_A_anneal in test_grid_jacobian is the fast sample
 def test_untangling_fallback_keeps_the_first_layer_and_positive_corners() -> None:
-    """The annealed Williams B of the quick gallery (1500 trials per curve) folds where whole
+    """The annealed Williams A of the quick gallery (1500 trials per curve) folds where whole
     wall lines are anchored; smooth_grid then untangles again from the TFI grid with only the
     first layer anchored: the result is valid, no corner positive before smoothing is negative
     after, and the first-cell heights are those of the TFI grid (to 1e-9 relative). (Measured,
-    8000 cells: TFI -2.3e-2, first attempt -8.8e-6, result 1.5e-13. The input here was the
-    annealed Williams A at 300 trials per curve until the optimisers refused kinks and reflex
-    corners; its first attempt is valid now, and the annealed A at 1500 needs the untangler.)"""
+    8000 cells: TFI -1.1e-2, first attempt -4.5e-4, result 2.9e-14. The input was the annealed
+    Williams A at 300 trials per curve until the optimisers refused kinks and reflex corners,
+    then the annealed B at 1500 until they refused u-turns; the first attempt is valid on both
+    now.)"""
     from mbtopo.process import Weights, optimise
 
-    t = optimise(shapes.williams("B"), Weights(), "anneal", seed=0, trials_per_curve=1500).topology
+    t = optimise(shapes.williams("A"), Weights(), "anneal", seed=0, trials_per_curve=1500).topology
     n = assign_intervals(t, max_cells=8000, wall_spacing=WALL)
     g0 = enforce_wall_spacing(algebraic_grid(t, n, WALL), WALL)
     g1, rep = smooth_grid(g0)

@@ -14,7 +14,7 @@ from ..errors import TopologyError
 if TYPE_CHECKING:
     from ..topology import Topology
 
-__all__ = ["curve_lengths", "assign_intervals", "total_cells", "growth_count"]
+__all__ = ["curve_lengths", "assign_intervals", "total_cells", "growth_count", "graded_count"]
 
 
 def curve_lengths(topo: Topology) -> np.ndarray:
@@ -95,6 +95,25 @@ def growth_count(length: float, first: float, growth: float) -> int:
     return int(math.ceil(math.log1p(length * (growth - 1.0) / first) / math.log(growth)))
 
 
+def graded_count(length: float, first: float, growth: float, h: float) -> int:
+    """Cells a line of ``length`` needs from a first cell ``first`` growing at ``growth`` until
+    the cells are ``h`` long, then at ``h``: :func:`growth_count` if it reaches ``length``
+    before that.
+
+    Examples
+    --------
+    >>> graded_count(1.0, 1e-5, 1.2, 0.1), growth_count(1.0, 1e-5, 1.2)
+    (56, 55)
+    """
+    if not h > first:
+        return max(1, int(math.ceil(length / first - 1e-9)))
+    k = int(math.ceil(math.log(h / first) / math.log(growth)))  # cells below h
+    grown = first * (growth ** k - 1.0) / (growth - 1.0)
+    if grown >= length:
+        return growth_count(length, first, growth)
+    return k + int(math.ceil((length - grown) / h - 1e-9))
+
+
 def assign_intervals(topo: Topology, *, spacing: float | None = None,
                      max_cells: int | None = None, counts: Mapping[int, int] | None = None,
                      n_min: int = 2, wall_spacing: float | None = None,
@@ -119,13 +138,17 @@ def assign_intervals(topo: Topology, *, spacing: float | None = None,
         on a wall-normal line) then gets at least the :func:`growth_count` that reaches the
         curve's length from this first cell at ``max_growth`` (from both walls to the middle
         when it joins two), and a wall curve that is a side of a block with another wall side
-        at a corner (:func:`mbtopo.grid.spacing.two_wall_corner_ends`, rule 1c) the count
-        that grows from this first cell to its length at ``GRID_TWO_WALL_GROWTH``. If the
-        budget cannot afford these minima they are dropped, the wall-normal ones first, then
-        the two-wall ones (the plain length-based counts are used), except that a curve
-        wall-spaced at both ends (:func:`mbtopo.grid.spacing.wall_locked_ends`, which also
-        counts wall curves at flat block corners) always gets at least 3 cells: with 2, its
-        two end cells would have to make up the whole length.
+        at a corner (:func:`mbtopo.grid.spacing.two_wall_corner_ends`, rule 1c) the
+        :func:`graded_count` that grows from this first cell at ``max_growth`` to the spacing
+        ``h`` of the uniform counts, then keeps it. If the budget cannot afford these minima
+        they are dropped: the wall-normal ones first; then the two-wall ones become the
+        :func:`growth_count` at ``GRID_TWO_WALL_GROWTH`` (the least that rule 1c takes; growing
+        at ratio 2 to the end, the last cells along the 30P-30N gallery cove are 0.039 long
+        on a 1e-5 wall layer), and are dropped last (the plain length-based counts are used),
+        except that a curve wall-spaced at both ends
+        (:func:`mbtopo.grid.spacing.wall_locked_ends`, which also counts wall curves at flat
+        block corners) always gets at least 3 cells: with 2, its two end cells would have to
+        make up the whole length.
     max_growth : float
         Largest cell-to-cell growth ratio on wall-normal lines for the minimum above.
 
@@ -160,7 +183,7 @@ def assign_intervals(topo: Topology, *, spacing: float | None = None,
     np.maximum.at(lmax, classes, lengths)
 
     gmin = np.zeros(nk, dtype=np.int64)  # growth minima of wall-normal lines
-    cmin = np.zeros(nk, dtype=np.int64)  # and of wall curves at two-wall block corners
+    two_wall: list[tuple[int, float]] = []  # (class, length) of wall curves at two-wall corners
     fmin = np.full(nk, int(n_min), dtype=np.int64)
     if wall_spacing is not None:
         if not (math.isfinite(wall_spacing) and wall_spacing > 0):
@@ -169,9 +192,7 @@ def assign_intervals(topo: Topology, *, spacing: float | None = None,
             raise TopologyError(f"max_growth must be above 1, got {max_growth!r}")
         from .spacing import two_wall_corner_ends, wall_locked_ends
 
-        for c in np.flatnonzero(two_wall_corner_ends(topo).any(axis=1)):
-            k = int(classes[c])
-            cmin[k] = max(cmin[k], growth_count(float(lengths[c]), wall_spacing, constants.GRID_TWO_WALL_GROWTH))
+        two_wall = [(int(classes[c]), float(lengths[c])) for c in np.flatnonzero(two_wall_corner_ends(topo).any(axis=1))]
         for c, ends in enumerate(wall_locked_ends(topo)):
             k, length = int(classes[c]), float(lengths[c])
             if ends.all():  # 3 cells at the very least: 2 end cells cannot make up the length
@@ -183,15 +204,19 @@ def assign_intervals(topo: Topology, *, spacing: float | None = None,
             else:
                 g = growth_count(length, wall_spacing, max_growth)
             gmin[k] = max(gmin[k], g)
-    use_growth = [True, True]  # gmin, cmin: dropped in this order when the budget is short
+    # gmin (1: kept, 0: dropped) and two_wall (2: graded, 1: at GRID_TWO_WALL_GROWTH, 0: dropped),
+    # lowered in this order while the budget is short
+    use_growth = [1, 2]
 
     def at(h: float) -> np.ndarray:
         with np.errstate(over="ignore"):
             kc = np.maximum(fmin, np.ceil(lmax / h - 1e-9)).astype(np.int64)
         if use_growth[0]:
             kc = np.maximum(kc, gmin)
-        if use_growth[1]:
-            kc = np.maximum(kc, cmin)
+        for k, length in two_wall if use_growth[1] else ():
+            ws = float(wall_spacing)  # type: ignore[arg-type]
+            kc[k] = max(kc[k], graded_count(length, ws, max_growth, h) if use_growth[1] == 2
+                        else growth_count(length, ws, constants.GRID_TWO_WALL_GROWTH))
         for k, (n, _) in hard.items():
             kc[k] = n
         return kc[classes]
@@ -205,9 +230,9 @@ def assign_intervals(topo: Topology, *, spacing: float | None = None,
         raise TopologyError(f"max_cells must be a whole number >= 1, got {max_cells!r}")
     hi = float(lmax.max()) * 2.0 + 1.0  # every free class at n_min
     least = total_cells(topo, at(hi))
-    for tier, minima in enumerate((gmin, cmin)):
-        if least > max_cells and minima.any():
-            use_growth[tier] = False
+    for tier, minima in ((0, gmin.any()), (1, bool(two_wall)), (1, bool(two_wall))):
+        if least > max_cells and minima:
+            use_growth[tier] -= 1
             least = total_cells(topo, at(hi))
     if least > max_cells:
         raise TopologyError(f"max_cells={max_cells} is below the {least} cells that the hard "
