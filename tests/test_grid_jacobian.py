@@ -82,9 +82,10 @@ def _auto_30p30n() -> mt.topology.Topology:
 
 @pytest.mark.slow
 def test_30p30n_automatic_positive_jacobian_at_20000_cells() -> None:
-    """The automatic 30P-30N topology (697 blocks) at 20 000 cells: its TFI grid folds in 5
-    blocks; smoothing untangles them and inverts no corner that was valid (before the
-    corner-by-corner tangled-grid guard, block 211 came out folded, corner Jacobian -2.9e-12)."""
+    """The automatic 30P-30N topology (716 blocks; 697 until session 7) at 20 000 cells: its TFI
+    grid folds in 11 blocks (5 of the 697); smoothing untangles them and inverts no corner that
+    was valid (before the corner-by-corner tangled-grid guard, block 211 of the 697 came out
+    folded, corner Jacobian -2.9e-12)."""
     from mbtopo.grid import algebraic_grid, assign_intervals, smooth_grid
     from mbtopo.grid.walllayer import enforce_wall_spacing
 
@@ -105,8 +106,9 @@ def test_30p30n_automatic_positive_jacobian_at_20000_cells() -> None:
 @pytest.mark.slow
 def test_30p30n_automatic_positive_jacobian_at_8000_cells() -> None:
     """At 8000 cells the growth minima do not fit and 2-cell wall-normal lines remain; block 576
-    (2 x 5 cells, a corner on the main element's lower surface) folded in TFI (-7e-5) and stayed
-    folded until the smoother untangled with only the first layer anchored."""
+    of the 697-block topology (2 x 5 cells, a corner on the main element's lower surface) folded
+    in TFI (-7e-5) and stayed folded until the smoother untangled with only the first layer
+    anchored (the 716-block one folds in 8 blocks in TFI)."""
     g = mt.grid.generate(_auto_30p30n(), wall_spacing=WALL, max_cells=8000)
     jmin, smin = min_jacobian(g)
     assert jmin > 0.0 and smin > 0.0, (jmin, smin)
