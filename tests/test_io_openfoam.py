@@ -289,8 +289,9 @@ _GALLERY_1E5 = ("measured (82 blocks, 20 000 cells, ws = 1e-5; blockMesh interpo
                 "oriented face pyramid near (1.1305, -0.1399) at the flap's blunt trailing edge, where a 5-cell "
                 "flap wall curve ends at 1.55e-5 against an opposite side of 0.0453")
 _GALLERY_PROCESSED = ("measured (processed with optimise(topo, Weights(), method='lbfgs'), 20 000 cells, ws = "
-                      "1e-4): Failed 2 mesh checks, 1 incorrectly oriented face pyramid and skewness 49.8 on 1 face "
-                      "(session 7, with the two-wall corner intervals; not located); before, C_t 0.1192 since the "
+                      "1e-4): Failed 2 mesh checks, 1 incorrectly oriented face pyramid and skewness 49.8, both on one "
+                      "face near (0.8741, 0.031), at the flap-cove block's vertex (0.874, 0.031), the far end of its "
+                      "cove wall (session 7, with the two-wall corner intervals); before, C_t 0.1192 since the "
                       "optimisers refuse kinks and reflex corners: 1 non-orthogonality error and 1 incorrectly "
                       "oriented face pyramid, skewness 3.61 passing (C_t 0.1137, max 103.0 deg and skewness 3.66 with the L-BFGS convergence rule before them; "
                       "before "
