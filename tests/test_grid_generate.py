@@ -341,11 +341,17 @@ def test_two_wall_block_corner_takes_the_wall_spacing_on_both_walls() -> None:
     g = generate(t, wall_spacing=1e-4, max_cells=4000)
     assert min(float(corner_jacobians(x)[0].min()) for x in g.blocks) > 0.0
     for c in at_v:  # each wall's first interval at the corner is the wall spacing
-        b = next(b for b, _ in t.curve_blocks(c))
-        side = next(k for k, (cc, _) in enumerate(t.block_sides(b)) if cc == c)
-        w = side_slice(g.blocks[b], side)
-        end = w[[0, 1]] if np.allclose(w[0], t.vertices[v]) else w[[-1, -2]]
-        assert np.allclose(end[0], t.vertices[v]) and np.hypot(*(end[1] - end[0])) == pytest.approx(1e-4, rel=1e-6)
+        assert _first_interval_at(t, g, c, v) == pytest.approx(1e-4, rel=1e-6)
+
+
+def _first_interval_at(t, g, c: int, v: int) -> float:  # type: ignore[no-untyped-def]
+    """Length of the first grid interval of wall curve ``c`` from its end vertex ``v``."""
+    b = next(b for b, _ in t.curve_blocks(c))
+    side = next(k for k, (cc, _) in enumerate(t.block_sides(b)) if cc == c)
+    w = side_slice(g.blocks[b], side)
+    end = w[[0, 1]] if np.allclose(w[0], t.vertices[v]) else w[[-1, -2]]
+    assert np.allclose(end[0], t.vertices[v])
+    return float(np.hypot(*(end[1] - end[0])))
 
 
 def test_two_wall_corner_curves_keep_their_growth_minimum_on_a_short_budget() -> None:
@@ -371,11 +377,7 @@ def test_two_wall_corner_curves_keep_their_growth_minimum_on_a_short_budget() ->
     g = generate(t, wall_spacing=1e-5, max_cells=1000)
     for c in at_v:
         v = t.curve_ends(c)[int(np.flatnonzero(two[c])[0])]
-        b = next(b for b, _ in t.curve_blocks(c))
-        side = next(k for k, (cc, _) in enumerate(t.block_sides(b)) if cc == c)
-        w = side_slice(g.blocks[b], side)
-        end = w[[0, 1]] if np.allclose(w[0], t.vertices[v]) else w[[-1, -2]]
-        assert np.allclose(end[0], t.vertices[v]) and np.hypot(*(end[1] - end[0])) == pytest.approx(1e-5, rel=1e-6)
+        assert _first_interval_at(t, g, c, v) == pytest.approx(1e-5, rel=1e-6)
 
 
 def test_every_first_layer_node_is_anchored_to_its_wall_node() -> None:

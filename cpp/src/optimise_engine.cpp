@@ -595,8 +595,6 @@ double TrialEngine::delta() {
   return w.kv * d_cv_ + w.ks * d_cs_ + w.ke * d_ce_;
 }
 
-bool TrialEngine::monotone(const double* q) const { return chord_monotone(q, p_); }
-
 bool TrialEngine::valid_local() {
   const double* X = x.data();
   moved_shapes();
@@ -611,15 +609,22 @@ bool TrialEngine::valid_local() {
     const int64_t base = r.c * p_;
     const int64_t jlo = std::max<int64_t>(1, r.lo - 1), jhi = std::min<int64_t>(p_ - 2, r.hi + 1);
     const double* q = X + 2 * base;
-    for (int64_t j = 0; j < p_; ++j) {
-      const int64_t pt = base + j;
-      const bool saved = pt_stamp_[pt] == stamp_;
-      old[2 * j] = saved ? saved_xy_[size_t(2 * pt_slot_[pt])] : q[2 * j];
-      old[2 * j + 1] = saved ? saved_xy_[size_t(2 * pt_slot_[pt] + 1)] : q[2 * j + 1];
-    }
+    auto restore = [&](int64_t j0, int64_t j1) {  // old[j0..j1]: the points before the move
+      for (int64_t j = j0; j <= j1; ++j) {
+        const int64_t pt = base + j;
+        const bool saved = pt_stamp_[pt] == stamp_;
+        old[2 * j] = saved ? saved_xy_[size_t(2 * pt_slot_[pt])] : q[2 * j];
+        old[2 * j + 1] = saved ? saved_xy_[size_t(2 * pt_slot_[pt] + 1)] : q[2 * j + 1];
+      }
+    };
+    restore(jlo - 1, jhi + 1);
     const Turns now = joint_turns(q, jlo, jhi), before = joint_turns(old, jlo, jhi);
     if (now.hairpins > before.hairpins || now.kinks > before.kinks) return false;
-    if (!chord_monotone(q, p_) && chord_monotone(old, p_)) return false;
+    if (!chord_monotone(q, p_)) {  // rare: only then is the rest of the old curve needed
+      restore(0, jlo - 2);
+      restore(jhi + 2, p_ - 1);
+      if (chord_monotone(old, p_)) return false;
+    }
   }
   // no block corner opened to its reflex bound: the corners whose angle the moved points (the
   // three next to a curve end, as the C_v tangent takes them) or a slid vertex's tangents change
@@ -783,7 +788,7 @@ bool TrialEngine::candidate_free(size_t s, const Span& sp, int64_t cc, const dou
   const int64_t cslot = cc_moved ? c_slot_[cc] : -1;
   if (boxes_apart(cc_moved ? &new_bbox_[4 * cslot] : &bbox_[4 * cc], bb)) return true;
   if (cc == r.c) {
-    if (self_mono < 0) self_mono = monotone(q) ? 1 : 0;
+    if (self_mono < 0) self_mono = chord_monotone(q, p_) ? 1 : 0;
     if (self_mono) return true;
   }
   // segments of cc moved in an earlier slot were tested against all of r.c in its pass

@@ -165,7 +165,6 @@ class TrialEngine {
   double moved_length(size_t s);   // moved slot s, after the move
   void curve_shape(int64_t c, double& shoe, double* bb, double* cb) const;  // shoelace, boxes
   double cur_len(int64_t c) const;
-  bool monotone(const double* q) const;  // every segment has a positive dot with the chord
 };
 
 }  // namespace mbtopo

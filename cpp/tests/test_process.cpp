@@ -188,8 +188,9 @@ int main() {
   {
     // a move of many curves (the size of a refresh's re-spacing, whose crossing candidates
     // come from a grid): the local validity test agrees with the whole-topology test whenever
-    // the move adds no hairpin or kink and opens no corner to its reflex bound (the conditions
-    // only the local test has; the L-BFGS step tests them separately); both outcomes occur
+    // the move adds no hairpin, kink or u-turn and opens no corner to its reflex bound (the
+    // conditions only the local test has; the L-BFGS step tests them separately); both
+    // outcomes occur
     const int64_t p = 12;
     mbtopo::CostModel pm(patch(4, p));
     mbtopo::TrialEngine e(pm, w, pm.arrays().points);
@@ -215,7 +216,7 @@ int main() {
       e.delta();
       bool local = e.valid_local();
       const mbtopo::Turns turns = mbtopo::interior_turns(pm, e.x.data());
-      if (turns.hairpins == turns0.hairpins && turns.kinks == turns0.kinks &&
+      if (turns.hairpins == turns0.hairpins && turns.kinks == turns0.kinks && turns.uturns == turns0.uturns &&
           mbtopo::reflex_violations(pm, e.x.data(), bound, etan) == 0) {
         if (local != mbtopo::is_valid(pm, e.x.data())) ++disagree;
         (local ? passed : rejected) += 1;

@@ -351,6 +351,7 @@ def _hold_orthogonality(grid: MultiBlockGrid, layers: str, kwargs: dict[str, obj
     from scipy import sparse
 
     from .quality import node_orthogonality_deviation
+    from .untangle import _jacobians
 
     fixed = np.zeros(grid.n_nodes, dtype=bool)
     fixed[grid.boundary_nodes()] = True
@@ -366,13 +367,9 @@ def _hold_orthogonality(grid: MultiBlockGrid, layers: str, kwargs: dict[str, obj
     adj = adj + adj.T
     # never held: nodes of the starting grid's folded cells and their neighbours (held there,
     # the fold would stay: the gallery 30P-30N after random search, 8000 cells)
-    p = grid.nodes()[cells]
-    u, v = np.roll(p, -1, axis=1) - p, np.roll(p, 1, axis=1) - p
-    jac = u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
-    movable = np.ones(grid.n_nodes, dtype=bool)
     folded = np.zeros(grid.n_nodes, dtype=bool)
-    folded[cells[(jac <= 0).any(axis=1)].ravel()] = True
-    movable[folded | (adj @ folded.astype(np.int8) > 0)] = False
+    folded[cells[(_jacobians(grid.nodes()[cells]) <= 0).any(axis=1)].ravel()] = True
+    movable = ~(folded | (adj @ folded.astype(np.int8) > 0))
     held = np.zeros(grid.n_nodes, dtype=bool)
     now, now_rep = out, rep
     for k in range(HOLD_ROUNDS + 1):
