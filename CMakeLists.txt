@@ -29,6 +29,7 @@ add_library(mbtopo_core STATIC
   cpp/src/optimise_random.cpp
   cpp/src/optimise_lbfgs.cpp
   cpp/src/elliptic.cpp
+  cpp/src/repair.cpp
   cpp/src/medial_graph.cpp
 )
 target_include_directories(mbtopo_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)

@@ -282,6 +282,12 @@ AUTOTOPO_OLAYER_THICKNESS = 0.5
 #: ... and by at most this times its distance to every other loop, ring and wake, so that two
 #: facing rings take at most half of a gap and the blocks between them get the other half.
 AUTOTOPO_OLAYER_GAP_FRACTION = 0.25
+#: Before that cap, each offset is raised to at least its neighbours' less this times their
+#: arclength from it along the wall, so the ring cannot pinch in where the wall sides are short:
+#: behind NLR 7301's blunt bases (two sides of 0.00045) the ring point at the middle of the base
+#: was 0.00022 behind it, against 0.0035-0.004 at the base corners, too thin a layer for the
+#: wall-normal lines of a 1e-5 grid in a class of 38-43 cells.
+AUTOTOPO_OLAYER_SLOPE = 0.5
 
 # --- sliding boundary vertices (mbtopo.process, slide_boundary=True) ---
 

@@ -177,3 +177,23 @@ def test_o_layer_narrow_gap_thickness() -> None:
             assert thick <= constants.AUTOTOPO_OLAYER_GAP_FRACTION * gap * (1 + 1e-9), (V[v], thick, gap)
             checked += gap < 0.2
     assert checked >= 4  # the vertices facing the gap were among them
+
+
+def test_ring_is_not_pinched_behind_nlr7301_blunt_bases() -> None:
+    """NLR 7301 (both elements with blunt bases, two wall sides of about 0.00045 each) at the
+    default p: the ring point behind the middle of each base was 0.00022-0.00029 off the base
+    (half the base sides' mean length) against 0.0035-0.004 at the base corners, and the
+    wall-normal lines there, in a chord class of 38-43 cells, could not start with a 1e-5 cell
+    (0.52-0.60 of it). With the offsets raised to their neighbours' less
+    ``AUTOTOPO_OLAYER_SLOPE`` times the arclength, every normal side of the ring is at least
+    0.001 long (0.0016 measured) and the 8000-cell grid keeps every first cell within 5 % of
+    1e-5."""
+    from mbtopo.grid import generate as grid
+    from mbtopo.grid.quality import first_layer_heights
+
+    topo = generate(CASES["nlr7301"](), o_layer=True)
+    V = topo.vertices
+    thick = [float(np.hypot(*(V[o] - V[v]))) for _, _, ns in ring_blocks(topo) for v, o, _ in ns]
+    assert min(thick) >= 0.001, min(thick)
+    h = first_layer_heights(grid(topo, wall_spacing=1e-5, max_cells=8000)) / 1e-5
+    assert h.min() >= 0.95 and h.max() <= 1.05, (h.min(), h.max())

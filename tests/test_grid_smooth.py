@@ -155,17 +155,14 @@ def test_holding_keeps_every_node_within_the_starting_worst_orthogonality() -> N
     start's worst, the worst over the free nodes has fallen, the Jacobian minima have not, and
     the first-cell heights are kept."""
     from autotopo_cases import nozzle
+    from test_grid_smooth_gallery import _movable
 
     from mbtopo.grid.quality import node_orthogonality_deviation
     from mbtopo.grid.smooth import _smooth_grid
     from mbtopo.topology import generate as auto
 
     g0 = generate(auto(nozzle()), wall_spacing=1e-5, max_cells=8000, smooth=False)
-    fixed = np.zeros(g0.n_nodes, dtype=bool)
-    fixed[g0.boundary_nodes()] = True
-    st = _core.build_stencil(np.ascontiguousarray(g0.cells(), dtype=np.int64), g0.n_nodes, fixed.astype(np.uint8))
-    free = np.zeros(g0.n_nodes, dtype=bool)
-    free[np.asarray(st.free_nodes)] = True
+    free = _movable(g0)
     d0 = node_orthogonality_deviation(g0)
     plain = node_orthogonality_deviation(_smooth_grid(g0, "line", np.zeros(g0.n_nodes, dtype=bool), {})[0])
     assert plain[free].max() > d0[free].max() and plain.max() > d0.max()  # what the holding is for

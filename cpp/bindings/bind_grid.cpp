@@ -1,13 +1,16 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Elliptic smoothing: declarations and array conversion only (logic in cpp/src/elliptic.cpp).
+// Elliptic smoothing and the orthogonality repair: declarations and array conversion only
+// (logic in cpp/src/elliptic.cpp, cpp/src/repair.cpp).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "bindings.hpp"
 #include "mbtopo/elliptic.hpp"
 #include "mbtopo/errors.hpp"
+#include "mbtopo/repair.hpp"
 
 namespace py = pybind11;
 
@@ -153,6 +156,46 @@ void bind_grid(py::module_& m) {
         return py::make_tuple(out, change);
       },
       py::arg("xy"), py::arg("stencil"), py::arg("phi"), py::arg("psi"), py::arg("omega"));
+
+  py::class_<RepairResult>(m, "RepairResult")
+      .def_readonly("moves", &RepairResult::moves)
+      .def_readonly("rounds", &RepairResult::rounds)
+      .def_readonly("cleared", &RepairResult::cleared);
+
+  m.def(
+      "repair_orthogonality",
+      [](const Points& xy, const Index& onode, const Index& four, const Index& cells,
+         const Flags& movable, const Index& pivot, double limit_free, double limit_all,
+         double floor_jacobian, double floor_sine, int rounds, int iterations, double min_step) {
+        check_points(xy, "repair_orthogonality");
+        const std::int64_t n = xy.shape(0);
+        if (onode.ndim() != 1 || four.ndim() != 2 || four.shape(1) != 4 || four.shape(0) != onode.shape(0))
+          throw ContractError("repair_orthogonality: need onode (m,) and four (m, 4)");
+        if (cells.ndim() != 2 || cells.shape(1) != 4)
+          throw ContractError("repair_orthogonality: cells must be an (n, 4) array");
+        if (movable.ndim() != 1 || movable.shape(0) != n || pivot.ndim() != 1 || pivot.shape(0) != n)
+          throw ContractError("repair_orthogonality: movable and pivot need one value per node");
+        auto in_range = [n](const Index& a, std::int64_t lo) {
+          const std::int64_t* p = a.data();
+          return std::all_of(p, p + a.size(), [n, lo](std::int64_t v) { return v >= lo && v < n; });
+        };
+        if (!in_range(onode, 0) || !in_range(four, 0) || !in_range(cells, 0) || !in_range(pivot, -1))
+          throw ContractError("repair_orthogonality: node id out of range");
+        py::array_t<double> out({n, py::ssize_t(2)});
+        std::memcpy(out.mutable_data(), xy.data(), sizeof(double) * xy.size());
+        RepairOptions opt{limit_free, limit_all, floor_jacobian, floor_sine, rounds, iterations, min_step};
+        double* o = out.mutable_data();
+        RepairResult r;
+        {
+          py::gil_scoped_release release;
+          r = repair_orthogonality(o, n, onode.data(), four.data(), onode.shape(0), cells.data(),
+                                   cells.shape(0), movable.data(), pivot.data(), opt);
+        }
+        return py::make_tuple(out, r);
+      },
+      py::arg("xy"), py::arg("onode"), py::arg("four"), py::arg("cells"), py::arg("movable"),
+      py::arg("pivot"), py::arg("limit_free"), py::arg("limit_all"), py::arg("floor_jacobian"),
+      py::arg("floor_sine"), py::arg("rounds"), py::arg("iterations"), py::arg("min_step"));
 }
 
 }  // namespace mbtopo

@@ -7,6 +7,7 @@ exactly four incident cells closing round it) are kept where the topology put th
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -14,6 +15,7 @@ import numpy as np
 from .. import _core, constants
 from ..errors import GridError
 from .multiblock import MultiBlockGrid, side_slice
+from .repair import _cell_minima, repair_orthogonality
 
 __all__ = ["SmoothReport", "smooth_nodes", "smooth_grid", "wall_layer_anchors"]
 
@@ -26,8 +28,9 @@ class SmoothReport:
     Jacobian (corner sine) over the cells that touch free nodes before smoothing; the guard
     keeps both minima from decreasing. ``held`` counts the free nodes :func:`smooth_grid` kept
     at their starting position so that no node's orthogonality ends worse than the starting
-    grid's worst. ``n_irregular`` counts non-fixed nodes left fixed
-    because they do not have four incident cells closing round them.
+    grid's worst, and ``repaired`` the node moves of its repair where holding fell short.
+    ``n_irregular`` counts non-fixed nodes left fixed because they do not have four incident
+    cells closing round them.
 
     Examples
     --------
@@ -45,6 +48,7 @@ class SmoothReport:
     floor_jacobian: float
     floor_scaled: float
     held: int = 0
+    repaired: int = 0
 
 
 def smooth_nodes(xy: np.ndarray, cells: np.ndarray, fixed: np.ndarray, *, control: bool = True,
@@ -315,8 +319,11 @@ def smooth_grid(grid: MultiBlockGrid, layers: str = "line",
     starting grid's worst, and the worst over the free nodes must fall: where smoothing
     leaves nodes that break this, the free nodes within ``HOLD_RINGS`` grid edges of them are
     held at their starting positions and the grid is smoothed again from the start, for at
-    most ``HOLD_ROUNDS`` rounds (``held`` in the report); if that does not clear them the first
-    result is returned (docs/grid.md, "Holding the worst orthogonality").
+    most ``HOLD_ROUNDS`` rounds (``held`` in the report; docs/grid.md, "Holding the worst
+    orthogonality"). If that does not clear them, the round with the least worst over the free
+    nodes is repaired node by node (:func:`mbtopo.grid.repair.repair_orthogonality`, with the
+    first-layer nodes turning about their wall nodes; ``repaired`` in the report counts the
+    moves; docs/grid.md, "Repairing the worst orthogonality"), and that is returned.
 
     Examples
     --------
@@ -347,7 +354,10 @@ def _hold_orthogonality(grid: MultiBlockGrid, layers: str, kwargs: dict[str, obj
     turned a wall line (first-layer nodes anchored, turning about their wall nodes) until its
     first segment lay almost along the wall, 15 -> 84.3 deg off orthogonal, and at a block
     vertex of valence 3, which it keeps fixed, it moved the first nodes of the block edges until
-    a corner read 84.5 deg off (the starting grid's worst: 82.7)."""
+    a corner read 84.5 deg off (the starting grid's worst: 82.7). Next to cells the starting
+    grid folds, nodes are never held, and there the repair takes over (the gallery 30P-30N
+    after random search, 8000 cells: 88.88 -> 89.61 deg smoothed, 88.885 with 109 nodes held,
+    87.71 after 5 repair moves)."""
     from scipy import sparse
 
     from .quality import node_orthogonality_deviation
@@ -372,11 +382,13 @@ def _hold_orthogonality(grid: MultiBlockGrid, layers: str, kwargs: dict[str, obj
     movable = ~(folded | (adj @ folded.astype(np.int8) > 0))
     held = np.zeros(grid.n_nodes, dtype=bool)
     now, now_rep = out, rep
+    tried = []  # (worst deviation over the free nodes, round, grid, report, nodes held)
     for k in range(HOLD_ROUNDS + 1):
         d1 = node_orthogonality_deviation(now)
         bad = (free & (d1 >= worst_free)) | (d1 > worst)
         if not bad.any():
             return now, _with_held(now_rep, int(held.sum()))
+        tried.append((float(d1[free].max(initial=0.0)), k, now, now_rep, int(held.sum())))
         if k == HOLD_ROUNDS:
             break
         near = bad
@@ -389,12 +401,21 @@ def _hold_orthogonality(grid: MultiBlockGrid, layers: str, kwargs: dict[str, obj
         now, now_rep = _smooth_grid(grid, layers, held, kwargs)
         if _tangled(now):
             break
-    return out, rep
+    # Holding has not cleared them: the round with the least worst over the free nodes, its
+    # offenders repaired node by node (mbtopo.grid.repair)
+    _, _, best, best_rep, n_held = min(tried, key=lambda t: t[:2])
+    jac, sine = _cell_minima(best.nodes()[cells][free[cells].any(axis=1)])
+    floor_j = float(jac.min(initial=np.inf))
+    floor_s = max(float(sine.min(initial=np.inf)), math.sin(math.radians(max(0.0, 90.0 - worst_free))))
+    pivot = wall_layer_anchors(best, layers="first")
+    repaired, moves = repair_orthogonality(best, free, pivot, worst_free, worst,
+                                           floor_jacobian=floor_j, floor_sine=floor_s)
+    return repaired, _with_held(best_rep, n_held, moves)
 
 
-def _with_held(rep: SmoothReport, held: int) -> SmoothReport:
+def _with_held(rep: SmoothReport, held: int, repaired: int = 0) -> SmoothReport:
     return SmoothReport(rep.sweeps, rep.converged, rep.last_change, rep.rejected, rep.halved, rep.n_free,
-                        rep.n_irregular, rep.floor_jacobian, rep.floor_scaled, held)
+                        rep.n_irregular, rep.floor_jacobian, rep.floor_scaled, held, repaired)
 
 
 def _smooth_grid(grid: MultiBlockGrid, layers: str, held: np.ndarray,

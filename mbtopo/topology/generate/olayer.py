@@ -18,7 +18,10 @@ wall side like any other and the ring wraps it.
 
 The offset of a vertex is ``AUTOTOPO_OLAYER_THICKNESS`` times the mean length of its two wall
 sides (the shorter one made 4-cell slivers at the short base of a blunt trailing edge, whose
-1e-5 grid folded; docs/automatic-topology.md), at most ``AUTOTOPO_OLAYER_GAP_FRACTION``
+1e-5 grid folded; docs/automatic-topology.md), raised to at least every other vertex's offset
+less ``AUTOTOPO_OLAYER_SLOPE`` times its arclength from this one (the midpoint of NLR 7301's
+blunt base, between two short sides, was 16 times closer to the wall than the base corners),
+at most ``AUTOTOPO_OLAYER_GAP_FRACTION``
 times the distance to every other loop and every wake not leaving this element (two facing
 rings then leave at least the rest of a gap to the blocks between them), halved (up to 3 times)
 while the ring crosses a loop, an earlier ring or a wake.
@@ -160,7 +163,7 @@ def o_layer_rings(domain: Domain, loop_s: list[np.ndarray], wakes: list[tuple[in
             oa.append(L.polygon)
             ob.append(np.roll(L.polygon, -1, axis=0))
         gap = segment_distance(q, np.vstack(oa), np.vstack(ob))
-        d = np.minimum(constants.AUTOTOPO_OLAYER_THICKNESS * 0.5 * (l_in + l_out),
+        d = np.minimum(_raised(constants.AUTOTOPO_OLAYER_THICKNESS * 0.5 * (l_in + l_out), ss, lp.length),
                        constants.AUTOTOPO_OLAYER_GAP_FRACTION * gap)
         wa0 = np.array([w[0] for w in other_w]).reshape(-1, 2)
         wb = np.array([w[1] for w in other_w] + [w1 for _, w1 in own]).reshape(-1, 2)
@@ -182,6 +185,20 @@ def o_layer_rings(domain: Domain, loop_s: list[np.ndarray], wakes: list[tuple[in
                                 f"loop, ring or wake even at 1/8 of its offset")
         layers.append(layer)
     return layers
+
+
+def _raised(d: np.ndarray, s: np.ndarray, length: float) -> np.ndarray:
+    """Each offset ``d`` raised to the largest of the others less ``AUTOTOPO_OLAYER_SLOPE``
+    times their arclength from it round the loop (``s`` the vertices' arclengths).
+
+    Examples
+    --------
+    >>> _raised(np.array([1.0, 0.1, 1.0, 1.0]), np.array([0.0, 0.5, 1.0, 2.0]), 3.0).tolist()
+    [1.0, 0.75, 1.0, 1.0]
+    """
+    gap = np.abs(s[:, None] - s[None, :])
+    gap = np.minimum(gap, length - gap)
+    return np.max(d[None, :] - constants.AUTOTOPO_OLAYER_SLOPE * gap, axis=1)
 
 
 def _ring(li: int, ss: np.ndarray, q: np.ndarray, d: np.ndarray, n1: np.ndarray, n2: np.ndarray,
