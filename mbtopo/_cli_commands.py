@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import sys
 
 from .cli import command
 
@@ -62,10 +63,55 @@ def _domain(args: argparse.Namespace) -> int:
     return 0
 
 
-@command("check", "validate a topology JSON file and print its summary (exit 0 valid, 1 invalid, 2 unreadable)")
+@command("check", "validate a topology JSON file or a grid (.npz) and print its summary (exit 0 valid, "
+                  "1 invalid, 2 unreadable)")
 def _check_args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("file", metavar="FILE", help="topology file (mbtopo-topology JSON)")
+    p.add_argument("file", metavar="FILE", help="topology file (mbtopo-topology JSON) or grid (.npz, from mbtopo grid)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--histograms", metavar="OUT", default=None,
+                   help="grid only: also draw histograms of its quality metrics to this PNG/SVG file")
+
+
+def _check_grid(args: argparse.Namespace) -> int:
+    """``mbtopo check grid.npz``: validity (every corner Jacobian > 0, interfaces coincident to
+    1e-12 of the grid's extent) and the quality table of :func:`mbtopo.grid.quality`."""
+    import numpy as np
+
+    from .errors import ExportError
+    from .grid import MultiBlockGrid, quality
+    from .grid.quality import corner_jacobians
+
+    try:
+        g = MultiBlockGrid.load(args.file)
+    except ExportError as exc:  # unreadable: exit 2, as for a topology file
+        print(f"mbtopo check: error: {exc}", file=sys.stderr)
+        return 2
+    q = quality(g)
+    folded = [(b, int((corner_jacobians(x)[0] <= 0).any(axis=-1).sum())) for b, x in enumerate(g.blocks)]
+    folded = [(b, n) for b, n in folded if n]
+    extent = float(np.ptp(g.nodes(), axis=0).max()) if g.n_nodes else 0.0
+    mismatch = g.interface_mismatch()
+    matched = mismatch <= 1e-12 * max(extent, 1e-300)
+    valid = not folded and matched
+    if args.histograms:
+        from .grid.plot import plot_quality, save_figure
+
+        save_figure(plot_quality(g), args.histograms)
+    if args.json:
+        print(json.dumps({"file": str(args.file), "valid": valid, "folded_cells_by_block": dict(folded),
+                          "interface_mismatch": mismatch, **q}))
+        return 0 if valid else 1
+    print(f"{args.file}: {'valid' if valid else 'INVALID'}: {g.n_blocks} blocks, {g.n_nodes} nodes, "
+          f"{g.n_cells} cells, {len(g.interfaces)} interfaces, {len(g.patches)} boundary patches")
+    if folded:
+        shown = ", ".join(f"block {b}: {n}" for b, n in folded[:8])
+        print(f"  folded cells (a corner Jacobian <= 0): {shown}{', ...' if len(folded) > 8 else ''}")
+    if not matched:
+        print(f"  interfaces do not match: coincident nodes up to {mismatch:.3g} apart")
+    for k, v in q.items():
+        if not k.startswith("n_"):
+            print(f"  {k:30s} {v:.6g}")
+    return 0 if valid else 1
 
 
 @_check_args.run
@@ -73,6 +119,12 @@ def _check(args: argparse.Namespace) -> int:
     from .topology import load
     from .topology.report import check_report
 
+    if str(args.file).lower().endswith(".npz"):
+        return _check_grid(args)
+    if args.histograms:
+        print(f"mbtopo check: error: --histograms: {args.file} is a topology; histograms are drawn for grids "
+              "(.npz)", file=sys.stderr)
+        return 2
     rep = check_report(load(args.file))
     if args.json:
         print(json.dumps(rep))
