@@ -149,6 +149,7 @@ def test_overwrite_unwritable_and_atomic(tmp_path: Path, grid, ext: str, monkeyp
         write(grid, p)
     assert p.read_bytes() == before
     write(grid, p, overwrite=True)
+    before = p.read_bytes()  # two CGNS (HDF5) writes of one grid can differ (1 byte, measured)
     with pytest.raises(ExportError, match="does not exist"):
         write(grid, tmp_path / "missing" / f"g.{ext}")
     (tmp_path / "afile").write_text("x")

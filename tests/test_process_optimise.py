@@ -101,6 +101,27 @@ def test_bad_arguments() -> None:
         optimise(t, method="random", trials_per_curve=-5)
     with pytest.raises(ProcessingError, match="weights must be a mbtopo.process.Weights"):
         optimise(t, weights={"kv": 1})  # type: ignore[arg-type]
+    with pytest.raises(ProcessingError, match="lbfgs_scaled must be True or False"):
+        optimise(t, lbfgs_scaled="yes")  # type: ignore[arg-type]
+
+
+def test_scaled_lbfgs_gets_further_in_the_same_iterations() -> None:
+    """lbfgs_scaled (dofs in units of their curve's spacing): on the automatic NACA0012 at
+    p = 6 (174 blocks, interior curves from 0.022 to 15.7 long: a ratio of 726) 50
+    iterations take C_t from 0.806 to 0.464, against 0.655 unscaled (measured); the result is
+    valid, the exterior curves are where they were, and the unscaled run is the default."""
+    from test_autotopo_generate import CASES as AUTO
+
+    from mbtopo.topology import generate
+
+    t = generate(AUTO["naca0012"](), p=6)
+    kw = {"outer_iterations": 1, "inner_iterations": 50}
+    plain, scaled = optimise(t, **kw), optimise(t, lbfgs_scaled=True, **kw)
+    assert scaled.topology.errors() == []
+    assert scaled.final.total < 0.8 * plain.final.total < plain.initial.total
+    ext = [c for c in range(t.n_curves) if t.curve_kind(c) != "interior"]
+    assert all(np.array_equal(scaled.topology.points_of(c), t.points_of(c)) for c in ext)
+    assert np.array_equal(optimise(t, lbfgs_scaled=False, **kw).topology.curve_points, plain.topology.curve_points)
 
 
 @pytest.mark.parametrize("n,offset", [(3, (0.12, 0.05)), (5, (0.1, -0.06))])

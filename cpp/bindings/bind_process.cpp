@@ -200,7 +200,7 @@ void bind_process(py::module_& m) {
       [](const py::dict& arrays, double kv, double ks, double ke, int flags, int method, uint64_t seed,
          int64_t trials, int64_t refresh_every, bool respace, bool early_stop, double conv_rel, double eps,
          int64_t outer, int64_t inner, double d_scale, double progress_seconds, py::object progress,
-         int64_t lbfgs_window, double lbfgs_tol) {
+         int64_t lbfgs_window, double lbfgs_tol, bool lbfgs_scaled) {
         CostModel model(to_arrays(arrays));
         ProcessOptions o;
         o.method = Method(method);
@@ -217,6 +217,7 @@ void bind_process(py::module_& m) {
         o.progress_seconds = progress_seconds;
         o.lbfgs_window = lbfgs_window;
         o.lbfgs_tol = lbfgs_tol;
+        o.lbfgs_scaled = lbfgs_scaled;
         std::optional<py::error_already_set> failure;
         bool interrupted = false;
         ProgressFn relay = [&](int64_t t, int64_t acc, double c) -> bool {
@@ -265,6 +266,7 @@ void bind_process(py::module_& m) {
       py::arg("seed"), py::arg("trials"), py::arg("refresh_every"), py::arg("respace"), py::arg("early_stop"),
       py::arg("conv_rel"), py::arg("eps"), py::arg("outer"), py::arg("inner"), py::arg("d_scale"),
       py::arg("progress_seconds"), py::arg("progress"), py::arg("lbfgs_window"), py::arg("lbfgs_tol"),
+      py::arg("lbfgs_scaled") = false,
       "One whole optimisation run (GIL released; progress relayed at a coarse interval).");
 }
 

@@ -45,6 +45,31 @@ struct Dofs {
       hi.push_back(std::max(0.0, std::min(sa, t.slide_fwd[sv.v] - e.sl.d[sv.v])));
     }
   }
+  // The length scale of each dof, the spacing of its curve (of the shortest of its interior
+  // curves for a vertex): with lbfgs_scaled, L-BFGS runs in z / scale, so that far-field
+  // curves up to 17 000 times longer than wall-side ones (the automatic 30P-30N) are not left
+  // behind by steps set for the short ones (a diagonal preconditioner; the problem is the same).
+  std::vector<double> scale() const {
+    std::vector<double> out(n, 0.0);
+    int64_t d = 0;
+    for (int64_t c : m.interior_curves())
+      for (int64_t j = 1; j + 1 < p; ++j) out[d++] = e.spacing[c];
+    auto at_vertex = [&](int64_t v) {
+      double h = std::numeric_limits<double>::infinity();
+      for (int64_t ce : m.vertex_curve_ends(v))
+        if (m.interior(ce / 2)) h = std::min(h, e.spacing[ce / 2]);
+      return h;
+    };
+    for (int64_t v : m.free_vertices()) {
+      const double h = at_vertex(v);
+      out[d++] = h;
+      out[d++] = h;
+    }
+    for (const SlideVertex& sv : m.slide_vertices()) out[d++] = at_vertex(sv.v);
+    for (double& h : out)
+      if (!(h > 0.0) || !std::isfinite(h)) h = 1.0;
+    return out;
+  }
   // A slide dof at a limit with the gradient pushing it out is held there (its gradient
   // component zeroed): the projected gradient, so L-BFGS does not stall against the limit.
   void hold(const std::vector<double>& z, std::vector<double>& gz) const {
@@ -352,8 +377,11 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
     std::vector<double> etan_bad;
     double f = model.gradient(x.data(), w, e.abar, e.bbar, eps, gx.data(), sliding ? etan_of(st) : nullptr);
     const double fscale = 1.0 / std::max(std::fabs(f), 1e-300);
+    // lbfgs_scaled: the dofs in units of their spacing (Dofs::scale); else all in units of length
+    const std::vector<double> sc = opt.lbfgs_scaled ? dofs.scale() : std::vector<double>(size_t(dofs.n), 1.0);
     dofs.pull_back(gx, gz, z);
     dofs.hold(z, gz);
+    for (int64_t i = 0; i < dofs.n; ++i) gz[i] *= sc[i];  // from here gz is the gradient in z / sc
     Frozen frozen(model, dofs, x.data());
     std::vector<double> xbad;
     std::deque<std::vector<double>> S, Y;
@@ -388,10 +416,11 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
         slope = dot(dir, gz);
       }
       double step = 1.0;
-      if (S.empty()) {  // first step: move at most a tenth of the smallest spacing
+      if (S.empty()) {  // first step: move no dof more than a tenth of its spacing (scaled) or
+                        // of the smallest spacing
         double mx = 0;
         for (double v : dir) mx = std::max(mx, std::fabs(v));
-        step = mx > 0 ? 0.1 * hmin / mx : 0.0;
+        step = mx > 0 ? (opt.lbfgs_scaled ? 0.1 : 0.1 * hmin) / mx : 0.0;
       }
       bool found = false;
       double ft = f;
@@ -399,7 +428,7 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
       for (int cut = 0; cut < 40 && step > 0; ++cut, step *= 0.5) {
         cut_used = cut;
         zt = z;
-        for (size_t i = 0; i < zt.size(); ++i) zt[i] += step * dir[i];
+        for (size_t i = 0; i < zt.size(); ++i) zt[i] += step * dir[i] * sc[i];
         dofs.project(zt);
         dofs.apply(zt, xt, &st);
         bool invalid = !is_valid(model, xt.data());
@@ -442,12 +471,13 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
       if (!found) break;
       dofs.pull_back(gx, gzt, zt);
       dofs.hold(zt, gzt);
+      for (int64_t i = 0; i < dofs.n; ++i) gzt[i] *= sc[i];
       if (slide_off)
         for (int64_t i = dofs.n_slide0; i < dofs.n; ++i) gzt[i] = 0.0;
       frozen.apply(gzt);
       std::vector<double> s(dofs.n), y(dofs.n);
       for (int64_t i = 0; i < dofs.n; ++i) {
-        s[i] = zt[i] - z[i];
+        s[i] = (zt[i] - z[i]) / sc[i];
         y[i] = gzt[i] - gz[i];
       }
       double sy = dot(s, y);

@@ -72,7 +72,7 @@ def optimise(topology: Any, weights: Weights | None = None, method: str = "lbfgs
              trials_per_curve: int | None = None, progress: Progress | None = None,
              slide_boundary: bool = False, refresh_every: int = 100, respace: bool = True,
              early_stop: bool = True, outer_iterations: int = 10, inner_iterations: int = 400,
-             smooth_eps: float = PROCESS_SMOOTH_EPS) -> Result:
+             smooth_eps: float = PROCESS_SMOOTH_EPS, lbfgs_scaled: bool = False) -> Result:
     """Process a topology: minimise C_t = k_v C_v + k_s C_s + k_e C_e (paper §2.4).
 
     Parameters
@@ -116,6 +116,11 @@ def optimise(topology: Any, weights: Weights | None = None, method: str = "lbfgs
         lbfgs: refreshes of a-bar/b-bar, and iterations between them.
     smooth_eps : float
         lbfgs: smoothing of ``|x|^1.1`` at ``x = 0``, radians.
+    lbfgs_scaled : bool
+        lbfgs: run in the degrees of freedom divided by their curve's spacing (a diagonal
+        preconditioner, docs/cost-function.md "Scaled L-BFGS"). Off by default until the
+        published tables are measured with it; on the automatic 30P-30N it reaches in 50
+        iterations the C_t the default reaches in 3650.
 
     Returns
     -------
@@ -152,6 +157,8 @@ def optimise(topology: Any, weights: Weights | None = None, method: str = "lbfgs
         raise ProcessingError(f"smooth_eps must be a positive number, got {smooth_eps!r}")
     if progress is not None and not callable(progress):
         raise ProcessingError("progress must be callable or None")
+    if not isinstance(lbfgs_scaled, (bool, np.bool_)):
+        raise ProcessingError(f"lbfgs_scaled must be True or False, got {lbfgs_scaled!r}")
     arrays = prepared_arrays(topology, w)
     initial = cost(topology, w)
     _check_start(topology)
@@ -163,7 +170,7 @@ def optimise(topology: Any, weights: Weights | None = None, method: str = "lbfgs
         arrays, w.kv, w.ks_for(arrays["points"].shape[1]), w.ke, w.flags, METHODS[method], seed % (1 << 64), n_per * max(n_interior, 1),
         refresh_every, respace, early_stop, PROCESS_CONV_REL, float(smooth_eps), outer_iterations,
         inner_iterations, PROCESS_D_SCALE, PROCESS_PROGRESS_SECONDS, progress, PROCESS_LBFGS_WINDOW,
-        PROCESS_LBFGS_TOL)
+        PROCESS_LBFGS_TOL, bool(lbfgs_scaled))
     seconds, cpu_seconds = time.perf_counter() - t0, time.thread_time() - c0
     if slide_boundary:
         processed = rebuild(topology, np.asarray(r["points"]), np.asarray(r["vertex_s"]))
