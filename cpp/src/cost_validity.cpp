@@ -74,10 +74,10 @@ struct SegmentGrid {
 // Segment sg (curve sg / (p-1), its segment sg % (p-1)) starts at the returned point.
 inline const double* seg_at(const double* x, int64_t p, int64_t sg) { return x + ((sg / (p - 1)) * p + sg % (p - 1)) * 2; }
 
-// The grid of `list` (segment ids) over box lo..hi with cells of about h, at most 4096 a side.
-SegmentGrid build_grid(const double* x, int64_t p, const std::vector<int64_t>& list, const double* lo,
-                       const double* hi, double h) {
-  SegmentGrid g;
+// The grid of `list` (segment ids) over box lo..hi with cells of about h, at most 4096 a side,
+// built into g (its vectors' storage reused; `fill` is scratch).
+void build_grid(const double* x, int64_t p, const std::vector<int64_t>& list, const double* lo,
+                const double* hi, double h, SegmentGrid& g, std::vector<int64_t>& fill) {
   g.lo[0] = lo[0];
   g.lo[1] = lo[1];
   g.nx = std::clamp<int64_t>(int64_t((hi[0] - lo[0]) / h) + 1, 1, 4096);
@@ -98,15 +98,24 @@ SegmentGrid build_grid(const double* x, int64_t p, const std::vector<int64_t>& l
       for (int64_t jj = r[2]; jj <= r[3]; ++jj) ++g.start[ii * g.ny + jj + 1];
   }
   for (size_t k = 1; k < g.start.size(); ++k) g.start[k] += g.start[k - 1];
-  std::vector<int64_t> fill(g.start.begin(), g.start.end() - 1);
+  fill.assign(g.start.begin(), g.start.end() - 1);
   g.segs.resize(size_t(g.start.back()));
   for (size_t k = 0; k < n; ++k) {
     const int64_t* r = &g.range[4 * k];
     for (int64_t ii = r[0]; ii <= r[1]; ++ii)
       for (int64_t jj = r[2]; jj <= r[3]; ++jj) g.segs[fill[ii * g.ny + jj]++] = int64_t(k);
   }
-  return g;
 }
+
+// The working arrays of count_crossings, kept between calls (per thread): an optimiser checks
+// tens of thousands of trial points, and allocating these anew each time (several hundred KB
+// each on a 700-block topology) cost 18 % of an L-BFGS run in page faults and unmapping.
+struct CrossingScratch {
+  std::vector<double> ext, sorted_ext;
+  std::vector<int64_t> shorts, all, fill;
+  std::vector<char> is_long;
+  SegmentGrid fine, coarse;
+};
 
 // Calls visit(k1, k2) (indices into the grid's list) once for every pair of listed segments
 // whose boxes share a cell and of which at least one is `wanted` (all, without a filter), in
@@ -146,7 +155,9 @@ bool visit_pairs(const SegmentGrid& g, const std::vector<char>* wanted, Visit vi
 int64_t count_crossings(const CostModel& m, const double* x, bool stop_at_first, std::vector<int64_t>* curves = nullptr) {
   const int64_t nc = m.nc(), p = m.p(), ns = nc * (p - 1);
   if (ns <= 0) return 0;
-  std::vector<double> ext(static_cast<size_t>(ns));
+  thread_local CrossingScratch scratch;
+  std::vector<double>& ext = scratch.ext;
+  ext.resize(static_cast<size_t>(ns));
   double lo[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   double hi[2] = {-lo[0], -lo[1]};
   double total_len = 0.0;
@@ -159,11 +170,15 @@ int64_t count_crossings(const CostModel& m, const double* x, bool stop_at_first,
       hi[k] = std::max({hi[k], a[k], a[k + 2]});
     }
   }
-  std::vector<double> sorted_ext(ext);
+  std::vector<double>& sorted_ext = scratch.sorted_ext;
+  sorted_ext.assign(ext.begin(), ext.end());
   std::nth_element(sorted_ext.begin(), sorted_ext.begin() + ns / 2, sorted_ext.end());
   const double h_med = std::max(sorted_ext[size_t(ns / 2)], 1e-300);
   // fine grid: the short segments' box, about 1/4 cell per short segment at most
-  std::vector<int64_t> shorts, all(static_cast<size_t>(ns));
+  std::vector<int64_t>& shorts = scratch.shorts;
+  std::vector<int64_t>& all = scratch.all;
+  shorts.clear();
+  all.resize(static_cast<size_t>(ns));
   double slo[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   double shi[2] = {-slo[0], -slo[1]};
   for (int64_t sg = 0; sg < ns; ++sg) {
@@ -178,7 +193,8 @@ int64_t count_crossings(const CostModel& m, const double* x, bool stop_at_first,
   const double sarea = std::max((shi[0] - slo[0]) * (shi[1] - slo[1]), 0.0);
   double hf = std::max(h_med, std::sqrt(sarea / (4.0 * double(ns))));
   hf = std::max(hf, std::max(shi[0] - slo[0], shi[1] - slo[1]) / 4096.0);
-  std::vector<char> is_long(static_cast<size_t>(ns), 0);
+  std::vector<char>& is_long = scratch.is_long;
+  is_long.assign(static_cast<size_t>(ns), 0);
   for (int64_t sg = 0; sg < ns; ++sg) {
     is_long[sg] = ext[sg] > 4.0 * hf;
     if (!is_long[sg]) shorts.push_back(sg);
@@ -196,14 +212,16 @@ int64_t count_crossings(const CostModel& m, const double* x, bool stop_at_first,
     return curves != nullptr || !stop_at_first;
   };
   if (!shorts.empty()) {
-    const SegmentGrid fine = build_grid(x, p, shorts, slo, shi, hf);
+    SegmentGrid& fine = scratch.fine;
+    build_grid(x, p, shorts, slo, shi, hf, fine, scratch.fill);
     if (!visit_pairs(fine, nullptr, [&](int64_t k1, int64_t k2) { return test(shorts[k1], shorts[k2]); })) return count;
   }
   if (int64_t(shorts.size()) < ns) {
     // coarse grid as before: about one cell per segment, cells no smaller than the mean length
     const double area = std::max((hi[0] - lo[0]) * (hi[1] - lo[1]), 1e-300);
     const double h = std::max({std::sqrt(area / double(ns)), total_len / double(ns), 1e-300});
-    const SegmentGrid coarse = build_grid(x, p, all, lo, hi, h);
+    SegmentGrid& coarse = scratch.coarse;
+    build_grid(x, p, all, lo, hi, h, coarse, scratch.fill);
     visit_pairs(coarse, &is_long, [&](int64_t k1, int64_t k2) { return test(k1, k2); });
   }
   return count;

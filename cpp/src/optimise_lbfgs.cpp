@@ -386,6 +386,12 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
     std::vector<double> xbad;
     std::deque<std::vector<double>> S, Y;
     std::deque<double> R;
+    std::vector<std::vector<double>> spare;  // storage of dropped S, Y pairs, reused
+    auto restart = [&]() {  // forget the memory, keeping its storage
+      for (auto& v : S) spare.push_back(std::move(v));
+      for (auto& v : Y) spare.push_back(std::move(v));
+      S.clear(); Y.clear(); R.clear();
+    };
     int calm = 0;
     bool slide_off = false;
     // early_stop: f after the last lbfgs_window accepted steps (and the start), oldest first
@@ -410,7 +416,7 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
       for (double& v : dir) v = -v;
       double slope = dot(dir, gz);
       if (!(slope < 0)) {  // not a descent direction: restart with steepest descent
-        S.clear(); Y.clear(); R.clear();
+        restart();
         dir = gz;
         for (double& v : dir) v = -v;
         slope = dot(dir, gz);
@@ -455,7 +461,7 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
       const bool refrozen = n_invalid > 0 && (!found || cut_used >= kBlockedCuts) &&
                            frozen.freeze_offending(xbad, reflex_bound, sliding && !etan_bad.empty() ? etan_bad.data() : nullptr) > 0;
       if (refrozen) {
-        S.clear(); Y.clear(); R.clear();
+        restart();
         frozen.apply(gz);
         if (!found) continue;
       }
@@ -464,7 +470,7 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
         // vertex crosses a polyline point): hold the slide dofs for the rest of this outer
         // iteration and restart the memory; they are free again after the next refresh
         slide_off = true;
-        S.clear(); Y.clear(); R.clear();
+        restart();
         for (int64_t i = dofs.n_slide0; i < dofs.n; ++i) gz[i] = 0.0;
         if (!found) continue;
       }
@@ -475,17 +481,29 @@ ProcessResult lbfgs_process(const CostModel& model, const CostWeights& w, const 
       if (slide_off)
         for (int64_t i = dofs.n_slide0; i < dofs.n; ++i) gzt[i] = 0.0;
       frozen.apply(gzt);
-      std::vector<double> s(dofs.n), y(dofs.n);
+      std::vector<double> s, y;
+      if (spare.size() >= 2) {
+        s.swap(spare.back());
+        spare.pop_back();
+        y.swap(spare.back());
+        spare.pop_back();
+      }
+      s.resize(size_t(dofs.n));
+      y.resize(size_t(dofs.n));
       for (int64_t i = 0; i < dofs.n; ++i) {
         s[i] = (zt[i] - z[i]) / sc[i];
         y[i] = gzt[i] - gz[i];
       }
       double sy = dot(s, y);
       if (sy > 1e-300 && !refrozen) {
-        S.push_back(s);
-        Y.push_back(y);
+        S.push_back(std::move(s));
+        Y.push_back(std::move(y));
         R.push_back(1.0 / sy);
-        if (S.size() > 8) { S.pop_front(); Y.pop_front(); R.pop_front(); }
+        if (S.size() > 8) {
+          spare.push_back(std::move(S.front()));
+          spare.push_back(std::move(Y.front()));
+          S.pop_front(); Y.pop_front(); R.pop_front();
+        }
       }
       double rel = (f - ft) * fscale;
       z.swap(zt);
