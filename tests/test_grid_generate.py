@@ -286,6 +286,25 @@ def test_wall_layer_falls_back_to_vinokur_where_the_gentle_correction_folds() ->
     assert np.all(d2 > 0) and abs(d2[0] - h) <= 1e-9 * h and abs(d2[-1] - h) <= 1e-9 * h
 
 
+def test_wall_layer_first_node_is_at_the_spacing_where_the_line_turns_before_it() -> None:
+    """A wall line whose first TFI segment (0.6) is shorter than the spacing (1.0) and which
+    then turns 90 deg (a block 2-3 cells a side: the cleanup="blocks" 30P-30N at 8000 cells,
+    first cell 0.947 of the spacing; Williams at 20 000, 0.943): by arclength the first node
+    would be 0.72 from the wall node; it is put where the line is 1.0 from it, (0.6, 0.8),
+    before the second node, and so at both ends of a line between two walls."""
+    from mbtopo.grid.walllayer import _redistribute
+
+    line = np.array([[0.0, 0.0], [0.6, 0.0], [0.6, 1.0], [0.6, 3.0], [0.6, 6.0]])
+    out = _redistribute(line, 1.0, None)
+    assert np.hypot(*(out[1] - out[0])) == pytest.approx(1.0, rel=1e-12)
+    np.testing.assert_allclose(out[1], [0.6, 0.8], atol=1e-12)
+    assert out[2, 0] == 0.6 and out[1, 1] < out[2, 1] < out[3, 1] < out[4, 1]
+    u = np.array([[0.0, 0.0], [0.6, 0.0], [0.6, 1.0], [0.6, 3.0], [0.6, 5.0], [0.6, 6.0], [1.2, 6.0]])
+    both = _redistribute(u, 1.0, 1.0)
+    np.testing.assert_allclose(both[[1, -2]], [[0.6, 0.8], [0.6, 5.2]], atol=1e-12)
+    assert np.all(np.diff(both[1:-1, 1]) > 0)
+
+
 def test_interior_curve_nodes_keep_the_end_intervals_of_their_distribution() -> None:
     """Interval assignment measures an interior curve by its polyline; the grid's edge is the
     spline through it, longer where it bends. Given the polyline's length, spline_nodes keeps

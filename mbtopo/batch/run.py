@@ -5,6 +5,7 @@ from __future__ import annotations
 import concurrent.futures as cf
 import contextlib
 import csv
+import functools
 import importlib
 import inspect
 import io
@@ -153,6 +154,20 @@ def _columns(rows: list[dict[str, Any]]) -> list[str]:
     return first + uniq(params) + sorted(set(rest)) + sorted(set(timing)) + list(TIMING_COLUMNS)
 
 
+@functools.lru_cache(maxsize=1)
+def _parquet() -> tuple[Any, Any] | None:
+    """``pyarrow`` and ``pyarrow.parquet``, or None without them. :func:`run_sweep` imports them
+    before the first case: imported on the first ``results.csv`` write, a Ctrl-C in the middle
+    of that (slow) import left pyarrow half-initialised, and the final write then failed with a
+    traceback instead of the interrupted exit (tests/test_batch.py, Ctrl-C test, seen once)."""
+    try:
+        import pyarrow as pa
+        import pyarrow.parquet as papq
+    except ImportError:
+        return None
+    return pa, papq
+
+
 def _write_results(cases: list[Case], out: Path) -> tuple[Path, Path | None, list[dict[str, Any]]]:
     rows = results_rows(cases, out)
     cols = _columns(rows)
@@ -164,12 +179,9 @@ def _write_results(cases: list[Case], out: Path) -> tuple[Path, Path | None, lis
     csv_path = out / "results.csv"
     atomic_write_text(csv_path, buf.getvalue())
     pq = None
-    try:
-        import pyarrow as pa
-        import pyarrow.parquet as papq
-    except ImportError:
-        pass
-    else:
+    mods = _parquet()
+    if mods is not None:
+        pa, papq = mods
         table = pa.Table.from_pylist([{k: r.get(k) for k in cols} for r in rows]) if rows else pa.table({})
         sink = pa.BufferOutputStream()
         papq.write_table(table, sink)
@@ -386,6 +398,7 @@ def run_sweep(sweep: Sweep, out: str | os.PathLike[str], *, workers: int = 1, sc
     t0 = time.perf_counter()
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
+    _parquet()  # before any case, not inside the first results write (see _parquet)
     cases = sweep.cases()
     fn = _resolve(sweep.runner)  # fail now, not in every worker, if the runner is not importable
     parents = None

@@ -54,7 +54,45 @@ def _redistribute(line: np.ndarray, h0: float, h1: float | None) -> np.ndarray:
     q = f * length
     out = np.column_stack([np.interp(q, s, line[:, 0]), np.interp(q, s, line[:, 1])])
     out[0], out[-1] = line[0], line[-1]
+    # The first cell is measured as the distance from the wall node, the distribution as
+    # arclength: where the line turns before the first node (its first TFI segment shorter
+    # than the spacing; a block of 2-3 cells a side on a short budget: the cleanup="blocks"
+    # 30P-30N at 8000 cells, 0.947 of the spacing) the node goes where the line is at that
+    # distance instead.
+    # (only if that point still comes before the next node along the line)
+    if q[1] > s[1]:
+        p, at = _at_distance(line, s, h0)
+        if at < q[2]:
+            out[1] = p
+    if h1 is not None and q[-2] < s[-2]:
+        p, at = _at_distance(line[::-1], length - s[::-1], h1)
+        if length - at > q[-3]:
+            out[-2] = p
     return out
+
+
+def _at_distance(line: np.ndarray, s: np.ndarray, h: float) -> tuple[np.ndarray, float]:
+    """The first point of the polyline ``line`` (arclengths ``s``) at distance ``h`` from its
+    first point, and its arclength (the last point if none is that far).
+
+    Examples
+    --------
+    >>> line = np.array([[0.0, 0.0], [0.6, 0.0], [0.6, 1.0]])
+    >>> p, at = _at_distance(line, np.array([0.0, 0.6, 1.6]), 1.0)
+    >>> p.round(12).tolist(), round(at, 12)
+    ([0.6, 0.8], 1.4)
+    """
+    o = line[0]
+    for k in range(len(line) - 1):
+        a, b = line[k], line[k + 1]
+        if np.hypot(*(b - o)) < h:
+            continue
+        d, e = b - a, a - o  # |e + u d| = h for u in [0, 1]: the larger root of the quadratic
+        qa, qb, qc = d @ d, 2.0 * (d @ e), e @ e - h * h
+        u = (-qb + np.sqrt(max(qb * qb - 4.0 * qa * qc, 0.0))) / (2.0 * qa) if qa > 0 else 0.0
+        u = min(max(u, 0.0), 1.0)
+        return a + u * d, float(s[k] + u * (s[k + 1] - s[k]))
+    return line[-1].copy(), float(s[-1])
 
 
 def enforce_wall_spacing(grid: MultiBlockGrid, wall_spacing: float) -> MultiBlockGrid:
