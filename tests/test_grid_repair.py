@@ -116,3 +116,14 @@ def test_gallery_30p30n_random_8000_cells_is_repaired() -> None:
     assert q1["min_jacobian"] > 0
     h = first_layer_heights(g1) / 1e-5
     assert h.min() >= 0.95 and h.max() <= 1.05
+
+
+def test_bad_repair_arguments_are_named() -> None:
+    from mbtopo.errors import GridError
+
+    g = _jittered(0)
+    n = g.n_nodes
+    with pytest.raises(GridError, match="movable and pivot need one value per node"):
+        repair_orthogonality(g, np.ones(n - 1, bool), np.full(n, -1), 0.0, 90.0, floor_jacobian=0.0, floor_sine=0.0)
+    with pytest.raises(GridError, match="pivot ids must be -1 or lie in 0"):
+        repair_orthogonality(g, np.ones(n, bool), np.full(n, n), 0.0, 90.0, floor_jacobian=0.0, floor_sine=0.0)

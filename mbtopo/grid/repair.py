@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import _core
+from ..errors import GridError
 from .multiblock import MultiBlockGrid
 
 __all__ = ["node_stencils", "stencil_deviation", "repair_orthogonality"]
@@ -24,6 +25,7 @@ REPAIR_ROUNDS = 20
 REPAIR_ITERATIONS = 40
 #: The compass search stops once its step is below this fraction of its first step.
 REPAIR_MIN_STEP = 1e-6
+
 
 def node_stencils(grid: MultiBlockGrid) -> tuple[np.ndarray, np.ndarray]:
     """The node and the four difference nodes of every node of every block.
@@ -94,6 +96,11 @@ def repair_orthogonality(grid: MultiBlockGrid, movable: np.ndarray, pivot: np.nd
 
     Returns the repaired grid and the number of node moves.
 
+    Raises
+    ------
+    GridError
+        ``movable`` or ``pivot`` not one value per node, or a pivot id out of range.
+
     Examples
     --------
     >>> x, y = np.meshgrid(np.linspace(0, 2, 3), np.linspace(0, 2, 3), indexing="ij")
@@ -105,6 +112,12 @@ def repair_orthogonality(grid: MultiBlockGrid, movable: np.ndarray, pivot: np.nd
     >>> moves, np.round(g2.blocks[0][1, 1], 4).tolist()
     (1, [1.0, 1.0])
     """
+    movable, pivot = np.asarray(movable), np.asarray(pivot)
+    if movable.shape != (grid.n_nodes,) or pivot.shape != (grid.n_nodes,):
+        raise GridError(f"repair_orthogonality: movable and pivot need one value per node ({grid.n_nodes}), "
+                        f"got shapes {movable.shape} and {pivot.shape}")
+    if pivot.size and (pivot.min() < -1 or pivot.max() >= grid.n_nodes):
+        raise GridError(f"repair_orthogonality: pivot ids must be -1 or lie in 0..{grid.n_nodes - 1}")
     onode, four = node_stencils(grid)
     xy, res = _core.repair_orthogonality(
         grid.nodes(), onode, four, np.ascontiguousarray(grid.cells(), dtype=np.int64),

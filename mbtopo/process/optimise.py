@@ -119,8 +119,8 @@ def optimise(topology: Any, weights: Weights | None = None, method: str = "lbfgs
     lbfgs_scaled : bool
         lbfgs: run in the degrees of freedom divided by their curve's spacing (a diagonal
         preconditioner, docs/cost-function.md "Scaled L-BFGS"). Off by default until the
-        published tables are measured with it; on the automatic 30P-30N it reaches in 50
-        iterations the C_t the default reaches in 3650.
+        published tables are measured with it; on the automatic 30P-30N it passes after about
+        100 iterations the C_t the default ends at after 2850.
 
     Returns
     -------
