@@ -58,8 +58,7 @@ def _redistribute(line: np.ndarray, h0: float, h1: float | None) -> np.ndarray:
     # arclength: where the line turns before the first node (its first TFI segment shorter
     # than the spacing; a block of 2-3 cells a side on a short budget: the cleanup="blocks"
     # 30P-30N at 8000 cells, 0.947 of the spacing) the node goes where the line is at that
-    # distance instead.
-    # (only if that point still comes before the next node along the line)
+    # distance instead, if that point still comes before the next node along the line.
     if q[1] > s[1]:
         p, at = _at_distance(line, s, h0)
         if at < q[2]:
