@@ -6,8 +6,8 @@ import numpy as np
 
 from .multiblock import MultiBlockGrid, side_slice
 
-__all__ = ["quality", "corner_jacobians", "cell_metrics", "face_metrics", "first_layer_heights",
-           "interface_smoothness", "node_orthogonality", "node_orthogonality_deviation"]
+__all__ = ["quality", "corner_jacobians", "cell_corner_jacobians", "cell_metrics", "face_metrics",
+           "first_layer_heights", "interface_smoothness", "node_orthogonality", "node_orthogonality_deviation"]
 
 
 def corner_jacobians(block: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -28,9 +28,21 @@ def corner_jacobians(block: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     >>> j.ravel().tolist(), s.ravel().tolist()
     ([2.0, 2.0, 2.0, 2.0], [1.0, 1.0, 1.0, 1.0])
     """
-    p = np.stack([block[:-1, :-1], block[1:, :-1], block[1:, 1:], block[:-1, 1:]], axis=2)
-    nxt = np.roll(p, -1, axis=2) - p
-    prv = np.roll(p, 1, axis=2) - p
+    return cell_corner_jacobians(np.stack([block[:-1, :-1], block[1:, :-1], block[1:, 1:], block[:-1, 1:]], axis=2))
+
+
+def cell_corner_jacobians(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`corner_jacobians` of cells given by their corners ``p`` (..., 4, 2),
+    counter-clockwise (a sine of -1 where an edge has zero length).
+
+    Examples
+    --------
+    >>> j, s = cell_corner_jacobians(np.array([[[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]]]))
+    >>> j.tolist(), s.tolist()
+    ([[2.0, 2.0, 2.0, 2.0]], [[1.0, 1.0, 1.0, 1.0]])
+    """
+    nxt = np.roll(p, -1, axis=-2) - p
+    prv = np.roll(p, 1, axis=-2) - p
     jac = nxt[..., 0] * prv[..., 1] - nxt[..., 1] * prv[..., 0]
     ln = np.hypot(nxt[..., 0], nxt[..., 1]) * np.hypot(prv[..., 0], prv[..., 1])
     with np.errstate(invalid="ignore", divide="ignore"):

@@ -65,17 +65,6 @@ def stencil_deviation(rx: np.ndarray, re: np.ndarray) -> np.ndarray:
     return np.abs(np.degrees(np.arctan2(cross, (rx * re).sum(-1))) - 90.0)
 
 
-def _cell_minima(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Least corner cross product and least corner sine of cells ``p`` (..., 4, 2)."""
-    a = np.roll(p, -1, axis=-2) - p
-    b = np.roll(p, 1, axis=-2) - p
-    jac = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
-    ln = np.hypot(a[..., 0], a[..., 1]) * np.hypot(b[..., 0], b[..., 1])
-    with np.errstate(invalid="ignore", divide="ignore"):
-        sine = np.where(ln > 0, jac / ln, -1.0)
-    return jac.min(-1), sine.min(-1)
-
-
 def repair_orthogonality(grid: MultiBlockGrid, movable: np.ndarray, pivot: np.ndarray,
                          limit_free: float, limit_all: float, *, floor_jacobian: float,
                          floor_sine: float, rounds: int = REPAIR_ROUNDS) -> tuple[MultiBlockGrid, int]:

@@ -15,7 +15,7 @@ import numpy as np
 from .. import _core, constants
 from ..errors import GridError
 from .multiblock import MultiBlockGrid, side_slice
-from .repair import _cell_minima, repair_orthogonality
+from .repair import repair_orthogonality
 
 __all__ = ["SmoothReport", "smooth_nodes", "smooth_grid", "wall_layer_anchors"]
 
@@ -360,7 +360,7 @@ def _hold_orthogonality(grid: MultiBlockGrid, layers: str, kwargs: dict[str, obj
     87.71 after 5 repair moves)."""
     from scipy import sparse
 
-    from .quality import node_orthogonality_deviation
+    from .quality import cell_corner_jacobians, node_orthogonality_deviation
     from .untangle import _jacobians
 
     fixed = np.zeros(grid.n_nodes, dtype=bool)
@@ -404,7 +404,7 @@ def _hold_orthogonality(grid: MultiBlockGrid, layers: str, kwargs: dict[str, obj
     # Holding has not cleared them: the round with the least worst over the free nodes, its
     # offenders repaired node by node (mbtopo.grid.repair)
     _, _, best, best_rep, n_held = min(tried, key=lambda t: t[:2])
-    jac, sine = _cell_minima(best.nodes()[cells][free[cells].any(axis=1)])
+    jac, sine = cell_corner_jacobians(best.nodes()[cells][free[cells].any(axis=1)])
     floor_j = float(jac.min(initial=np.inf))
     floor_s = max(float(sine.min(initial=np.inf)), math.sin(math.radians(max(0.0, 90.0 - worst_free))))
     pivot = wall_layer_anchors(best, layers="first")
