@@ -104,10 +104,6 @@ INTERFACE_MATCH_REL = 1e-12
 #: moved onto the vertices exactly. Same reasoning and value as ON_LOOP_REL.
 CURVE_END_REL = 1e-7
 
-#: Grid cell size of the segment-crossing search, as a multiple of the median segment length.
-#: Around 2 keeps most cells to a handful of segments while long far-field segments cover few
-#: cells; it changes only speed, never the answer.
-CROSSING_GRID_FACTOR = 2.0
 #: Voronoi vertices of the medial axis closer than this fraction of the domain's bounding-box
 #: diagonal are one node. Co-circular sites (squares, regular polygons) give zero-length Voronoi
 #: edges whose two ends CGAL constructs in double precision, a few ulps apart; 1e-9 merges those

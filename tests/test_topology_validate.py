@@ -7,10 +7,11 @@ import time
 import numpy as np
 import pytest
 
+from mbtopo import _core
 from mbtopo.errors import TopologyError
 from mbtopo.geometry import Domain, Loop, naca
 from mbtopo.topology import Topology, examples
-from mbtopo.topology.validate import _contacts, count_hairpins, diagnostics, find_crossings
+from mbtopo.topology.validate import count_hairpins, diagnostics, find_crossings
 
 
 def _two_block_parts(amp: float = 0.0) -> tuple[Domain, list[list[float]], list[list[int]]]:
@@ -194,17 +195,39 @@ def test_crossings_match_brute_force_exhaustive(seed: int) -> None:
     assert got == _brute_force_crossings(t2)
 
 
+def _contacts(segs: list) -> list:
+    """The contact pairs the core finds among segments given as one-segment open curves."""
+    pts = np.array(segs, dtype=float)
+    return _core.topology_contacts(pts, np.zeros(len(pts), dtype=np.uint8), 100).tolist()
+
+
 def test_collinear_disjoint_segments_do_not_cross() -> None:
     # Two segments on one line, apart (from the UIUC ames03 topology: a half of one split edge and
     # a half of the next): the orientations are round-off (1e-21) with opposite signs both ways.
     a1, b1 = [0.000287175287463121, -0.001609904661518256], [-0.004413176715291988, -0.00048567740452869733]
     a2, b2 = [-0.013813880720802205, 0.00176277710945042], [-0.018514232723557313, 0.0028870043664399785]
-    seg = np.array([[a1, b1], [a2, b2]])
-    hit = _contacts(seg, np.array([0, 1]), np.array([0, 1]), np.zeros(2, dtype=bool), 1, np.array([[0, 1]]))
-    assert not hit.any()
+    assert _contacts([[a1, b1], [a2, b2]]) == []
     # The same segments moved so that they cross are still found.
-    seg[1] = [[-0.002, -0.002], [-0.002, 0.002]]
-    assert _contacts(seg, np.array([0, 1]), np.array([0, 1]), np.zeros(2, dtype=bool), 1, np.array([[0, 1]])).all()
+    assert _contacts([[a1, b1], [[-0.002, -0.002], [-0.002, 0.002]]]) == [[0, 1]]
+
+
+def test_contact_rules_of_shared_points() -> None:
+    # Curves of one segment each: every segment is its curve's first and last, so a shared point
+    # is the legitimate meeting of two curve ends unless the two run along one line from it.
+    assert _contacts([[[0, 0], [1, 0]], [[0, 0], [0, 1]]]) == []  # an L at a shared end
+    assert _contacts([[[0, 0], [1, 0]], [[0, 0], [2, 0]]]) == [[0, 1]]  # overlapping from the shared end
+    assert _contacts([[[0, 0], [1, 0]], [[0, 0], [-1, 0]]]) == []  # in line, opposite ways
+    assert _contacts([[[0, 0], [2, 0]], [[1, 0], [1, 1]]]) == [[0, 1]]  # an end on the other's middle: a touch
+    # Two segments of one open curve share a joint only if consecutive: a closed polyline
+    # that is not a closed curve touches itself where it returns to its start.
+    square = [[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]]
+    pts = np.array([square], dtype=float)
+    assert _core.topology_contacts(pts, np.zeros(1, dtype=np.uint8), 100).tolist() == [[0, 3]]
+    assert _core.topology_contacts(pts, np.ones(1, dtype=np.uint8), 100).tolist() == []
+    # The search stops at the limit.
+    star = np.array([[[np.cos(a), np.sin(a)], [-np.cos(a), -np.sin(a)]] for a in np.linspace(0, 3, 6)])
+    assert len(_core.topology_contacts(star, np.zeros(6, dtype=np.uint8), 100)) == 15
+    assert len(_core.topology_contacts(star, np.zeros(6, dtype=np.uint8), 4)) == 4
 
 
 def test_hairpins_are_counted() -> None:

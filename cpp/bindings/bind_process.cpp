@@ -196,6 +196,26 @@ void bind_process(py::module_& m) {
       "The curves that make the points invalid (sides of a block or sub-quad whose area is not "
       "positive, both curves of every crossing), each once per reason; empty iff valid.");
   m.def(
+      "topology_contacts",
+      [](const py::array_t<double, py::array::c_style | py::array::forcecast>& points,
+         const py::array_t<uint8_t, py::array::c_style | py::array::forcecast>& closed, int64_t limit) {
+        if (points.ndim() != 3 || points.shape(2) != 2)
+          throw ContractError("topology_contacts: points must be an (nc, p, 2) array");
+        if (closed.ndim() != 1 || closed.shape(0) != points.shape(0))
+          throw ContractError("topology_contacts: closed needs one flag per curve");
+        std::vector<int64_t> r;
+        {
+          py::gil_scoped_release release;
+          r = find_contacts(points.data(), points.shape(0), points.shape(1), closed.data(), limit);
+        }
+        py::array_t<int64_t> a({int64_t(r.size() / 2), int64_t(2)});
+        std::copy(r.begin(), r.end(), a.mutable_data());
+        return a;
+      },
+      py::arg("points"), py::arg("closed"), py::arg("limit"),
+      "Pairs (s1 < s2) of curve segments (c * (p - 1) + k) that meet where they should not, at most "
+      "limit (mbtopo.topology.validate.find_crossings).");
+  m.def(
       "process_optimise",
       [](const py::dict& arrays, double kv, double ks, double ke, int flags, int method, uint64_t seed,
          int64_t trials, int64_t refresh_every, bool respace, bool early_stop, double conv_rel, double eps,

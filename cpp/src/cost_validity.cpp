@@ -147,14 +147,16 @@ bool visit_pairs(const SegmentGrid& g, const std::vector<char>* wanted, Visit vi
   return true;
 }
 
-// With `curves`, every crossing is counted and both curves of each are appended to it.
-// Two grids, so that a far field many times the size of the elements does not put thousands of
-// the short segments near the walls into one cell: the short segments (box side at most 4 times
-// the fine cell) in a fine grid, every segment in a coarse one where only the pairs with a long
-// segment are tested. Every pair of segments whose boxes overlap is tested exactly once.
-int64_t count_crossings(const CostModel& m, const double* x, bool stop_at_first, std::vector<int64_t>* curves = nullptr) {
-  const int64_t nc = m.nc(), p = m.p(), ns = nc * (p - 1);
-  if (ns <= 0) return 0;
+// Calls test(s1, s2) for the segments (ids c * (p - 1) + k) of the nc curves of p points at x:
+// every pair whose bounding boxes share a grid cell (so every pair whose boxes overlap) exactly
+// once, in a fixed order; test returns false to stop. Two grids, so that a far field many times the size of the elements does not put
+// thousands of the short segments near the walls into one cell: the short segments (box side at
+// most 4 times the fine cell) in a fine grid, every segment in a coarse one where only the pairs
+// with a long segment are tested.
+template <class Test>
+void for_each_box_pair(const double* x, int64_t nc, int64_t p, Test test) {
+  const int64_t ns = nc * (p - 1);
+  if (ns <= 0) return;
   thread_local CrossingScratch scratch;
   std::vector<double>& ext = scratch.ext;
   ext.resize(static_cast<size_t>(ns));
@@ -199,22 +201,10 @@ int64_t count_crossings(const CostModel& m, const double* x, bool stop_at_first,
     is_long[sg] = ext[sg] > 4.0 * hf;
     if (!is_long[sg]) shorts.push_back(sg);
   }
-  int64_t count = 0;
-  auto test = [&](int64_t s1, int64_t s2) {
-    const double* a = seg_at(x, p, s1);
-    const double* c = seg_at(x, p, s2);
-    if (!segments_cross(a, a + 2, c, c + 2)) return true;
-    ++count;
-    if (curves != nullptr) {
-      curves->push_back(s1 / (p - 1));
-      curves->push_back(s2 / (p - 1));
-    }
-    return curves != nullptr || !stop_at_first;
-  };
   if (!shorts.empty()) {
     SegmentGrid& fine = scratch.fine;
     build_grid(x, p, shorts, slo, shi, hf, fine, scratch.fill);
-    if (!visit_pairs(fine, nullptr, [&](int64_t k1, int64_t k2) { return test(shorts[k1], shorts[k2]); })) return count;
+    if (!visit_pairs(fine, nullptr, [&](int64_t k1, int64_t k2) { return test(shorts[k1], shorts[k2]); })) return;
   }
   if (int64_t(shorts.size()) < ns) {
     // coarse grid as before: about one cell per segment, cells no smaller than the mean length
@@ -224,7 +214,64 @@ int64_t count_crossings(const CostModel& m, const double* x, bool stop_at_first,
     build_grid(x, p, all, lo, hi, h, coarse, scratch.fill);
     visit_pairs(coarse, &is_long, [&](int64_t k1, int64_t k2) { return test(k1, k2); });
   }
+}
+
+// With `curves`, every crossing is counted and both curves of each are appended to it.
+int64_t count_crossings(const CostModel& m, const double* x, bool stop_at_first, std::vector<int64_t>* curves = nullptr) {
+  const int64_t p = m.p();
+  int64_t count = 0;
+  for_each_box_pair(x, m.nc(), p, [&](int64_t s1, int64_t s2) {
+    const double* a = seg_at(x, p, s1);
+    const double* c = seg_at(x, p, s2);
+    if (!segments_cross(a, a + 2, c, c + 2)) return true;
+    ++count;
+    if (curves != nullptr) {
+      curves->push_back(s1 / (p - 1));
+      curves->push_back(s2 / (p - 1));
+    }
+    return curves != nullptr || !stop_at_first;
+  });
   return count;
+}
+
+// The contact rule of find_contacts for segments s1 < s2 (a1 b1, a2 b2; curve c, index k in it).
+bool contact(const double* a1, const double* b1, const double* a2, const double* b2, int64_t c1, int64_t k1,
+             int64_t c2, int64_t k2, bool closed1, int64_t last) {
+  auto same = [](const double* u, const double* v) { return u[0] == v[0] && u[1] == v[1]; };
+  // the legitimate contacts: the joint of consecutive segments of one curve (across the seam of
+  // a closed one) and the shared end point of two curves' end segments
+  const double* q = nullptr;
+  if (c1 == c2) {
+    if (k2 - k1 == 1) q = b1;
+    else if (closed1 && k1 == 0 && k2 == last) q = a1;
+  } else {
+    const double* e1[2] = {k1 == 0 ? a1 : nullptr, k1 == last ? b1 : nullptr};
+    const double* e2[2] = {k2 == 0 ? a2 : nullptr, k2 == last ? b2 : nullptr};
+    for (int i = 0; i < 2 && q == nullptr; ++i)
+      for (int j = 0; j < 2 && q == nullptr; ++j)
+        if (e1[i] != nullptr && e2[j] != nullptr && same(e1[i], e2[j])) q = e1[i];
+  }
+  if (q != nullptr) {  // still a contact if the two run along one line from q
+    const double* r1 = same(a1, q) ? b1 : a1;
+    const double* r2 = same(a2, q) ? b2 : a2;
+    const double u[2] = {r1[0] - q[0], r1[1] - q[1]}, v[2] = {r2[0] - q[0], r2[1] - q[1]};
+    return u[0] * v[1] - u[1] * v[0] == 0.0 && u[0] * v[0] + u[1] * v[1] > 0.0;
+  }
+  auto orient = [](const double* u, const double* v, const double* w) {
+    return (v[0] - u[0]) * (w[1] - u[1]) - (v[1] - u[1]) * (w[0] - u[0]);
+  };
+  auto within = [](const double* u, const double* v, const double* w) {
+    return std::min(u[0], v[0]) <= w[0] && w[0] <= std::max(u[0], v[0]) && std::min(u[1], v[1]) <= w[1] &&
+           w[1] <= std::max(u[1], v[1]);
+  };
+  const double o1 = orient(a1, b1, a2), o2 = orient(a1, b1, b2), o3 = orient(a2, b2, a1), o4 = orient(a2, b2, b1);
+  // Segments that cross share a point, so their boxes overlap: the box test keeps the round-off
+  // of the orientations of nearly collinear, disjoint segments from reading as a crossing.
+  const bool boxes = std::min(a1[0], b1[0]) <= std::max(a2[0], b2[0]) && std::min(a2[0], b2[0]) <= std::max(a1[0], b1[0]) &&
+                     std::min(a1[1], b1[1]) <= std::max(a2[1], b2[1]) && std::min(a2[1], b2[1]) <= std::max(a1[1], b1[1]);
+  if (boxes && ((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0))) return true;
+  return (o1 == 0.0 && within(a1, b1, a2)) || (o2 == 0.0 && within(a1, b1, b2)) ||
+         (o3 == 0.0 && within(a2, b2, a1)) || (o4 == 0.0 && within(a2, b2, b1));
 }
 }  // namespace
 
@@ -331,6 +378,23 @@ std::vector<int64_t> invalid_curves(const CostModel& m, const double* x) {
   count_crossings(m, x, false, &out);
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+std::vector<int64_t> find_contacts(const double* x, int64_t nc, int64_t p, const uint8_t* closed, int64_t limit) {
+  std::vector<int64_t> out;
+  if (limit <= 0 || p < 2) return out;
+  const int64_t last = p - 2;
+  for_each_box_pair(x, nc, p, [&](int64_t s1, int64_t s2) {
+    if (s2 < s1) std::swap(s1, s2);
+    const int64_t c1 = s1 / (p - 1), c2 = s2 / (p - 1);
+    const double* a = seg_at(x, p, s1);
+    const double* c = seg_at(x, p, s2);
+    if (!contact(a, a + 2, c, c + 2, c1, s1 % (p - 1), c2, s2 % (p - 1), closed[c1] != 0, last)) return true;
+    out.push_back(s1);
+    out.push_back(s2);
+    return int64_t(out.size()) < 2 * limit;
+  });
   return out;
 }
 

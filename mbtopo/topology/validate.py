@@ -1,17 +1,17 @@
 """Validity checks of a Topology and run diagnostics (crossings, hairpins, kinks, block areas).
 
-The crossing search bins all curve segments into a uniform grid and tests candidate pairs in
-one vectorised pass, so that validating ~100 blocks at p = 40 costs milliseconds.
+The crossing search is one call into the C++ core (``_core.topology_contacts``: a two-level
+uniform grid of the curve segments, the contact rules of :func:`find_crossings`), so that
+validating the 716 blocks of an automatic 30P-30N at p = 20 costs milliseconds.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterator
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .. import constants
+from .. import _core, constants
 
 if TYPE_CHECKING:  # pragma: no cover
     from .model import Topology
@@ -97,83 +97,6 @@ def _exterior_arc_sums(topo: Topology, origin: np.ndarray) -> np.ndarray:
     return sums
 
 
-def _segments(topo: Topology) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    pts = topo.curve_points
-    nc, p = pts.shape[0], pts.shape[1]
-    a = pts[:, :-1].reshape(-1, 2)
-    b = pts[:, 1:].reshape(-1, 2)
-    curve = np.repeat(np.arange(nc), p - 1)
-    k = np.tile(np.arange(p - 1), nc)
-    return np.stack([a, b], axis=1), curve, k
-
-
-def _candidate_batches(seg: np.ndarray, batch: int = 1 << 18) -> Iterator[np.ndarray]:
-    """Batches of distinct pairs (i < j) of segments whose bounding boxes share a grid cell, each once.
-
-    The cell size starts at ``constants.CROSSING_GRID_FACTOR`` median segment lengths and is
-    doubled until the grid holds a bounded number of (segment, cell) entries, so one long
-    segment among many short ones cannot blow up memory. Pairs come in batches so that
-    memory stays bounded even when many segments crowd one cell.
-    """
-    ns = len(seg)
-    lo, hi = seg.min(axis=1), seg.max(axis=1)
-    length = np.hypot(*(seg[:, 1] - seg[:, 0]).T)
-    pos = length[length > 0]
-    span = float(np.max(hi.max(axis=0) - lo.min(axis=0)))
-    h = constants.CROSSING_GRID_FACTOR * float(np.median(pos)) if len(pos) else 1.0
-    h = max(h, span / 4096.0, np.finfo(float).tiny)
-    origin = lo.min(axis=0)
-    while True:
-        i0 = np.floor((lo - origin) / h).astype(np.int64)
-        i1 = np.floor((hi - origin) / h).astype(np.int64)
-        w = i1[:, 0] - i0[:, 0] + 1
-        cnt = w * (i1[:, 1] - i0[:, 1] + 1)
-        if int(cnt.sum()) <= 16 * ns + 100_000:
-            break
-        h *= 2.0
-    owner = np.repeat(np.arange(ns), cnt)
-    local = np.arange(int(cnt.sum())) - np.repeat(np.cumsum(cnt) - cnt, cnt)
-    cx = i0[owner, 0] + local % w[owner]
-    cy = i0[owner, 1] + local // w[owner]
-    key = cx * (int(i1[:, 1].max()) + 2) + cy
-    order = np.argsort(key, kind="stable")
-    key, owner, cx, cy = key[order], owner[order], cx[order], cy[order]
-    # entries of one cell are consecutive; pair each with the ones d places on in the same cell
-    start = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
-    size = np.diff(np.r_[start, len(key)])
-    rank = np.arange(len(key)) - np.repeat(start, size)
-    left = np.repeat(size, size) - rank - 1  # entries after this one in its cell
-    out: list[np.ndarray] = []
-    n_out = 0
-    idx = np.flatnonzero(left > 0)
-    d = 1
-    while len(idx):
-        a, b = owner[idx], owner[idx + d]
-        # A pair of segments shares every cell its boxes' overlap touches: keep it only in the cell
-        # holding the overlap's low corner, so it comes once (no np.unique over the pairs).
-        ox = np.floor((np.maximum(lo[a, 0], lo[b, 0]) - origin[0]) / h).astype(np.int64)
-        oy = np.floor((np.maximum(lo[a, 1], lo[b, 1]) - origin[1]) / h).astype(np.int64)
-        keep = (ox == cx[idx]) & (oy == cy[idx])
-        if keep.any():
-            out.append(np.stack([np.minimum(a, b)[keep], np.maximum(a, b)[keep]], axis=1))
-            n_out += len(out[-1])
-        if n_out >= batch:
-            yield np.concatenate(out)
-            out, n_out = [], 0
-        d += 1
-        idx = idx[left[idx] >= d]
-    if out:
-        yield np.concatenate(out)
-
-
-def _orient(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
-    return (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
-
-
-def _on_segment(a: np.ndarray, b: np.ndarray, q: np.ndarray) -> np.ndarray:
-    return ((np.minimum(a, b) <= q) & (q <= np.maximum(a, b))).all(axis=1)
-
-
 def find_crossings(topo: Topology) -> list[tuple[int, int, int, int, tuple[float, float]]]:
     """All pairs of curve segments that cross or touch where they should not.
 
@@ -192,73 +115,21 @@ def find_crossings(topo: Topology) -> list[tuple[int, int, int, int, tuple[float
     >>> find_crossings(c3_naca0012(p=10, n=30))
     []
     """
-    seg, curve, k = _segments(topo)
-    if len(seg) < 2:
+    pts = np.ascontiguousarray(topo.curve_points, dtype=np.float64)
+    nc, p = pts.shape[0], pts.shape[1]
+    if nc * (p - 1) < 2:
         return []
     ends = topo._st.curve_ends
-    closed = ends[:, 0] == ends[:, 1]
-    last = topo.p - 2
-    found: list[np.ndarray] = []
-    n_found = 0
-    for pairs in _candidate_batches(seg):
-        hit = _contacts(seg, curve, k, closed, last, pairs)
-        found.append(pairs[hit])
-        n_found += int(hit.sum())
-        if n_found >= constants.MAX_CROSSINGS_LISTED:
-            break
-    if not found:
+    closed = (ends[:, 0] == ends[:, 1]).astype(np.uint8)
+    pairs = _core.topology_contacts(pts, closed, constants.MAX_CROSSINGS_LISTED)
+    if not len(pairs):
         return []
-    ns = len(seg)
-    code = np.unique(np.concatenate(found) @ np.array([ns, 1]))[: constants.MAX_CROSSINGS_LISTED]
+    seg = np.stack([pts[:, :-1].reshape(-1, 2), pts[:, 1:].reshape(-1, 2)], axis=1)
     out = []
-    for i, j in zip((code // ns).tolist(), (code % ns).tolist()):
+    for i, j in sorted(map(tuple, pairs.tolist())):
         where = 0.25 * (seg[i, 0] + seg[i, 1] + seg[j, 0] + seg[j, 1])
-        out.append((int(curve[i]), int(k[i]), int(curve[j]), int(k[j]), (float(where[0]), float(where[1]))))
+        out.append((i // (p - 1), i % (p - 1), j // (p - 1), j % (p - 1), (float(where[0]), float(where[1]))))
     return out
-
-
-def _contacts(seg: np.ndarray, curve: np.ndarray, k: np.ndarray, closed: np.ndarray, last: int,
-              pairs: np.ndarray) -> np.ndarray:
-    """For each candidate pair, whether the two segments meet where they should not."""
-    i, j = pairs[:, 0], pairs[:, 1]
-    a1, b1, a2, b2 = seg[i, 0], seg[i, 1], seg[j, 0], seg[j, 1]
-    o1, o2 = _orient(a1, b1, a2), _orient(a1, b1, b2)
-    o3, o4 = _orient(a2, b2, a1), _orient(a2, b2, b1)
-    # Segments that cross share a point, so their bounding boxes overlap. The box test keeps the
-    # round-off of the orientations of nearly collinear, disjoint segments (1e-21 on the halves of
-    # two split edges in line, UIUC ames03) from reading as opposite signs, that is as a crossing.
-    boxes = ((np.minimum(a1, b1) <= np.maximum(a2, b2)) & (np.minimum(a2, b2) <= np.maximum(a1, b1))).all(axis=1)
-    hit = (np.sign(o1) * np.sign(o2) < 0) & (np.sign(o3) * np.sign(o4) < 0) & boxes
-    hit |= (o1 == 0) & _on_segment(a1, b1, a2)
-    hit |= (o2 == 0) & _on_segment(a1, b1, b2)
-    hit |= (o3 == 0) & _on_segment(a2, b2, a1)
-    hit |= (o4 == 0) & _on_segment(a2, b2, b1)
-
-    # Legitimate contacts: the joint of consecutive segments, and shared curve-end vertices.
-    ci, cj, ki, kj = curve[i], curve[j], k[i], k[j]
-    shared_pt = np.full((len(i), 2), np.nan)
-    legit = np.zeros(len(i), dtype=bool)
-    same = ci == cj
-    consec = same & ((kj - ki == 1) | (closed[ci] & (ki == 0) & (kj == last)))
-    # For consecutive segments the joint is b1 == a2 (or a1 == b2 across a closed curve's seam).
-    joint_fwd = consec & (kj - ki == 1)
-    joint_wrap = consec & ~joint_fwd
-    shared_pt[joint_fwd] = b1[joint_fwd]
-    shared_pt[joint_wrap] = a1[joint_wrap]
-    legit |= consec
-    diff = ~same
-    for ei, pi in ((ki == 0, a1), (ki == last, b1)):
-        for ej, pj in ((kj == 0, a2), (kj == last, b2)):
-            m = diff & ei & ej & (pi == pj).all(axis=1) & ~legit
-            shared_pt[m] = pi[m]
-            legit |= m
-    # A legitimate contact is still a crossing if the two segments overlap along a line.
-    if legit.any():
-        q = shared_pt[legit]
-        u = np.where((a1[legit] == q).all(axis=1)[:, None], b1[legit], a1[legit]) - q
-        v = np.where((a2[legit] == q).all(axis=1)[:, None], b2[legit], a2[legit]) - q
-        hit[legit] = (u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0] == 0) & ((u * v).sum(axis=1) > 0)
-    return hit
 
 
 def count_hairpins(topo: Topology) -> int:

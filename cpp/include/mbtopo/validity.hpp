@@ -62,6 +62,14 @@ inline bool segments_cross(const double* a, const double* b, const double* c, co
   return (o1 == 0.0 && within(a, b, c)) || (o2 == 0.0 && within(a, b, d)) || (o3 == 0.0 && within(c, d, a)) ||
          (o4 == 0.0 && within(c, d, b));
 }
+// The pairs of segments of the nc curves of p points at x (curve-major, x of (nc, p, 2)) that
+// meet where they should not, by the rules of mbtopo.topology.validate.find_crossings: a proper
+// crossing (boxes overlapping), an end point of one on the other (orientation exactly 0), and,
+// where two segments share the joint of consecutive segments of one curve (closed[c]: across
+// its seam too) or the end point of two curves' end segments, an overlap along a line; any other
+// shared point is a touch. Flattened (s1, s2) with s1 < s2, segment id c * (p - 1) + k; stops
+// after `limit` pairs, in the order of the two-level grid search (deterministic).
+std::vector<int64_t> find_contacts(const double* x, int64_t nc, int64_t p, const uint8_t* closed, int64_t limit);
 // Whole-topology diagnostics (segment crossings via a two-level uniform grid).
 Diagnostics diagnose(const CostModel& m, const double* x);
 // True iff no crossing, every block area and every sub-quad area is positive.
