@@ -165,5 +165,5 @@ def test_study_reproduces_its_c3_p40_row() -> None:
     # docs/cost-function.md, the study table: C3, p = 40, log form, no C_s normalisation
     r = study_row("c3", 40, "log", False)
     assert r.folds == 0
-    assert r.te_min == pytest.approx(84.66, abs=0.05) and r.te_max == pytest.approx(87.05, abs=0.05)
-    assert r.total == pytest.approx(0.00060147, rel=1e-3)
+    assert r.te_min == pytest.approx(84.42, abs=0.05) and r.te_max == pytest.approx(87.31, abs=0.05)
+    assert r.total == pytest.approx(0.00060566, rel=1e-3)

@@ -10,7 +10,7 @@ KV = [0.0, 1e-4, 1e-3, 1e-2]
 
 #: docs/cost-function.md, "Calibration": L-BFGS, p = 10, k_s = 1, k_e = 0, radians.
 #: (k_v, bulge, end angle of the first segment in degrees)
-PUBLISHED = [(0.0, 0.1938, 61.90), (1e-4, 0.1754, 65.20), (1e-3, 0.0602, 86.45), (1e-2, 0.0619, 87.06)]
+PUBLISHED = [(0.0, 0.1936, 61.91), (1e-4, 0.1754, 65.20), (1e-3, 0.0602, 86.45), (1e-2, 0.0619, 87.06)]
 
 
 @pytest.fixture(scope="module")

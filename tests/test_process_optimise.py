@@ -109,19 +109,19 @@ def test_scaled_lbfgs_gets_further_in_the_same_iterations() -> None:
     """lbfgs_scaled (dofs in units of their curve's spacing): on the automatic NACA0012 at
     p = 6 (174 blocks, interior curves from 0.022 to 15.7 long: a ratio of 726) 50
     iterations take C_t from 0.806 to 0.464, against 0.655 unscaled (measured); the result is
-    valid, the exterior curves are where they were, and the unscaled run is the default."""
+    valid, the exterior curves are where they were, and the scaled run is the default."""
     from test_autotopo_generate import CASES as AUTO
 
     from mbtopo.topology import generate
 
     t = generate(AUTO["naca0012"](), p=6)
     kw = {"outer_iterations": 1, "inner_iterations": 50}
-    plain, scaled = optimise(t, **kw), optimise(t, lbfgs_scaled=True, **kw)
+    plain, scaled = optimise(t, lbfgs_scaled=False, **kw), optimise(t, lbfgs_scaled=True, **kw)
     assert scaled.topology.errors() == []
     assert scaled.final.total < 0.8 * plain.final.total < plain.initial.total
     ext = [c for c in range(t.n_curves) if t.curve_kind(c) != "interior"]
     assert all(np.array_equal(scaled.topology.points_of(c), t.points_of(c)) for c in ext)
-    assert np.array_equal(optimise(t, lbfgs_scaled=False, **kw).topology.curve_points, plain.topology.curve_points)
+    assert np.array_equal(optimise(t, **kw).topology.curve_points, scaled.topology.curve_points)
 
 
 @pytest.mark.parametrize("n,offset", [(3, (0.12, 0.05)), (5, (0.1, -0.06))])
@@ -228,12 +228,14 @@ def test_last_history_row_is_the_returned_state(method: str) -> None:
         assert res.history[key][-1] == pytest.approx(getattr(res.final, key), rel=1e-12)
 
 
-@pytest.mark.parametrize("case", ["cavity", pytest.param("nozzle", marks=pytest.mark.slow)])
+@pytest.mark.parametrize("case", ["circle_in_channel", pytest.param("nozzle", marks=pytest.mark.slow)])
 def test_lbfgs_convergence_rule_stops_a_converged_run_early_at_the_same_cost(case: str) -> None:
-    # Automatic topologies (p = 6, sliding walls) whose runs converge. Measured with the rule
-    # against early_stop=False (docs/cost-function.md, "Stopping"): nozzle (89 blocks) 8 refreshes,
-    # 1848 iterations, C_t 0.2305 against 11, 3528 and 0.2295; cavity (37 blocks) 4, 484,
-    # 0.06020 against 6, 488, 0.06020. The run must stop on the rule (fewer refreshes than the 10
+    # Automatic topologies (p = 6, sliding walls). Measured with the rule against
+    # early_stop=False (docs/cost-function.md, "Stopping"), scaled L-BFGS (the default):
+    # circle in a channel (28 blocks) 7 refreshes, 1836 iterations, C_t 0.06497 against 11, 3987
+    # and 0.06475; nozzle (89 blocks) 8, 2255, 0.2256 against 10, 3203, 0.2238. (The cavity,
+    # this test's case before L-BFGS was scaled, now converges both ways in 538-539 iterations:
+    # nothing for the rule to save.) The run must stop on the rule (fewer refreshes than the 10
     # outer iterations give, the last two within PROCESS_CONV_REL) and reach the old cost within 1 %.
     import autotopo_cases
 

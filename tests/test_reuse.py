@@ -81,14 +81,13 @@ def test_reused_topology_is_valid_and_processes_to_a_cost_no_worse_than_scratch(
 
 
 def test_refused_mapping_is_repaired_deterministically_and_processes(processed):
-    # 1 deg more deflection: the blended mapping crosses two curves (measured: curves 28 and 294
-    # near their shared vertex at the main element's leading edge, where the processed parent
-    # has them 1.5 deg apart), so the mapping alone is refused; the repair re-places a cluster
-    # of 28 curves by one affine map and the result is valid. (Measured too: the same crossing
-    # is not repaired at 22, 22.5 and 24 deg; it was at 20.5-21.5 and 23. Until the optimisers
-    # refused kinks and reflex corners this test ran at 22 deg, where the mapping folded a
-    # sub-quad of block 209 instead and 29 curves were re-placed.)
-    d1 = _domain(21.0, 0.03)
+    # The flap gap closed from 0.03 to 0.02: the blended mapping folds a sub-quad of block 95
+    # (area -6.7e-8), so the mapping alone is refused; the repair re-places a cluster of 10
+    # curves and the result is valid. (Measured with scaled L-BFGS, the default since session 9:
+    # the mapping alone is valid at every deflection from 20.5 to 40 deg at this gap, and refused
+    # and repaired the same way at gaps 0.015 and 0.01. With the unscaled parent this test ran at
+    # 21 deg, where two curves crossed near the main element's leading edge and 28 were re-placed.)
+    d1 = _domain(20.0, 0.02)
     assert _problems(_moved(processed, d1)) != []
     with pytest.raises(TopologyError, match="not valid on the new domain"):
         map_topology(processed, d1, repair=False)

@@ -72,7 +72,7 @@ def optimise(topology: Any, weights: Weights | None = None, method: str = "lbfgs
              trials_per_curve: int | None = None, progress: Progress | None = None,
              slide_boundary: bool = False, refresh_every: int = 100, respace: bool = True,
              early_stop: bool = True, outer_iterations: int = 10, inner_iterations: int = 400,
-             smooth_eps: float = PROCESS_SMOOTH_EPS, lbfgs_scaled: bool = False) -> Result:
+             smooth_eps: float = PROCESS_SMOOTH_EPS, lbfgs_scaled: bool = True) -> Result:
     """Process a topology: minimise C_t = k_v C_v + k_s C_s + k_e C_e (paper §2.4).
 
     Parameters
@@ -118,9 +118,11 @@ def optimise(topology: Any, weights: Weights | None = None, method: str = "lbfgs
         lbfgs: smoothing of ``|x|^1.1`` at ``x = 0``, radians.
     lbfgs_scaled : bool
         lbfgs: run in the degrees of freedom divided by their curve's spacing (a diagonal
-        preconditioner, docs/cost-function.md "Scaled L-BFGS"). Off by default until the
-        published tables are measured with it; on the automatic 30P-30N it passes after about
-        100 iterations the C_t the default ends at after 2850.
+        preconditioner, docs/cost-function.md "Scaled L-BFGS"; the default). On an automatic
+        topology, whose curves span lengths in a ratio of thousands, unscaled L-BFGS hardly
+        moves the far field: on the automatic 30P-30N the scaled run all but reaches in 100
+        iterations the C_t the unscaled one ends at after 2850, and ends 33 % lower.
+        ``False``: the unscaled runs of sessions before 9, bit for bit.
 
     Returns
     -------
