@@ -213,6 +213,9 @@ AUTOTOPO_MAX_SIZE_REL = 0.15
 #: A vertex is a sharp trailing edge (a wake starts there) when the domain angle at it is at
 #: least this (degrees): k >= 4 blocks meet there by the k(alpha) rule of ALGORITHMS.md.
 AUTOTOPO_SHARP_TE_DEG = 315.0
+#: Points along a wake's ray at which its clearance to the other elements and earlier wakes is
+#: sampled to find where it has halved (generate.wake._clearance_stop; bisection refines it).
+AUTOTOPO_WAKE_SAMPLES = 256
 #: Two triangles are merged into one quad only if every corner of it is within this of 90 deg.
 AUTOTOPO_PAIR_MAX_DEV_DEG = 60.0
 #: Lines of block edges are dissolved (two rows of blocks merged) only if every merged block keeps

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from mbtopo.errors import TopologyError
-from mbtopo.geometry import Domain, naca
+from mbtopo.geometry import Domain, Loop, naca
 from mbtopo.topology import generate
 from mbtopo.topology.generate import topology_report
 from mbtopo.topology.generate.wake import cast_wakes
@@ -80,6 +80,39 @@ def test_wake_reaches_far_field_from_sharp_te() -> None:
     # the wake line is made of block edges: there is a vertex on the far field at its end
     d = np.hypot(*(topo.vertices - w.end).T)
     assert d.min() < 1e-6
+
+
+def _wedge_and_plate(tilt_deg: float) -> Domain:
+    """A sharp wedge (TE at the origin pointing along +x) and a thin plate downstream of it,
+    centred on the wedge's bisector 1.0 behind the TE and turned ``tilt_deg`` from normal to it."""
+    wedge = Loop("wedge", [[0.0, 0.0], [-1.0, 0.05], [-1.0, -0.05]])
+    c, s = np.cos(np.radians(tilt_deg)), np.sin(np.radians(tilt_deg))
+    half = np.array([[-0.01, -0.6], [0.01, -0.6], [0.01, 0.6], [-0.01, 0.6]])
+    plate = Loop("plate", half @ np.array([[c, s], [-s, c]]).T + [1.0, 0.0])
+    return Domain.with_farfield([wedge, plate], "box:3")
+
+
+def test_wake_that_meets_an_obstacle_head_on_stops_half_way() -> None:
+    (w,) = cast_wakes(_wedge_and_plate(0.0))
+    assert w.end_loop == -1
+    # the ray meets the plate's face at x = 0.99; half-way is also where the clearance halves
+    assert w.end[0] == pytest.approx(0.495, abs=1e-3) and abs(w.end[1]) < 1e-12
+
+
+def test_wake_that_closes_in_on_a_wall_stops_where_its_clearance_has_halved() -> None:
+    # The plate turned 80 deg from normal: the wake runs at 10 deg onto its face. Half-way along
+    # the ray it would end 0.08 from the plate (the slat cove wake of 30P-30N along the main
+    # element, docs/automatic-topology.md); it ends where its clearance is half the start's.
+    from mbtopo.topology.generate.wake import _clearance
+
+    dom = _wedge_and_plate(80.0)
+    (w,) = cast_wakes(dom)
+    plate = dom.loops[2].points
+    segs = (plate, np.roll(plate, -1, axis=0))
+    c0, c1 = _clearance(np.array([w.start, w.end]), segs)
+    assert w.end_loop == -1 and c1 == pytest.approx(0.5 * c0, rel=1e-6)
+    # the ray meets the face at x = 1 - 0.01 / sin(10 deg) = 0.942: half-way is 0.471
+    assert abs(w.end[1]) < 1e-12 and 0.1 < w.end[0] < 0.9 * 0.471
 
 
 def test_no_wake_option_changes_topology() -> None:

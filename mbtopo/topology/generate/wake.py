@@ -109,8 +109,57 @@ def cast_wakes(domain: Domain) -> list[Wake]:
                     best, where = float(t[0]), -2
             if not np.isfinite(best):
                 continue
-            if where == 0:
+            stop = _clearance_stop(domain, li, wakes, p0, d, best)
+            if where == 0 and stop is None:
                 wakes.append(Wake(li, i, p0.copy(), p0 + best * d, 0))
             else:
-                wakes.append(Wake(li, i, p0.copy(), p0 + 0.5 * best * d, -1))
+                t = 0.5 * best if where != 0 else np.inf
+                if stop is not None:
+                    t = min(t, stop)
+                wakes.append(Wake(li, i, p0.copy(), p0 + t * d, -1))
     return wakes
+
+
+def _clearance(q: np.ndarray, segs: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
+    """Distance of each point of ``q`` (m, 2) to the nearest of the segments ``a[k] b[k]``."""
+    a, b = segs
+    e = b - a
+    w = q[:, None, :] - a[None]
+    t = np.clip((w * e).sum(axis=2) / np.maximum((e * e).sum(axis=1), np.finfo(float).tiny), 0.0, 1.0)
+    return np.hypot(*(w - t[..., None] * e).transpose(2, 0, 1)).min(axis=1)
+
+
+def _clearance_stop(domain: Domain, li: int, wakes: list[Wake], p0: np.ndarray, d: np.ndarray,
+                    best: float) -> float | None:
+    """Where the wake from ``p0`` along ``d`` comes within half its starting clearance of an obstacle.
+
+    The clearance is the distance to the other elements and the earlier wakes (not the far field,
+    which a wake may reach, nor its own element, which it starts on). A wake running straight at
+    an obstacle reaches half its clearance half-way there, where the ray rule ends it anyway; one
+    that closes in on an obstacle at a grazing angle (the wake of a slat's cove corner running
+    along the main element's lower surface) is ended where its clearance has halved instead of
+    running on into a thin channel along that wall. ``None`` if the clearance never halves before
+    ``best`` (the ray's first hit).
+    """
+    a = [lp.points for lj, lp in enumerate(domain.loops) if lj not in (0, li)] + [w.start[None] for w in wakes]
+    b = [np.roll(lp.points, -1, axis=0) for lj, lp in enumerate(domain.loops) if lj not in (0, li)] + \
+        [w.end[None] for w in wakes]
+    if not a:
+        return None
+    segs = (np.vstack(a), np.vstack(b))
+    c0 = float(_clearance(p0[None], segs)[0])
+    if not c0 > 0:
+        return None
+    n = constants.AUTOTOPO_WAKE_SAMPLES
+    t = np.union1d(np.linspace(0.0, best, n + 1)[1:], np.geomspace(1e-3 * min(c0, best), best, n))
+    below = np.flatnonzero(_clearance(p0 + t[:, None] * d, segs) <= 0.5 * c0)
+    if not len(below):
+        return None
+    lo, hi = (t[below[0] - 1] if below[0] else 0.0), t[below[0]]
+    for _ in range(40):  # bisection to the crossing of half the starting clearance
+        mid = 0.5 * (lo + hi)
+        if _clearance((p0 + mid * d)[None], segs)[0] <= 0.5 * c0:
+            hi = mid
+        else:
+            lo = mid
+    return float(lo)
