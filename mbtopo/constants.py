@@ -287,6 +287,12 @@ AUTOTOPO_OLAYER_GAP_FRACTION = 0.25
 #: was 0.00022 behind it, against 0.0035-0.004 at the base corners, too thin a layer for the
 #: wall-normal lines of a 1e-5 grid in a class of 38-43 cells.
 AUTOTOPO_OLAYER_SLOPE = 0.5
+#: With ``o_layer=True``, the ring offsets (as multiples of the rule above) with which
+#: ``generate`` tries again when no layout is valid: a ring as thick as a concave part of its own
+#: element leaves little room there (30P-30N's main-element flap cove: its ring offsets of up to
+#: 0.043 in a cove 0.049 deep folded a block; until session 9 a wake crossing that ring had
+#: halved them by chance).
+AUTOTOPO_OLAYER_RETRY_SCALES = (1.0, 0.5, 0.25)
 
 # --- sliding boundary vertices (mbtopo.process, slide_boundary=True) ---
 

@@ -138,8 +138,28 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
         end = domain.outer.point_at(e1[1]) if e1 is not None else w.end
         chains.append(_wake_points(w.start, end, bpts, bh, hmax))
 
-    layers = o_layer_rings(domain, loop_s, [(w.loop, e0[1], c[0], c[-1]) for w, (e0, _), c in zip(wakes, ends, chains)]
-                           ) if o_layer else []
+    errs: list = []
+    # With an O-layer, a layout that no split or smoothing makes valid is tried again with thinner
+    # rings: a ring as thick as a concave part of its own element (a flap cove) can leave too
+    # little room there for the faces between it and the other elements.
+    for scale in (constants.AUTOTOPO_OLAYER_RETRY_SCALES if o_layer else (1.0,)):
+        topo, errs = _layouts(domain, p, loop_s, bpts, bh, hmax, wakes, ends, chains,
+                              o_layer, scale, dissolve, min_gap_blocks, cleanup)
+        if topo is not None:
+            return topo
+    first = errs[0] if errs else "no split of the paired faces succeeded"
+    raise TopologyError(f"generate: the automatic topology is invalid ({len(errs)} problems; first: {first})")
+
+
+def _layouts(domain: Domain, p: int, loop_s: list, bpts: np.ndarray, bh: np.ndarray, hmax: float, wakes: list,
+             ends: list, chains: list, o_layer: bool, scale: float, dissolve: bool, min_gap_blocks: int,
+             cleanup: str) -> tuple[Topology | None, list]:
+    """The rest of ``generate`` from the wall vertices and wakes (rings, interior points,
+    triangulation, pairing, splitting, smoothing, dissolving): the first valid topology of the
+    layouts tried, or ``None`` and the last one's errors. ``scale`` multiplies the O-layer rings'
+    offsets."""
+    layers = o_layer_rings(domain, loop_s, [(w.loop, e0[1], c[0], c[-1]) for w, (e0, _), c in zip(wakes, ends, chains)],
+                           scale=scale) if o_layer else []
     chains = wakes_through_rings(layers, chains, ends)
     rclosed = [(L.polygon.copy(), L.loop) for L in layers]
     holes = [L.polygon for L in layers] if layers else None
@@ -210,8 +230,8 @@ def generate(domain: Domain, *, p: int = 20, wake: bool = True, o_layer: bool = 
             topo = from_blocks(domain, vd, bd, p, interior_points=curves)
             errs = topo.errors()
             if not errs:
-                return topo
-    raise TopologyError(f"generate: the automatic topology is invalid ({len(errs)} problems; first: {errs[0]})")
+                return topo, []
+    return None, errs
 
 
 def _protected(domain: Domain, xy: np.ndarray, vl: np.ndarray, vs: np.ndarray, vx: np.ndarray,

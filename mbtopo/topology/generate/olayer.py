@@ -101,12 +101,13 @@ def _crosses(pa: np.ndarray, pb: np.ndarray, wa: np.ndarray, wb: np.ndarray) -> 
     return bool(((d1 * d2 < 0) & (d3 * d4 < 0)).any())
 
 
-def o_layer_rings(domain: Domain, loop_s: list[np.ndarray], wakes: list[tuple[int, float, np.ndarray, np.ndarray]]
-                  ) -> list[Layer]:
+def o_layer_rings(domain: Domain, loop_s: list[np.ndarray], wakes: list[tuple[int, float, np.ndarray, np.ndarray]],
+                  scale: float = 1.0) -> list[Layer]:
     """The ring of every element (module docstring).
 
     ``wakes`` holds ``(loop, arclength of its wall vertex, start, end)`` of every wake; the ring
-    wraps those wall vertices with wedge blocks.
+    wraps those wall vertices with wedge blocks. ``scale`` multiplies every offset (``generate``
+    retries with thinner rings when no layout is valid).
 
     Raises
     ------
@@ -163,8 +164,8 @@ def o_layer_rings(domain: Domain, loop_s: list[np.ndarray], wakes: list[tuple[in
             oa.append(L.polygon)
             ob.append(np.roll(L.polygon, -1, axis=0))
         gap = segment_distance(q, np.vstack(oa), np.vstack(ob))
-        d = np.minimum(_raised(constants.AUTOTOPO_OLAYER_THICKNESS * 0.5 * (l_in + l_out), ss, lp.length),
-                       constants.AUTOTOPO_OLAYER_GAP_FRACTION * gap)
+        d = scale * np.minimum(_raised(constants.AUTOTOPO_OLAYER_THICKNESS * 0.5 * (l_in + l_out), ss, lp.length),
+                               constants.AUTOTOPO_OLAYER_GAP_FRACTION * gap)
         wa0 = np.array([w[0] for w in other_w]).reshape(-1, 2)
         wb = np.array([w[1] for w in other_w] + [w1 for _, w1 in own]).reshape(-1, 2)
         for _ in range(4):
