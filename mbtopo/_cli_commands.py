@@ -348,17 +348,38 @@ def _process_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--trials-per-curve", type=int, default=None, metavar="N",
                    help="random/anneal: N trials per interior curve (default 15000)")
     p.add_argument("--seed", type=int, default=0, help="seed of the kernel's PRNG (default 0)")
+    p.add_argument("--p", type=int, default=None, metavar="P",
+                   help="resample every curve to P points first (default: the file's p)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
 @_process_args.run
 def _process(args: argparse.Namespace) -> int:
+    import inspect
+
+    from .pipeline import _bar
     from .process import Weights, optimise
+    from .process.optimise import DEFAULT_TRIALS_PER_CURVE
     from .topology import load
 
     topo = load(args.file)
+    if args.p is not None:
+        topo = topo.with_p(args.p)
     w = Weights(kv=args.kv, ks=args.ks, ke=args.ke, angle_unit="deg" if args.degrees else "rad",
                 expansion=args.expansion, normalise_cs=args.normalise_cs)
-    res = optimise(topo, w, method=args.method, seed=args.seed, trials_per_curve=args.trials_per_curve)
+    n_int = int(topo.kernel_arrays()["curve_interior"].sum())
+    n = DEFAULT_TRIALS_PER_CURVE if args.trials_per_curve is None else args.trials_per_curve
+    # the bar's total: the trials of random/anneal, the iteration cap of L-BFGS
+    cap = {k: v.default for k, v in inspect.signature(optimise).parameters.items()}
+    total = cap["outer_iterations"] * cap["inner_iterations"] if args.method == "lbfgs" else n * max(n_int, 1)
+    with _bar(total, f"processing ({args.method})", not args.no_progress) as bar:
+        def shown(trials: int, accepted: int, c: float) -> bool:
+            bar.n = min(trials, total)
+            bar.set_postfix(C_t=f"{c:.4g}", refresh=True)
+            return True
+
+        res = optimise(topo, w, method=args.method, seed=args.seed, trials_per_curve=args.trials_per_curve,
+                       progress=shown)
     out = res.topology.save(args.out)
     print(res.table())
     print(out)

@@ -36,3 +36,19 @@ def test_process_command_errors(tmp_path: Path, capsys: pytest.CaptureFixture[st
     assert main(["process", str(tmp_path / "c3.json"), "--out", str(tmp_path / "o.json"), "--kv", "-1"]) == 1
     assert "weight kv must be a finite number >= 0" in capsys.readouterr().err
     assert not (tmp_path / "o.json").exists()
+
+
+def test_process_command_resamples_to_p_and_shows_progress(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    src = c3_naca0012(p=12, n=40, lean_deg=17.0)
+    src.save(tmp_path / "c3.json")
+    out = tmp_path / "c3p.json"
+    assert main(["process", str(tmp_path / "c3.json"), "--out", str(out), "--p", "20"]) == 0
+    cap = capsys.readouterr()
+    assert "processing (lbfgs)" in cap.err  # the progress bar, on stderr
+    done = load(out)
+    assert done.p == 20 and done.n_blocks == src.n_blocks and done.errors() == []
+    assert main(["process", str(tmp_path / "c3.json"), "--out", str(tmp_path / "q.json"), "--no-progress"]) == 0
+    assert "processing (" not in capsys.readouterr().err
+    assert main(["process", str(tmp_path / "c3.json"), "--out", str(tmp_path / "r.json"), "--p", "1"]) == 2
+    assert "with_p: p must be an integer of at least 2, got 1" in capsys.readouterr().err
+    assert not (tmp_path / "r.json").exists()

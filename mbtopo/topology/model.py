@@ -524,6 +524,44 @@ class Topology:
                     seen[v] = True
         return Topology._from_structure(self._domain, xy, pts, st)
 
+    def with_p(self, p: int) -> Topology:
+        """The same topology with ``p`` points per curve.
+
+        Exterior curves are sampled again from their loop arcs, ``p`` points equally spaced in
+        arclength (as :meth:`from_blocks` builds them); interior curves are resampled along their
+        polylines, ``p`` points equally spaced in arclength with the ends kept, so their shapes
+        are kept to the polyline's resolution. Vertices, blocks and curve ids are unchanged.
+
+        Raises
+        ------
+        TopologyError
+            ``p`` not an integer of at least 2.
+
+        Examples
+        --------
+        >>> from mbtopo.topology.examples import two_block_shape
+        >>> t = two_block_shape(p=5)
+        >>> t9 = t.with_p(9)
+        >>> t9.p, t9.n_blocks == t.n_blocks, t9.errors()
+        (9, True, [])
+        >>> bool(abs(t9.with_p(5).points_of(2) - t.points_of(2)).max() < 0.01)
+        True
+        """
+        from .build import resample
+
+        if isinstance(p, bool) or not isinstance(p, (int, np.integer)) or p < 2:
+            raise TopologyError(f"with_p: p must be an integer of at least 2, got {p!r}")
+        st = self._st
+        pts = np.empty((len(st.curve_ends), int(p), 2))
+        for c in range(len(st.curve_ends)):
+            lp = int(st.curve_loop[c])
+            if lp >= 0:
+                pts[c] = self._domain.loops[lp].sample(float(st.curve_s[c, 0]), float(st.curve_s[c, 1]), int(p))
+            else:
+                pts[c] = resample(self._points[c], int(p))
+            pts[c, 0], pts[c, -1] = self._vertices[st.curve_ends[c, 0]], self._vertices[st.curve_ends[c, 1]]
+        return Topology._from_structure(self._domain, np.array(self._vertices), pts, st)
+
     # --- validation, reports, files (implemented in sibling modules) ----------------------
     def errors(self) -> list[str]:
         """Every validity problem found, as messages (empty if valid). See :meth:`validate`."""
