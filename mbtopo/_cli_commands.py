@@ -194,6 +194,9 @@ def _demo(args: argparse.Namespace) -> int:
     from .demo import run_demo
 
     run_demo(args.out)
+    return 0
+
+
 @command("export", "write a grid (.npz) or topology (.json, openfoam only) in a solver format")
 def _export_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("file", metavar="FILE", help="grid .npz (from mbtopo grid) or topology .json")
@@ -350,13 +353,15 @@ def _process_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, default=0, help="seed of the kernel's PRNG (default 0)")
     p.add_argument("--p", type=int, default=None, metavar="P",
                    help="resample every curve to P points first (default: the file's p)")
+    p.add_argument("--outer-iterations", type=int, default=10, metavar="N",
+                   help="lbfgs: refreshes of the lagged scales (default 10)")
+    p.add_argument("--inner-iterations", type=int, default=400, metavar="N",
+                   help="lbfgs: iterations between refreshes (default 400; 1 x 100 is a quick run)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
 @_process_args.run
 def _process(args: argparse.Namespace) -> int:
-    import inspect
-
     from .pipeline import _bar
     from .process import Weights, optimise
     from .process.optimise import DEFAULT_TRIALS_PER_CURVE
@@ -370,8 +375,7 @@ def _process(args: argparse.Namespace) -> int:
     n_int = int(topo.kernel_arrays()["curve_interior"].sum())
     n = DEFAULT_TRIALS_PER_CURVE if args.trials_per_curve is None else args.trials_per_curve
     # the bar's total: the trials of random/anneal, the iteration cap of L-BFGS
-    cap = {k: v.default for k, v in inspect.signature(optimise).parameters.items()}
-    total = cap["outer_iterations"] * cap["inner_iterations"] if args.method == "lbfgs" else n * max(n_int, 1)
+    total = args.outer_iterations * args.inner_iterations if args.method == "lbfgs" else n * max(n_int, 1)
     with _bar(total, f"processing ({args.method})", not args.no_progress) as bar:
         def shown(trials: int, accepted: int, c: float) -> bool:
             bar.n = min(trials, total)
@@ -379,7 +383,8 @@ def _process(args: argparse.Namespace) -> int:
             return True
 
         res = optimise(topo, w, method=args.method, seed=args.seed, trials_per_curve=args.trials_per_curve,
-                       progress=shown)
+                       progress=shown, outer_iterations=args.outer_iterations,
+                       inner_iterations=args.inner_iterations)
     out = res.topology.save(args.out)
     print(res.table())
     print(out)

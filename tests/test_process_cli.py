@@ -47,8 +47,13 @@ def test_process_command_resamples_to_p_and_shows_progress(tmp_path: Path, capsy
     assert "processing (lbfgs)" in cap.err  # the progress bar, on stderr
     done = load(out)
     assert done.p == 20 and done.n_blocks == src.n_blocks and done.errors() == []
-    assert main(["process", str(tmp_path / "c3.json"), "--out", str(tmp_path / "q.json"), "--no-progress"]) == 0
-    assert "processing (" not in capsys.readouterr().err
+    q = tmp_path / "q.json"
+    assert main(["process", str(tmp_path / "c3.json"), "--out", str(q), "--no-progress",
+                 "--outer-iterations", "1", "--inner-iterations", "7"]) == 0
+    cap = capsys.readouterr()
+    assert "processing (" not in cap.err and "lbfgs: budget, 7 trials" in cap.out
+    assert main(["process", str(tmp_path / "c3.json"), "--out", str(q), "--inner-iterations", "0"]) == 1
+    assert "inner_iterations must be an integer >= 1, got 0" in capsys.readouterr().err
     assert main(["process", str(tmp_path / "c3.json"), "--out", str(tmp_path / "r.json"), "--p", "1"]) == 2
     assert "with_p: p must be an integer of at least 2, got 1" in capsys.readouterr().err
     assert not (tmp_path / "r.json").exists()
