@@ -333,3 +333,24 @@ def test_kink_count_agrees_between_python_and_the_kernel() -> None:
     counts = [count_kinks(x) for x in cases]
     assert counts == [diagnostics(x)["kinks"] for x in cases]
     assert counts[0] == 0 and counts[1] > 0
+
+
+def test_uturn_count_agrees_between_python_and_the_kernel() -> None:
+    """count_uturns (numpy) and the kernel's diagnostics count the same curves: a jittered
+    lattice at p = 6 with and without curves pushed back along their chords, and its processed
+    version (the optimisers add no u-turn)."""
+    from mbtopo.process.optimise import diagnostics
+    from mbtopo.topology.examples import block_grid
+    from mbtopo.topology.validate import count_uturns
+
+    t = block_grid(4, 3, p=6, jitter=0.2, seed=1)
+    pts = t.kernel_arrays()["points"]
+    inner = [c for c in range(t.n_curves) if t.curve_loop(c) is None]
+    for c in inner[::3]:  # every third interior curve: its second point moved past its fourth
+        pts[c, 1] = pts[c, 3] + 0.3 * (pts[c, 3] - pts[c, 2])
+    bent = t.with_points(pts)
+    cases = [t, bent]
+    counts = [count_uturns(x) for x in cases]
+    assert counts == [diagnostics(x)["uturns"] for x in cases]
+    assert counts[0] == 0 and counts[1] == len(inner[::3])
+    assert diagnostics(optimise(t, Weights(), "lbfgs").topology)["uturns"] == 0

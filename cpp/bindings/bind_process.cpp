@@ -171,6 +171,7 @@ void bind_process(py::module_& m) {
         r["crossings"] = d.crossings;
         r["hairpins"] = d.hairpins;
         r["kinks"] = d.kinks;
+        r["uturns"] = d.uturns;
         r["min_block_area"] = d.min_block_area;
         r["min_subquad_area"] = d.min_subquad_area;
         r["min_block"] = d.min_block;
@@ -178,7 +179,7 @@ void bind_process(py::module_& m) {
         r["min_subquad_side"] = d.min_subquad_side;
         return r;
       },
-      py::arg("arrays"), "Crossings, hairpins, kinks, smallest block area and sub-quad area.");
+      py::arg("arrays"), "Crossings, hairpins, kinks, u-turns, smallest block area and sub-quad area.");
   m.def(
       "process_invalid_curves",
       [](const py::dict& arrays) {

@@ -280,7 +280,9 @@ Diagnostics diagnose(const CostModel& m, const double* x) {
   const int64_t p = m.p();
   d.crossings = count_crossings(m, x, false);
   for (int64_t c = 0; c < m.nc(); ++c) d.hairpins += curve_turns(m, x, c).hairpins;
-  d.kinks = interior_turns(m, x).kinks;
+  const Turns it = interior_turns(m, x);
+  d.kinks = it.kinks;
+  d.uturns = it.uturns;
   d.min_block_area = std::numeric_limits<double>::infinity();
   d.min_subquad_area = std::numeric_limits<double>::infinity();
   for (int64_t b = 0; b < m.arrays().nb; ++b) {

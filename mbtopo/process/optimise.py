@@ -31,17 +31,18 @@ Progress = Callable[[int, int, float], Any]
 
 
 def diagnostics(topology: Any) -> dict[str, float]:
-    """Crossings, hairpins, kinks and the smallest block and sub-quad areas of a topology.
+    """Crossings, hairpins, kinks, u-turns and the smallest block and sub-quad areas of a topology.
 
     A hairpin is a joint of any curve whose segments have a negative dot product; a kink a
-    joint of an interior curve turning more than 45 deg (the optimisers add neither).
+    joint of an interior curve turning more than 45 deg; a u-turn an interior curve not
+    monotone along its chord (the optimisers add none of them).
 
     Examples
     --------
     >>> from mbtopo.topology.examples import two_block_shape
     >>> d = diagnostics(two_block_shape(p=10))
-    >>> d["crossings"], d["hairpins"], d["kinks"], d["min_block_area"] > 0
-    (0, 0, 0, True)
+    >>> d["crossings"], d["hairpins"], d["kinks"], d["uturns"], d["min_block_area"] > 0
+    (0, 0, 0, 0, True)
     """
     r = _core.process_diagnostics(kernel_arrays(topology))
     return {k: (float(v) if k.startswith("min_") and k.endswith("area") else int(v)) for k, v in r.items()}

@@ -37,7 +37,7 @@ class Result:
         CPU time of the calling thread during the kernel call: the kernel is single-threaded
         and runs in that thread, so this is its time on one core, free of other jobs' load.
     diagnostics : dict
-        ``crossings``, ``hairpins``, ``kinks``, ``min_block_area``, ``min_subquad_area`` of the
+        ``crossings``, ``hairpins``, ``kinks``, ``uturns``, ``min_block_area``, ``min_subquad_area`` of the
         result (:func:`mbtopo.process.optimise.diagnostics`), and
         where the minima are: ``min_block``, ``min_subquad_block``, ``min_subquad_side`` (0 for
         the sides 0/2 strip, 1 for 1/3).
@@ -81,5 +81,6 @@ class Result:
                 lines.append(f"|angle - 90| {label:<9s} mean {dev.mean():.2f}  max {dev.max():.2f} deg")
         lines.append(f"{self.method}: {self.status}, {self.trials} trials, {self.accepted} accepted, "
                      f"{self.seconds:.3f} s; crossings {self.diagnostics['crossings']}, "
-                     f"hairpins {self.diagnostics['hairpins']}, kinks {self.diagnostics['kinks']}")
+                     f"hairpins {self.diagnostics['hairpins']}, kinks {self.diagnostics['kinks']}, "
+                     f"u-turns {self.diagnostics['uturns']}")
         return "\n".join(lines)

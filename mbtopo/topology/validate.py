@@ -17,7 +17,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from .model import Topology
 
 __all__ = ["topology_errors", "diagnostics", "block_areas", "block_exact_areas", "find_crossings",
-           "count_hairpins", "count_kinks", "euler_sums"]
+           "count_hairpins", "count_kinks", "count_uturns", "euler_sums"]
 
 _MAX_LISTED = 5
 
@@ -270,6 +270,33 @@ def topology_errors(topo: Topology) -> list[str]:
     return errs
 
 
+def count_uturns(topo: Topology) -> int:
+    """Number of interior curves that are not monotone along their chord.
+
+    A curve is monotone along its chord when every segment advances along the line from its
+    first point to its last (a positive dot product with it); one that turns back (a u-turn)
+    makes the grid lines that follow it fold. The optimisers never make a monotone curve
+    non-monotone (docs/cost-function.md, Validity).
+
+    Examples
+    --------
+    >>> from mbtopo.topology.examples import two_block_shape
+    >>> t = two_block_shape(p=6, amp=0.0)
+    >>> count_uturns(t)
+    0
+    >>> c = next(c for c in range(t.n_curves) if t.curve_loop(c) is None)
+    >>> pts = t.kernel_arrays()["points"]
+    >>> pts[c, 1] = pts[c, 3] + (0.1, 0.0)  # the second point beyond the fourth: the curve turns back
+    >>> count_uturns(t.with_points(pts))
+    1
+    """
+    interior = np.array([topo.curve_loop(c) is None for c in range(topo.n_curves)], dtype=bool)
+    q = topo.curve_points[interior]
+    chord = q[:, -1] - q[:, 0]
+    adv = (np.diff(q, axis=1) * chord[:, None, :]).sum(axis=2)
+    return int((~(adv > 0)).any(axis=1).sum())
+
+
 def diagnostics(topo: Topology) -> dict[str, float | int]:
     """Run diagnostics: crossings, hairpins, block areas.
 
@@ -279,7 +306,8 @@ def diagnostics(topo: Topology) -> dict[str, float | int]:
         ``crossings`` (segment pairs that cross, saturating at
         ``constants.MAX_CROSSINGS_LISTED``), ``hairpins`` (consecutive segments with a
         negative dot product), ``kinks`` (joints of interior curves turning more than 45 deg,
-        :func:`count_kinks`), ``min_block_area`` and ``min_area_block`` (signed polyline
+        :func:`count_kinks`), ``uturns`` (interior curves not monotone along their chord,
+        :func:`count_uturns`), ``min_block_area`` and ``min_area_block`` (signed polyline
         areas), ``negative_blocks`` (blocks with area <= 0).
 
     Examples
@@ -294,6 +322,7 @@ def diagnostics(topo: Topology) -> dict[str, float | int]:
         "crossings": len(find_crossings(topo)),
         "hairpins": count_hairpins(topo),
         "kinks": count_kinks(topo),
+        "uturns": count_uturns(topo),
         "min_block_area": float(areas.min()),
         "min_area_block": int(areas.argmin()),
         "negative_blocks": int((areas <= 0).sum()),

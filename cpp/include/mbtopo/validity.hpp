@@ -14,6 +14,7 @@ struct Diagnostics {
   int64_t crossings = 0;          // pairs of curve segments that meet where they should not (segments_cross)
   int64_t hairpins = 0;           // consecutive segments of one curve with a negative dot product
   int64_t kinks = 0;              // joints of interior curves turning more than 45 deg (is_kink)
+  int64_t uturns = 0;             // interior curves not monotone along their chord (chord_monotone)
   double min_block_area = 0.0;    // smallest signed block area (CCW positive)
   double min_subquad_area = 0.0;  // smallest signed area of the ruled sub-quads of any block
   int64_t min_block = -1;         // the block with the smallest area
