@@ -37,14 +37,11 @@ def _run(name: str):
 # Measured misses (p = 20): corners outside [30, 150] at non-singular vertices (count, min, max),
 # and the mean abs(theta - 90) at free 4-valent vertices; None = target met. Singular vertices
 # include fixed ones whose block count is not the regular one for their angle (three blocks on a
-# flat wall...); counting every fixed vertex as regular, corners outside were 30P-30N 7, cavity 1,
-# cylinder 1, NACA0012 1, NACA0012 in a circle 0, NLR 7301 2, nozzle 4, RAE2822 0, Williams 4.
-# At p = 6 (before session 5) the corner target was met on 7 cases and the mean one on RAE2822
-# only (docs/automatic-topology.md). Williams meets the mean one with early_stop=False (9.81 deg).
-MISSED: dict[str, tuple[str | None, str | None]] = {
-    "30p30n": ("2 corners outside [30, 150], min 28.8", None),
-    "williams": (None, "mean abs(theta - 90) at 4-valent vertices 10.3 deg"),
-}
+# flat wall...). None since session 9 (scaled L-BFGS, and the 30P-30N slat-cove wake ended where
+# its clearance halves): session 8 missed the corner range on 30P-30N (2 corners, min 28.8) and
+# the mean on Williams (10.1 deg); at p = 6 (before session 5) the corner target was met on 7
+# cases and the mean one on RAE2822 only (docs/automatic-topology.md).
+MISSED: dict[str, tuple[str | None, str | None]] = {}
 
 
 def _params(target: int | None) -> list:
