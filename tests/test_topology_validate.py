@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from mbtopo import _core
-from mbtopo.errors import TopologyError
+from mbtopo.errors import InternalError, TopologyError
 from mbtopo.geometry import Domain, Loop, naca
 from mbtopo.topology import Topology, examples
 from mbtopo.topology.validate import count_hairpins, diagnostics, find_crossings
@@ -224,6 +224,9 @@ def test_contact_rules_of_shared_points() -> None:
     pts = np.array([square], dtype=float)
     assert _core.topology_contacts(pts, np.zeros(1, dtype=np.uint8), 100).tolist() == [[0, 3]]
     assert _core.topology_contacts(pts, np.ones(1, dtype=np.uint8), 100).tolist() == []
+    # The core refuses what it cannot bin (a Topology never holds such points).
+    with pytest.raises(InternalError, match="topology_contacts: points must be finite"):
+        _core.topology_contacts(np.array([[[0.0, 0.0], [np.nan, 1.0]]]), np.zeros(1, dtype=np.uint8), 10)
     # The search stops at the limit.
     star = np.array([[[np.cos(a), np.sin(a)], [-np.cos(a), -np.sin(a)]] for a in np.linspace(0, 3, 6)])
     assert len(_core.topology_contacts(star, np.zeros(6, dtype=np.uint8), 100)) == 15

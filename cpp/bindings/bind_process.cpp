@@ -5,6 +5,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <cmath>
 #include <optional>
 
 #include "bindings.hpp"
@@ -204,6 +206,9 @@ void bind_process(py::module_& m) {
           throw ContractError("topology_contacts: points must be an (nc, p, 2) array");
         if (closed.ndim() != 1 || closed.shape(0) != points.shape(0))
           throw ContractError("topology_contacts: closed needs one flag per curve");
+        const double* xp = points.data();
+        if (!std::all_of(xp, xp + points.size(), [](double v) { return std::isfinite(v); }))
+          throw ContractError("topology_contacts: points must be finite");
         std::vector<int64_t> r;
         {
           py::gil_scoped_release release;

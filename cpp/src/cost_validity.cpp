@@ -149,10 +149,10 @@ bool visit_pairs(const SegmentGrid& g, const std::vector<char>* wanted, Visit vi
 
 // Calls test(s1, s2) for the segments (ids c * (p - 1) + k) of the nc curves of p points at x:
 // every pair whose bounding boxes share a grid cell (so every pair whose boxes overlap) exactly
-// once, in a fixed order; test returns false to stop. Two grids, so that a far field many times the size of the elements does not put
-// thousands of the short segments near the walls into one cell: the short segments (box side at
-// most 4 times the fine cell) in a fine grid, every segment in a coarse one where only the pairs
-// with a long segment are tested.
+// once, in a fixed order; test returns false to stop. Two grids, so that a far field many times
+// the size of the elements does not put thousands of the short segments near the walls into one
+// cell: the short segments (box side at most 4 times the fine cell) in a fine grid, every segment
+// in a coarse one where only the pairs with a long segment are tested.
 template <class Test>
 void for_each_box_pair(const double* x, int64_t nc, int64_t p, Test test) {
   const int64_t ns = nc * (p - 1);
@@ -267,8 +267,10 @@ bool contact(const double* a1, const double* b1, const double* a2, const double*
   const double o1 = orient(a1, b1, a2), o2 = orient(a1, b1, b2), o3 = orient(a2, b2, a1), o4 = orient(a2, b2, b1);
   // Segments that cross share a point, so their boxes overlap: the box test keeps the round-off
   // of the orientations of nearly collinear, disjoint segments from reading as a crossing.
-  const bool boxes = std::min(a1[0], b1[0]) <= std::max(a2[0], b2[0]) && std::min(a2[0], b2[0]) <= std::max(a1[0], b1[0]) &&
-                     std::min(a1[1], b1[1]) <= std::max(a2[1], b2[1]) && std::min(a2[1], b2[1]) <= std::max(a1[1], b1[1]);
+  auto overlap = [&](int k) {
+    return std::min(a1[k], b1[k]) <= std::max(a2[k], b2[k]) && std::min(a2[k], b2[k]) <= std::max(a1[k], b1[k]);
+  };
+  const bool boxes = overlap(0) && overlap(1);
   if (boxes && ((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0))) return true;
   return (o1 == 0.0 && within(a1, b1, a2)) || (o2 == 0.0 && within(a1, b1, b2)) ||
          (o3 == 0.0 && within(a2, b2, a1)) || (o4 == 0.0 && within(a2, b2, b1));

@@ -2,7 +2,7 @@
 
 The crossing search is one call into the C++ core (``_core.topology_contacts``: a two-level
 uniform grid of the curve segments, the contact rules of :func:`find_crossings`), so that
-validating the 716 blocks of an automatic 30P-30N at p = 20 costs milliseconds.
+validating the 702 blocks of the automatic 30P-30N at p = 20 costs about 30 ms.
 """
 
 from __future__ import annotations
@@ -132,6 +132,11 @@ def find_crossings(topo: Topology) -> list[tuple[int, int, int, int, tuple[float
     return out
 
 
+def _interior_points(topo: Topology) -> np.ndarray:
+    """(n_interior, p, 2) points of the interior curves."""
+    return topo.curve_points[np.asarray(topo._st.curve_interior, dtype=bool)]
+
+
 def count_hairpins(topo: Topology) -> int:
     """Number of consecutive segment pairs, over all curves, whose directions have a negative dot product.
 
@@ -163,8 +168,7 @@ def count_kinks(topo: Topology) -> int:
     >>> count_kinks(t.with_points(pts))
     3
     """
-    interior = np.array([topo.curve_loop(c) is None for c in range(topo.n_curves)], dtype=bool)
-    d = np.diff(topo.curve_points[interior], axis=1)
+    d = np.diff(_interior_points(topo), axis=1)
     dot = (d[:, :-1] * d[:, 1:]).sum(axis=2)
     n2 = (d[:, :-1] ** 2).sum(axis=2) * (d[:, 1:] ** 2).sum(axis=2)
     return int(((dot < 0) | (2.0 * dot * dot < n2)).sum())
@@ -290,8 +294,7 @@ def count_uturns(topo: Topology) -> int:
     >>> count_uturns(t.with_points(pts))
     1
     """
-    interior = np.array([topo.curve_loop(c) is None for c in range(topo.n_curves)], dtype=bool)
-    q = topo.curve_points[interior]
+    q = _interior_points(topo)
     chord = q[:, -1] - q[:, 0]
     adv = (np.diff(q, axis=1) * chord[:, None, :]).sum(axis=2)
     return int((~(adv > 0)).any(axis=1).sum())
