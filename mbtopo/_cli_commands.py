@@ -376,7 +376,8 @@ def _process(args: argparse.Namespace) -> int:
     n = DEFAULT_TRIALS_PER_CURVE if args.trials_per_curve is None else args.trials_per_curve
     # the bar's total: the trials of random/anneal, the iteration cap of L-BFGS
     total = args.outer_iterations * args.inner_iterations if args.method == "lbfgs" else n * max(n_int, 1)
-    with _bar(total, f"processing ({args.method})", not args.no_progress) as bar:
+    with _bar(total, f"processing ({args.method})", not args.no_progress,
+              unit="iteration" if args.method == "lbfgs" else "trial") as bar:
         def shown(trials: int, accepted: int, c: float) -> bool:
             bar.n = min(trials, total)
             bar.set_postfix(C_t=f"{c:.4g}", refresh=True)

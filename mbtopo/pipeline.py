@@ -235,10 +235,10 @@ def _topology(spec: dict[str, Any], reuse: Any = None) -> tuple[Any, str, str]:
         raise CaseFileError(f"{spec['file']}: topology.builder_args do not fit {src}: {exc}") from exc
 
 
-def _bar(total: int, desc: str, enabled: bool) -> Any:
+def _bar(total: int, desc: str, enabled: bool, unit: str = "trial") -> Any:
     from tqdm import tqdm
 
-    return tqdm(total=total, desc=desc, disable=not enabled, unit="trial", leave=False, file=sys.stderr)
+    return tqdm(total=total, desc=desc, disable=not enabled, unit=unit, leave=False, file=sys.stderr)
 
 
 def run_case(spec: dict[str, Any] | str | os.PathLike[str], out: str | os.PathLike[str], *,
@@ -292,7 +292,8 @@ def run_case(spec: dict[str, Any] | str | os.PathLike[str], out: str | os.PathLi
         w = Weights(kv=float(pr["kv"]), ks=float(pr["ks"]), ke=float(pr["ke"]), expansion=pr["expansion"])
         n_int = int(topo.kernel_arrays()["curve_interior"].sum())
         budget = pr["trials_per_curve"] * max(n_int, 1) if pr["method"] != "lbfgs" else 0
-        with _bar(budget or None, f"processing ({pr['method']})", progress) as bar:
+        with _bar(budget or None, f"processing ({pr['method']})", progress,
+                  unit="iteration" if pr["method"] == "lbfgs" else "trial") as bar:
             def cb(trials: int, accepted: int, c: float) -> bool:
                 bar.n = trials
                 bar.set_postfix(C_t=f"{c:.4g}", refresh=True)
@@ -316,7 +317,7 @@ def run_case(spec: dict[str, Any] | str | os.PathLike[str], out: str | os.PathLi
     grid = None
     t2 = time.perf_counter()
     if gr["enabled"]:
-        with _bar(1, "grid", progress) as bar:
+        with _bar(1, "grid", progress, unit="grid") as bar:
             grid = generate(topo1, wall_spacing=float(gr["wall_spacing"]), max_cells=gr["max_cells"], smooth=gr["smooth"])
             bar.update(1)
         grid.save(folder / "grid.npz")
