@@ -153,12 +153,20 @@ bool visit_pairs(const SegmentGrid& g, const std::vector<char>* wanted, Visit vi
 // the size of the elements does not put thousands of the short segments near the walls into one
 // cell: the short segments (box side at most 4 times the fine cell) in a fine grid, every segment
 // in a coarse one where only the pairs with a long segment are tested.
+// `scratch` is the caller's thread_local, passed in opaquely: with the thread_local inside (or
+// its address propagated into a clone), GCC looked the address up again (__tls_get_addr, the
+// general-dynamic model of a shared library) at some twenty places of the loops below, 5 % of an
+// L-BFGS run.
+#if defined(__GNUC__) && !defined(__clang__)
+#define MBTOPO_OPAQUE_CALL [[gnu::noipa]]  // no inlining and no constant propagation of the pointer
+#else
+#define MBTOPO_OPAQUE_CALL [[gnu::noinline]]
+#endif
 template <class Test>
-void for_each_box_pair(const double* x, int64_t nc, int64_t p, Test test) {
+MBTOPO_OPAQUE_CALL void for_each_box_pair(const double* x, int64_t nc, int64_t p, CrossingScratch* scratch, Test test) {
   const int64_t ns = nc * (p - 1);
   if (ns <= 0) return;
-  thread_local CrossingScratch scratch;
-  std::vector<double>& ext = scratch.ext;
+  std::vector<double>& ext = scratch->ext;
   ext.resize(static_cast<size_t>(ns));
   double lo[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   double hi[2] = {-lo[0], -lo[1]};
@@ -166,19 +174,20 @@ void for_each_box_pair(const double* x, int64_t nc, int64_t p, Test test) {
   for (int64_t sg = 0; sg < ns; ++sg) {
     const double* a = seg_at(x, p, sg);
     ext[sg] = std::max(std::fabs(a[2] - a[0]), std::fabs(a[3] - a[1]));
-    total_len += std::hypot(a[2] - a[0], a[3] - a[1]);
+    const double dx = a[2] - a[0], dy = a[3] - a[1];
+    total_len += std::sqrt(dx * dx + dy * dy);  // only sizes the coarse grid
     for (int k = 0; k < 2; ++k) {
       lo[k] = std::min({lo[k], a[k], a[k + 2]});
       hi[k] = std::max({hi[k], a[k], a[k + 2]});
     }
   }
-  std::vector<double>& sorted_ext = scratch.sorted_ext;
+  std::vector<double>& sorted_ext = scratch->sorted_ext;
   sorted_ext.assign(ext.begin(), ext.end());
   std::nth_element(sorted_ext.begin(), sorted_ext.begin() + ns / 2, sorted_ext.end());
   const double h_med = std::max(sorted_ext[size_t(ns / 2)], 1e-300);
   // fine grid: the short segments' box, about 1/4 cell per short segment at most
-  std::vector<int64_t>& shorts = scratch.shorts;
-  std::vector<int64_t>& all = scratch.all;
+  std::vector<int64_t>& shorts = scratch->shorts;
+  std::vector<int64_t>& all = scratch->all;
   shorts.clear();
   all.resize(static_cast<size_t>(ns));
   double slo[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
@@ -195,23 +204,23 @@ void for_each_box_pair(const double* x, int64_t nc, int64_t p, Test test) {
   const double sarea = std::max((shi[0] - slo[0]) * (shi[1] - slo[1]), 0.0);
   double hf = std::max(h_med, std::sqrt(sarea / (4.0 * double(ns))));
   hf = std::max(hf, std::max(shi[0] - slo[0], shi[1] - slo[1]) / 4096.0);
-  std::vector<char>& is_long = scratch.is_long;
+  std::vector<char>& is_long = scratch->is_long;
   is_long.assign(static_cast<size_t>(ns), 0);
   for (int64_t sg = 0; sg < ns; ++sg) {
     is_long[sg] = ext[sg] > 4.0 * hf;
     if (!is_long[sg]) shorts.push_back(sg);
   }
   if (!shorts.empty()) {
-    SegmentGrid& fine = scratch.fine;
-    build_grid(x, p, shorts, slo, shi, hf, fine, scratch.fill);
+    SegmentGrid& fine = scratch->fine;
+    build_grid(x, p, shorts, slo, shi, hf, fine, scratch->fill);
     if (!visit_pairs(fine, nullptr, [&](int64_t k1, int64_t k2) { return test(shorts[k1], shorts[k2]); })) return;
   }
   if (int64_t(shorts.size()) < ns) {
     // coarse grid as before: about one cell per segment, cells no smaller than the mean length
     const double area = std::max((hi[0] - lo[0]) * (hi[1] - lo[1]), 1e-300);
     const double h = std::max({std::sqrt(area / double(ns)), total_len / double(ns), 1e-300});
-    SegmentGrid& coarse = scratch.coarse;
-    build_grid(x, p, all, lo, hi, h, coarse, scratch.fill);
+    SegmentGrid& coarse = scratch->coarse;
+    build_grid(x, p, all, lo, hi, h, coarse, scratch->fill);
     visit_pairs(coarse, &is_long, [&](int64_t k1, int64_t k2) { return test(k1, k2); });
   }
 }
@@ -220,7 +229,8 @@ void for_each_box_pair(const double* x, int64_t nc, int64_t p, Test test) {
 int64_t count_crossings(const CostModel& m, const double* x, bool stop_at_first, std::vector<int64_t>* curves = nullptr) {
   const int64_t p = m.p();
   int64_t count = 0;
-  for_each_box_pair(x, m.nc(), p, [&](int64_t s1, int64_t s2) {
+  thread_local CrossingScratch scratch;
+  for_each_box_pair(x, m.nc(), p, &scratch, [&](int64_t s1, int64_t s2) {
     const double* a = seg_at(x, p, s1);
     const double* c = seg_at(x, p, s2);
     if (!segments_cross(a, a + 2, c, c + 2)) return true;
@@ -389,7 +399,8 @@ std::vector<int64_t> find_contacts(const double* x, int64_t nc, int64_t p, const
   std::vector<int64_t> out;
   if (limit <= 0 || p < 2) return out;
   const int64_t last = p - 2;
-  for_each_box_pair(x, nc, p, [&](int64_t s1, int64_t s2) {
+  CrossingScratch scratch;  // one call per validation: nothing to keep between calls
+  for_each_box_pair(x, nc, p, &scratch, [&](int64_t s1, int64_t s2) {
     if (s2 < s1) std::swap(s1, s2);
     const int64_t c1 = s1 / (p - 1), c2 = s2 / (p - 1);
     const double* a = seg_at(x, p, s1);
