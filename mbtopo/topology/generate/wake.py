@@ -121,12 +121,21 @@ def cast_wakes(domain: Domain) -> list[Wake]:
 
 
 def _clearance(q: np.ndarray, segs: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
-    """Distance of each point of ``q`` (m, 2) to the nearest of the segments ``a[k] b[k]``."""
+    """Distance of each point of ``q`` (m, 2) to the nearest of the segments ``a[k] b[k]``.
+
+    In chunks of points, so that memory stays at about a million distances whatever the number
+    of segments.
+    """
     a, b = segs
     e = b - a
-    w = q[:, None, :] - a[None]
-    t = np.clip((w * e).sum(axis=2) / np.maximum((e * e).sum(axis=1), np.finfo(float).tiny), 0.0, 1.0)
-    return np.hypot(*(w - t[..., None] * e).transpose(2, 0, 1)).min(axis=1)
+    ee = np.maximum((e * e).sum(axis=1), np.finfo(float).tiny)
+    step = max(1, 1_000_000 // max(len(a), 1))
+    out = np.empty(len(q))
+    for i in range(0, len(q), step):
+        w = q[i:i + step, None, :] - a[None]
+        t = np.clip((w * e).sum(axis=2) / ee, 0.0, 1.0)
+        out[i:i + step] = np.hypot(*(w - t[..., None] * e).transpose(2, 0, 1)).min(axis=1)
+    return out
 
 
 def _clearance_stop(domain: Domain, li: int, wakes: list[Wake], p0: np.ndarray, d: np.ndarray,
