@@ -103,13 +103,12 @@ def test_wake_that_closes_in_on_a_wall_stops_where_its_clearance_has_halved() ->
     # The plate turned 80 deg from normal: the wake runs at 10 deg onto its face. Half-way along
     # the ray it would end 0.08 from the plate (the slat cove wake of 30P-30N along the main
     # element, docs/automatic-topology.md); it ends where its clearance is half the start's.
-    from mbtopo.topology.generate.wake import _clearance
+    from mbtopo.topology.generate.olayer import segment_distance
 
     dom = _wedge_and_plate(80.0)
     (w,) = cast_wakes(dom)
     plate = dom.loops[2].points
-    segs = (plate, np.roll(plate, -1, axis=0))
-    c0, c1 = _clearance(np.array([w.start, w.end]), segs)
+    c0, c1 = segment_distance(np.array([w.start, w.end]), plate, np.roll(plate, -1, axis=0))
     assert w.end_loop == -1 and c1 == pytest.approx(0.5 * c0, rel=1e-6)
     # the ray meets the face at x = 1 - 0.01 / sin(10 deg) = 0.942: half-way is 0.471
     assert abs(w.end[1]) < 1e-12 and 0.1 < w.end[0] < 0.9 * 0.471

@@ -8,6 +8,7 @@ import numpy as np
 
 from ... import constants
 from ...geometry.domain import Domain
+from .olayer import segment_distance
 
 __all__ = ["Wake", "sharp_vertices", "cast_wakes"]
 
@@ -120,24 +121,6 @@ def cast_wakes(domain: Domain) -> list[Wake]:
     return wakes
 
 
-def _clearance(q: np.ndarray, segs: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
-    """Distance of each point of ``q`` (m, 2) to the nearest of the segments ``a[k] b[k]``.
-
-    In chunks of points, so that memory stays at about a million distances whatever the number
-    of segments.
-    """
-    a, b = segs
-    e = b - a
-    ee = np.maximum((e * e).sum(axis=1), np.finfo(float).tiny)
-    step = max(1, 1_000_000 // max(len(a), 1))
-    out = np.empty(len(q))
-    for i in range(0, len(q), step):
-        w = q[i:i + step, None, :] - a[None]
-        t = np.clip((w * e).sum(axis=2) / ee, 0.0, 1.0)
-        out[i:i + step] = np.hypot(*(w - t[..., None] * e).transpose(2, 0, 1)).min(axis=1)
-    return out
-
-
 def _clearance_stop(domain: Domain, li: int, wakes: list[Wake], p0: np.ndarray, d: np.ndarray,
                     best: float) -> float | None:
     """Where the wake from ``p0`` along ``d`` comes within half its starting clearance of an obstacle.
@@ -155,19 +138,19 @@ def _clearance_stop(domain: Domain, li: int, wakes: list[Wake], p0: np.ndarray, 
         [w.end[None] for w in wakes]
     if not a:
         return None
-    segs = (np.vstack(a), np.vstack(b))
-    c0 = float(_clearance(p0[None], segs)[0])
+    sa, sb = np.vstack(a), np.vstack(b)
+    c0 = float(segment_distance(p0[None], sa, sb)[0])
     if not c0 > 0:
         return None
     n = constants.AUTOTOPO_WAKE_SAMPLES
     t = np.union1d(np.linspace(0.0, best, n + 1)[1:], np.geomspace(1e-3 * min(c0, best), best, n))
-    below = np.flatnonzero(_clearance(p0 + t[:, None] * d, segs) <= 0.5 * c0)
+    below = np.flatnonzero(segment_distance(p0 + t[:, None] * d, sa, sb) <= 0.5 * c0)
     if not len(below):
         return None
     lo, hi = (t[below[0] - 1] if below[0] else 0.0), t[below[0]]
     for _ in range(40):  # bisection to the crossing of half the starting clearance
         mid = 0.5 * (lo + hi)
-        if _clearance((p0 + mid * d)[None], segs)[0] <= 0.5 * c0:
+        if segment_distance((p0 + mid * d)[None], sa, sb)[0] <= 0.5 * c0:
             hi = mid
         else:
             lo = mid
