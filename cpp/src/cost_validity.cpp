@@ -261,29 +261,8 @@ bool contact(const double* a1, const double* b1, const double* a2, const double*
       for (int j = 0; j < 2 && q == nullptr; ++j)
         if (e1[i] != nullptr && e2[j] != nullptr && same(e1[i], e2[j])) q = e1[i];
   }
-  if (q != nullptr) {  // still a contact if the two run along one line from q
-    const double* r1 = same(a1, q) ? b1 : a1;
-    const double* r2 = same(a2, q) ? b2 : a2;
-    const double u[2] = {r1[0] - q[0], r1[1] - q[1]}, v[2] = {r2[0] - q[0], r2[1] - q[1]};
-    return u[0] * v[1] - u[1] * v[0] == 0.0 && u[0] * v[0] + u[1] * v[1] > 0.0;
-  }
-  auto orient = [](const double* u, const double* v, const double* w) {
-    return (v[0] - u[0]) * (w[1] - u[1]) - (v[1] - u[1]) * (w[0] - u[0]);
-  };
-  auto within = [](const double* u, const double* v, const double* w) {
-    return std::min(u[0], v[0]) <= w[0] && w[0] <= std::max(u[0], v[0]) && std::min(u[1], v[1]) <= w[1] &&
-           w[1] <= std::max(u[1], v[1]);
-  };
-  const double o1 = orient(a1, b1, a2), o2 = orient(a1, b1, b2), o3 = orient(a2, b2, a1), o4 = orient(a2, b2, b1);
-  // Segments that cross share a point, so their boxes overlap: the box test keeps the round-off
-  // of the orientations of nearly collinear, disjoint segments from reading as a crossing.
-  auto overlap = [&](int k) {
-    return std::min(a1[k], b1[k]) <= std::max(a2[k], b2[k]) && std::min(a2[k], b2[k]) <= std::max(a1[k], b1[k]);
-  };
-  const bool boxes = overlap(0) && overlap(1);
-  if (boxes && ((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0))) return true;
-  return (o1 == 0.0 && within(a1, b1, a2)) || (o2 == 0.0 && within(a1, b1, b2)) ||
-         (o3 == 0.0 && within(a2, b2, a1)) || (o4 == 0.0 && within(a2, b2, b1));
+  if (q != nullptr) return overlap_from(q, same(a1, q) ? b1 : a1, same(a2, q) ? b2 : a2);
+  return segments_meet(a1, b1, a2, b2);
 }
 }  // namespace
 

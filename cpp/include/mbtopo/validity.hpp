@@ -32,36 +32,48 @@ inline const double* side_point(const CostModel& m, const double* x, int64_t b, 
 // side `pair`+2 of block b, for t in [tlo, thi] (clipped to 0..p-2); +inf for a strip that
 // is not checked (CostModel::strip_checked).
 double strip_min_area(const CostModel& m, const double* x, int64_t b, int pair, int64_t tlo, int64_t thi);
-// Whether segments ab and cd meet where they should not: a proper crossing, an end point of one
-// lying on the other (a touch, orientation exactly 0), or, for two segments sharing an end
-// point, an overlap along a line (the other two ends on one ray from the shared one). Sharing
-// an end point is otherwise the legitimate joint of consecutive segments or of curves at a
-// vertex. The same contacts as the Python check (mbtopo.topology.validate.find_crossings), so
-// an optimiser can never return a topology that check rejects.
+// Whether segments ab and cd meet: a proper crossing, or an end point of one lying on the other
+// (a touch, orientation exactly 0). Segments that cross share a point, so their boxes overlap:
+// the box test keeps the round-off of the orientations of nearly collinear, disjoint segments
+// from reading as a crossing.
+inline bool segments_meet(const double* a, const double* b, const double* c, const double* d) {
+  auto orient = [](const double* u, const double* v, const double* w) {
+    return (v[0] - u[0]) * (w[1] - u[1]) - (v[1] - u[1]) * (w[0] - u[0]);
+  };
+  auto within = [](const double* u, const double* v, const double* q) {
+    return std::min(u[0], v[0]) <= q[0] && q[0] <= std::max(u[0], v[0]) && std::min(u[1], v[1]) <= q[1] &&
+           q[1] <= std::max(u[1], v[1]);
+  };
+  auto boxes = [&]() {
+    return std::min(a[0], b[0]) <= std::max(c[0], d[0]) && std::min(c[0], d[0]) <= std::max(a[0], b[0]) &&
+           std::min(a[1], b[1]) <= std::max(c[1], d[1]) && std::min(c[1], d[1]) <= std::max(a[1], b[1]);
+  };
+  const double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+  if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0)) && boxes())
+    return true;
+  // a touch: a collinear end point inside the other segment's box is on it
+  return (o1 == 0.0 && within(a, b, c)) || (o2 == 0.0 && within(a, b, d)) || (o3 == 0.0 && within(c, d, a)) ||
+         (o4 == 0.0 && within(c, d, b));
+}
+// Whether two segments sharing the end point q, their other ends r1 and r2, overlap along a line
+// (r1 and r2 on one ray from q).
+inline bool overlap_from(const double* q, const double* r1, const double* r2) {
+  const double u[2] = {r1[0] - q[0], r1[1] - q[1]}, v[2] = {r2[0] - q[0], r2[1] - q[1]};
+  return u[0] * v[1] - u[1] * v[0] == 0.0 && u[0] * v[0] + u[1] * v[1] > 0.0;
+}
+// Whether segments ab and cd meet where they should not: segments_meet, or, for two segments
+// sharing an end point, overlap_from. Sharing an end point is otherwise the legitimate joint of
+// consecutive segments or of curves at a vertex. The contacts of the Python check
+// (mbtopo.topology.validate.find_crossings, find_contacts below) but for a shared point, which
+// that check allows only at those joints, so an optimiser can never return a topology it rejects.
 inline bool segments_cross(const double* a, const double* b, const double* c, const double* d) {
   if (std::max(a[0], b[0]) < std::min(c[0], d[0]) || std::max(c[0], d[0]) < std::min(a[0], b[0]) ||
       std::max(a[1], b[1]) < std::min(c[1], d[1]) || std::max(c[1], d[1]) < std::min(a[1], b[1]))
     return false;
   auto same = [](const double* u, const double* v) { return u[0] == v[0] && u[1] == v[1]; };
-  auto orient = [](const double* u, const double* v, const double* w) {
-    return (v[0] - u[0]) * (w[1] - u[1]) - (v[1] - u[1]) * (w[0] - u[0]);
-  };
   const double* shared = same(a, c) || same(a, d) ? a : (same(b, c) || same(b, d) ? b : nullptr);
-  if (shared != nullptr) {
-    const double* u = shared == a ? b : a;
-    const double* v = same(shared, c) ? d : c;
-    const double du[2] = {u[0] - shared[0], u[1] - shared[1]}, dv[2] = {v[0] - shared[0], v[1] - shared[1]};
-    return du[0] * dv[1] - du[1] * dv[0] == 0.0 && du[0] * dv[0] + du[1] * dv[1] > 0.0;
-  }
-  double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
-  if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0))) return true;
-  // a touch: a collinear end point inside the other segment's box is on it
-  auto within = [](const double* u, const double* v, const double* q) {
-    return std::min(u[0], v[0]) <= q[0] && q[0] <= std::max(u[0], v[0]) && std::min(u[1], v[1]) <= q[1] &&
-           q[1] <= std::max(u[1], v[1]);
-  };
-  return (o1 == 0.0 && within(a, b, c)) || (o2 == 0.0 && within(a, b, d)) || (o3 == 0.0 && within(c, d, a)) ||
-         (o4 == 0.0 && within(c, d, b));
+  if (shared != nullptr) return overlap_from(shared, shared == a ? b : a, same(shared, c) ? d : c);
+  return segments_meet(a, b, c, d);
 }
 // The pairs of segments of the nc curves of p points at x (curve-major, x of (nc, p, 2)) that
 // meet where they should not, by the rules of mbtopo.topology.validate.find_crossings: a proper
