@@ -292,7 +292,7 @@ void bind_process(py::module_& m) {
       py::arg("seed"), py::arg("trials"), py::arg("refresh_every"), py::arg("respace"), py::arg("early_stop"),
       py::arg("conv_rel"), py::arg("eps"), py::arg("outer"), py::arg("inner"), py::arg("d_scale"),
       py::arg("progress_seconds"), py::arg("progress"), py::arg("lbfgs_window"), py::arg("lbfgs_tol"),
-      py::arg("lbfgs_scaled") = false,
+      py::arg("lbfgs_scaled") = true,
       "One whole optimisation run (GIL released; progress relayed at a coarse interval).");
 }
 

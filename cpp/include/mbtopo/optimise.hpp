@@ -27,9 +27,10 @@ struct ProcessOptions {
   // 1e-11 |f| three times in a row, and a change below 1e-9 relative.
   int64_t lbfgs_window = 50;
   double lbfgs_tol = 2e-4;
-  // lbfgs: run in the dofs divided by their curve's spacing (a diagonal preconditioner; off:
-  // the dofs in units of length, as before it existed). docs/cost-function.md, "Scaled L-BFGS".
-  bool lbfgs_scaled = false;
+  // lbfgs: run in the dofs divided by their curve's spacing (a diagonal preconditioner; the
+  // default, as in mbtopo.process.optimise; off: the dofs in units of length, as before it
+  // existed). docs/cost-function.md, "Scaled L-BFGS".
+  bool lbfgs_scaled = true;
   double eps = 1e-3;           // smoothing of |x|^1.1 for lbfgs, radians
   int64_t outer_iterations = 10;
   int64_t inner_iterations = 400;
