@@ -173,3 +173,59 @@ def test_holding_keeps_every_node_within_the_starting_worst_orthogonality() -> N
     q0, q1 = quality(g0), quality(g1)
     assert q1["min_jacobian"] >= q0["min_jacobian"] and q1["min_scaled_jacobian"] >= q0["min_scaled_jacobian"]
     np.testing.assert_allclose(first_layer_heights(g1), first_layer_heights(g0), rtol=1e-9)
+
+
+def _irregular_ring_case(seed: int, jitter: float):  # type: ignore[no-untyped-def]
+    """The unsmoothed grid of an automatic NACA 0012 topology (3- and 5-valent block vertices),
+    its free nodes jittered, and the ring of its irregular nodes (as smooth_nodes builds it)."""
+    from mbtopo.geometry import Domain, naca
+    from mbtopo.grid.smooth import _IrregularRing
+    from mbtopo.topology import generate as topology
+
+    topo = topology(Domain.with_farfield([naca("0012", n=60)], "box:5"), p=5)
+    g = generate(topo, wall_spacing=1e-2, max_cells=6000, smooth=False)
+    xy, cells = g.nodes().copy(), np.ascontiguousarray(g.cells(), dtype=np.int64)
+    fixed = np.zeros(g.n_nodes, bool)
+    fixed[g.boundary_nodes()] = True
+    st = _core.build_stencil(cells, g.n_nodes, fixed.astype(np.uint8))
+    irregular = np.asarray(st.irregular, dtype=np.int64)
+    edge = np.hypot(*(xy[cells[:, 1]] - xy[cells[:, 0]]).T).min()
+    rng = np.random.default_rng(seed)
+    xy[~fixed] += rng.uniform(-jitter, jitter, (int((~fixed).sum()), 2)) * edge
+    return xy, _IrregularRing(cells, irregular), irregular
+
+
+@pytest.mark.parametrize("floor", [1e-12, 0.0, -1.0])
+def test_irregular_relaxation_in_cpp_moves_as_the_numpy_reference(floor: float) -> None:
+    """_IrregularRing.relax (C++) against relax_numpy, bit for bit, over rounds of moves, on a
+    grid and on a tangled one (floor <= 0: the fold rules)."""
+    for jitter in (0.2, 3.0):  # 3 edge lengths: folded cells round the vertices
+        xy, ring, irregular = _irregular_ring_case(7, jitter)
+        assert len(irregular) >= 8
+        a, b = xy.copy(), xy.copy()
+        moved = 0
+        for _ in range(5):
+            m1, m2 = ring.relax(a, floor), ring.relax_numpy(b, floor)
+            assert m1 == m2 and np.array_equal(a, b)
+            moved += m1
+        assert moved > 0
+
+
+def test_irregular_relaxation_never_lowers_the_least_corner_sine_of_a_ring() -> None:
+    xy, ring, _ = _irregular_ring_case(3, 0.2)
+    before = [ring._corners(xy[ring.cells[r]])[1].min() for r in ring.rings]
+    out = xy.copy()
+    assert ring.relax(out, 1e-12) > 0
+    after = [ring._corners(out[ring.cells[r]])[1].min() for r in ring.rings]
+    # each vertex's own move raises its ring's least sine; a later neighbour's may not lower it
+    # below the start either, as both are guarded by the same ring minimum
+    assert min(after) >= min(before)
+
+
+def test_irregular_relaxation_rejects_bad_rings() -> None:
+    xy = np.zeros((4, 2))
+    cells = np.array([[0, 1, 2, 3]], dtype=np.int64)
+    with pytest.raises(Exception, match="relax_irregular: ring cell out of range"):
+        _core.relax_irregular(xy, cells, np.array([0]), np.array([0, 1]), np.array([5]), 0.1)
+    with pytest.raises(Exception, match="ring_ptr must run from 0 to len"):
+        _core.relax_irregular(xy, cells, np.array([0]), np.array([0, 2]), np.array([0]), 0.1)

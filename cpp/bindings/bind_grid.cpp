@@ -157,6 +157,34 @@ void bind_grid(py::module_& m) {
       },
       py::arg("xy"), py::arg("stencil"), py::arg("phi"), py::arg("psi"), py::arg("omega"));
 
+  m.def(
+      "relax_irregular",
+      [](const Points& xy, const Index& cells, const Index& nodes, const Index& ring_ptr,
+         const Index& ring_cells, double floor) {
+        check_points(xy, "relax_irregular");
+        if (cells.ndim() != 2 || cells.shape(1) != 4)
+          throw ContractError("relax_irregular: cells must be an (n, 4) array");
+        if (nodes.ndim() != 1 || ring_ptr.ndim() != 1 || ring_cells.ndim() != 1 ||
+            ring_ptr.shape(0) != nodes.shape(0) + 1)
+          throw ContractError("relax_irregular: need nodes (m,), ring_ptr (m + 1,) and ring_cells");
+        const std::int64_t* rp = ring_ptr.data();
+        if (rp[0] != 0 || rp[nodes.shape(0)] != ring_cells.shape(0))
+          throw ContractError("relax_irregular: ring_ptr must run from 0 to len(ring_cells)");
+        const std::int64_t n = xy.shape(0);
+        py::array_t<double> out({n, py::ssize_t(2)});
+        std::memcpy(out.mutable_data(), xy.data(), sizeof(double) * xy.size());
+        double* o = out.mutable_data();
+        std::int64_t moved;
+        {
+          py::gil_scoped_release release;
+          moved = relax_irregular(o, n, cells.data(), cells.shape(0), nodes.data(), nodes.shape(0), rp,
+                                  ring_cells.data(), floor);
+        }
+        return py::make_tuple(out, moved);
+      },
+      py::arg("xy"), py::arg("cells"), py::arg("nodes"), py::arg("ring_ptr"), py::arg("ring_cells"),
+      py::arg("floor"));
+
   py::class_<RepairResult>(m, "RepairResult")
       .def_readonly("moves", &RepairResult::moves)
       .def_readonly("rounds", &RepairResult::rounds)

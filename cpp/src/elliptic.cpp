@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "mbtopo/errors.hpp"
 
@@ -515,6 +516,109 @@ double jacobi_sweep(const double* xy_in, double* xy_out, int64_t n_nodes, const 
     if (h2 > 0) change2 = std::max(change2, (dx * dx + dy * dy) / h2);
   }
   return std::sqrt(change2);
+}
+
+namespace {
+// Corner cross products j and sines s of the k cells of p (k x 4 corners x 2), each corner
+// between the edges to the next and the previous node of its cell; NaN where an edge is zero
+// long (0/0), as the numpy reference gives.
+void ring_corners(const std::vector<double>& p, size_t k, std::vector<double>& j, std::vector<double>& s) {
+  j.resize(4 * k);
+  s.resize(4 * k);
+  for (size_t c = 0; c < k; ++c)
+    for (size_t i = 0; i < 4; ++i) {
+      const double* a = &p[8 * c + 2 * i];
+      const double* nx = &p[8 * c + 2 * ((i + 1) % 4)];
+      const double* pv = &p[8 * c + 2 * ((i + 3) % 4)];
+      const double ux = nx[0] - a[0], uy = nx[1] - a[1], vx = pv[0] - a[0], vy = pv[1] - a[1];
+      const double cr = ux * vy - uy * vx;
+      j[4 * c + i] = cr;
+      s[4 * c + i] = cr / (std::hypot(ux, uy) * std::hypot(vx, vy));
+    }
+}
+
+// Smallest value, NaN if any is NaN (numpy's min).
+double min_of(const std::vector<double>& v) {
+  double m = v[0];
+  for (double x : v) {
+    if (std::isnan(x)) return x;
+    if (x < m) m = x;
+  }
+  return m;
+}
+}  // namespace
+
+int64_t relax_irregular(double* xy, int64_t n_nodes, const int64_t* cells, int64_t n_cells,
+                        const int64_t* nodes, int64_t n_vertices, const int64_t* ring_ptr,
+                        const int64_t* ring_cells, double floor) {
+  for (int64_t r = 0; r < n_vertices; ++r) {
+    if (nodes[r] < 0 || nodes[r] >= n_nodes || ring_ptr[r] > ring_ptr[r + 1])
+      throw ContractError("relax_irregular: bad vertex or ring");
+    for (int64_t q = ring_ptr[r]; q < ring_ptr[r + 1]; ++q) {
+      const int64_t c = ring_cells[q];
+      if (c < 0 || c >= n_cells) throw ContractError("relax_irregular: ring cell out of range");
+      for (int i = 0; i < 4; ++i)
+        if (cells[4 * c + i] < 0 || cells[4 * c + i] >= n_nodes)
+          throw ContractError("relax_irregular: cell node out of range");
+    }
+  }
+  int64_t moved = 0;
+  std::vector<double> p, j0, s0, j1, s1;
+  std::vector<size_t> at;  // corners of the ring's cells that are the vertex
+  for (int64_t r = 0; r < n_vertices; ++r) {
+    const int64_t v = nodes[r];
+    const size_t k = static_cast<size_t>(ring_ptr[r + 1] - ring_ptr[r]);
+    if (k == 0) continue;
+    p.resize(8 * k);
+    at.clear();
+    for (size_t c = 0; c < k; ++c) {
+      const int64_t* cell = cells + 4 * ring_cells[ring_ptr[r] + static_cast<int64_t>(c)];
+      for (size_t i = 0; i < 4; ++i) {
+        p[8 * c + 2 * i] = xy[2 * cell[i]];
+        p[8 * c + 2 * i + 1] = xy[2 * cell[i] + 1];
+        if (cell[i] == v) at.push_back(4 * c + i);
+      }
+    }
+    ring_corners(p, k, j0, s0);
+    // the mean of the cells' centroids, summed in the reference's order
+    double tx = 0.0, ty = 0.0;
+    for (size_t c = 0; c < k; ++c) {
+      double cx = p[8 * c], cy = p[8 * c + 1];
+      for (size_t i = 1; i < 4; ++i) {
+        cx += p[8 * c + 2 * i];
+        cy += p[8 * c + 2 * i + 1];
+      }
+      tx = c == 0 ? cx / 4.0 : tx + cx / 4.0;
+      ty = c == 0 ? cy / 4.0 : ty + cy / 4.0;
+    }
+    tx /= static_cast<double>(k);
+    ty /= static_cast<double>(k);
+    const double x0 = xy[2 * v], y0 = xy[2 * v + 1];
+    const double smin0 = min_of(s0), jmin0 = min_of(j0);
+    const double jlow = 0.0 < jmin0 ? 0.0 : jmin0;  // min(j0.min(), 0.0)
+    for (double f : {1.0, 0.5, 0.25}) {
+      const double nx = x0 + f * (tx - x0), ny = y0 + f * (ty - y0);
+      for (size_t q : at) {
+        p[2 * q] = nx;
+        p[2 * q + 1] = ny;
+      }
+      ring_corners(p, k, j1, s1);
+      if (min_of(s1) <= smin0) continue;
+      const double jmin1 = min_of(j1);
+      if (floor > 0 && jmin1 < floor) continue;
+      if (floor <= 0) {
+        // a tangled ring: invert no corner and deepen no fold
+        bool refused = jmin1 < jlow;
+        for (size_t q = 0; q < j0.size() && !refused; ++q) refused = j0[q] > 0 && j1[q] <= 0;
+        if (refused) continue;
+      }
+      xy[2 * v] = nx;
+      xy[2 * v + 1] = ny;
+      ++moved;
+      break;
+    }
+  }
+  return moved;
 }
 
 }  // namespace mbtopo

@@ -185,6 +185,9 @@ class _IrregularRing:
         stop = np.searchsorted(flat[order], nodes, side="right")
         self.nodes = nodes
         self.rings = [order[a:b] // 4 for a, b in zip(start, stop)]
+        # the rings as one array for the C++ core: vertex r's cells are ring_cells[ptr[r]:ptr[r + 1]]
+        self._ptr = np.concatenate([[0], np.cumsum(stop - start)]).astype(np.int64)
+        self._ring_cells = np.concatenate(self.rings).astype(np.int64) if self.rings else np.zeros(0, np.int64)
 
     @staticmethod
     def _corners(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -194,7 +197,14 @@ class _IrregularRing:
         return j, j / (np.hypot(*nxt.transpose(2, 0, 1)) * np.hypot(*prv.transpose(2, 0, 1)))
 
     def relax(self, xy: np.ndarray, floor: float) -> int:
-        """Move the vertices in ``xy`` (in place); the number moved."""
+        """Move the vertices in ``xy`` (in place); the number moved (one call of the C++ core,
+        the same moves as :meth:`relax_numpy` bit for bit)."""
+        out, moved = _core.relax_irregular(xy, self.cells, self.nodes, self._ptr, self._ring_cells, float(floor))
+        xy[...] = out
+        return int(moved)
+
+    def relax_numpy(self, xy: np.ndarray, floor: float) -> int:
+        """The reference of :meth:`relax`: the same moves, vertex by vertex in numpy."""
         moved = 0
         for v, ring in zip(self.nodes, self.rings):
             cell = self.cells[ring]

@@ -64,4 +64,15 @@ SmoothResult smooth(double* xy, int64_t n_nodes, const Stencil& st, const double
 double jacobi_sweep(const double* xy_in, double* xy_out, int64_t n_nodes, const Stencil& st,
                     const double* phi, const double* psi, double omega);
 
+// The guarded move of the irregular vertices between rounds of smooth() (the loop of
+// mbtopo.grid.smooth._IrregularRing, whose numpy version is the reference): each vertex
+// nodes[r] in turn moves toward the mean of the centroids of its cells ring_cells[ring_ptr[r] ..
+// ring_ptr[r + 1]) by 1, 1/2 or 1/4 of the way, the first that raises the least corner sine of
+// those cells and keeps every corner cross product of them at or above floor (> 0) or, with
+// floor <= 0 (a tangled grid), inverts none and deepens no fold. In place on xy; returns the
+// number of vertices moved.
+int64_t relax_irregular(double* xy, int64_t n_nodes, const int64_t* cells, int64_t n_cells,
+                        const int64_t* nodes, int64_t n_vertices, const int64_t* ring_ptr,
+                        const int64_t* ring_cells, double floor);
+
 }  // namespace mbtopo
