@@ -313,3 +313,15 @@ AUTOTOPO_SPLIT_SIZE_FACTOR = 2.0
 #: curve then also gets the wall spacing at that end, so the corner cell's two short sides
 #: match instead of one being the tangential cell length (OpenFOAM skewness ~17 on O8).
 GRID_FLAT_CORNER_DEG = 150.0
+
+# --- pipeline figures (mbtopo.pipeline) ---
+
+#: topology.png labels every block corner with its angle only up to this many blocks: beyond,
+#: the labels cover the blocks (a 700-block automatic 30P-30N layout drew 2 800 of them, 1.4 s a
+#: figure, unreadable at any zoom of the PNG).
+PLOT_ANGLE_LABELS_MAX_BLOCKS = 120
+
+#: When the domain's diagonal is more than this many times that of the elements' window
+#: (mbtopo.plot.elements_window), the pipeline also writes topology_near.png and
+#: processed_near.png, zoomed on the elements (in a box:20 far field they are a dot).
+PLOT_NEAR_VIEW_RATIO = 4.0

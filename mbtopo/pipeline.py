@@ -8,6 +8,7 @@ are :class:`~mbtopo.errors.CaseFileError` naming the key and the file.
 from __future__ import annotations
 
 import json
+import math
 import os
 import sys
 import time
@@ -241,6 +242,17 @@ def _bar(total: int, desc: str, enabled: bool, unit: str = "trial") -> Any:
     return tqdm(total=total, desc=desc, disable=not enabled, unit=unit, leave=False, file=sys.stderr)
 
 
+def _near_window(dom: Any) -> tuple[float, float, float, float] | None:
+    """The elements' window (:func:`mbtopo.plot.elements_window`) when the far field dwarfs
+    it (``PLOT_NEAR_VIEW_RATIO``), else None."""
+    from . import constants, plot
+
+    if not dom.elements:
+        return None
+    x0, y0, x1, y1 = plot.elements_window(dom)
+    return (x0, y0, x1, y1) if dom.diagonal > constants.PLOT_NEAR_VIEW_RATIO * math.hypot(x1 - x0, y1 - y0) else None
+
+
 def run_case(spec: dict[str, Any] | str | os.PathLike[str], out: str | os.PathLike[str], *,
              progress: bool = True, echo: Callable[..., Any] = print, reuse: Any = None) -> dict[str, Any]:
     """Run a case (a file or a :func:`load_case` result) into folder ``out``; return its summary.
@@ -267,7 +279,7 @@ def run_case(spec: dict[str, Any] | str | os.PathLike[str], out: str | os.PathLi
     >>> s["n_blocks"], s["after"]["total"] < s["before"]["total"], s["exports"]["vtk"]
     (2, True, 'grid.vtm')
     """
-    from . import io, plot
+    from . import constants, io, plot
     from .grid import generate, quality
     from .process import Weights, optimise
 
@@ -282,8 +294,12 @@ def run_case(spec: dict[str, Any] | str | os.PathLike[str], out: str | os.PathLi
     if plots:
         plot.save(plot.domain(topo.domain), folder / "domain.png")
     topo.save(folder / "topology.json")
+    angles = topo.n_blocks <= constants.PLOT_ANGLE_LABELS_MAX_BLOCKS
+    near = _near_window(topo.domain)
     if plots:
-        plot.save(plot.topology(topo, show_angles=True), folder / "topology.png")
+        plot.save(plot.topology(topo, show_angles=angles), folder / "topology.png")
+        if near is not None:
+            plot.save(plot.topology(topo, show_angles=angles, window=near), folder / "topology_near.png")
     summary: dict[str, Any] = {"case": str(spec["file"]), "n_blocks": topo.n_blocks, "p": topo.p,
                                "topology_source": topo_source, "reuse_error": why}
     pr = spec["process"]
@@ -312,6 +328,8 @@ def run_case(spec: dict[str, Any] | str | os.PathLike[str], out: str | os.PathLi
     topo1.save(folder / "processed.json")
     if plots:
         plot.save(plot.overlay(topo, topo1), folder / "processed.png")
+        if near is not None:
+            plot.save(plot.overlay(topo, topo1, window=near), folder / "processed_near.png")
     exports: dict[str, str] = {}
     gr = spec["grid"]
     grid = None

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.collections import LineCollection, PolyCollection
 from matplotlib.figure import Figure
 from matplotlib.patches import Polygon
 
@@ -23,7 +24,7 @@ from .geometry.domain import Domain
 from .topology.model import Topology
 from .topology.report import corner_angles, oriented_sides
 
-__all__ = ["domain", "topology", "overlay", "save"]
+__all__ = ["domain", "topology", "overlay", "save", "elements_window"]
 
 _EXTERIOR = "#1a1a1a"
 _INTERIOR = "#1f5fbf"
@@ -71,25 +72,51 @@ def domain(dom: Domain, ax: Axes | None = None) -> Figure:
 
 def _draw_topology(topo: Topology, ax: Axes, shade: bool, style: str = "-", alpha: float = 1.0,
                    monochrome: str | None = None) -> None:
+    # one collection per kind of artist: a 700-block topology drew 4 400 Line2D (1.4 s a figure)
     if shade:
         P = oriented_sides(topo)
-        for b in range(topo.n_blocks):
-            poly = P[b, :, :-1].reshape(-1, 2)
-            ax.add_patch(Polygon(poly, closed=True, facecolor=_SHADES[b % len(_SHADES)], edgecolor="none",
-                                 alpha=0.9 * alpha, zorder=1))
-    for c in range(topo.n_curves):
-        q = topo.points_of(c)
-        ext = topo.curve_kind(c) == "exterior"
-        color = monochrome or (_EXTERIOR if ext else _INTERIOR)
-        ax.plot(q[:, 0], q[:, 1], style, color=color, lw=1.6 if ext else 1.2, alpha=alpha, zorder=4)
+        polys = [P[b, :, :-1].reshape(-1, 2) for b in range(topo.n_blocks)]
+        shades = [_SHADES[b % len(_SHADES)] for b in range(topo.n_blocks)]
+        ax.add_collection(PolyCollection(polys, facecolors=shades, edgecolors="none", alpha=0.9 * alpha, zorder=1))
+    ext = np.array([topo.curve_kind(c) == "exterior" for c in range(topo.n_curves)], dtype=bool)
+    for mask, color, lw in ((ext, _EXTERIOR, 1.6), (~ext, _INTERIOR, 1.2)):
+        if mask.any():
+            curves = [topo.points_of(int(c)) for c in np.flatnonzero(mask)]
+            ax.add_collection(LineCollection(curves, colors=monochrome or color, linewidths=lw, linestyles=style,
+                                             alpha=alpha, zorder=4))
     fixed = topo.vertex_fixed
     xy = topo.vertices
     ax.plot(xy[fixed, 0], xy[fixed, 1], "s", color=monochrome or _EXTERIOR, ms=4, alpha=alpha, zorder=5)
     ax.plot(xy[~fixed, 0], xy[~fixed, 1], "o", color=monochrome or _FREE, ms=4, alpha=alpha, zorder=5)
 
 
+def elements_window(dom: Domain, margin: float = 0.15) -> tuple[float, float, float, float]:
+    """The elements' bounding box, widened by ``margin`` of its larger side each way: the view
+    a far-field domain's figures need besides the whole of it.
+
+    Examples
+    --------
+    >>> from mbtopo.geometry import Domain, naca
+    >>> [round(v, 2) for v in elements_window(Domain.with_farfield([naca("0012", n=30)], "box:20"))]
+    [-0.15, -0.21, 1.15, 0.21]
+    """
+    pts = np.vstack([e.points for e in dom.elements]) if dom.elements else dom.outer.points
+    (x0, y0), (x1, y1) = pts.min(axis=0), pts.max(axis=0)
+    pad = margin * max(x1 - x0, y1 - y0)
+    return float(x0 - pad), float(y0 - pad), float(x1 + pad), float(y1 + pad)
+
+
+def _window(ax: Axes, window: tuple[float, float, float, float] | None) -> None:
+    if window is not None:
+        x0, y0, x1, y1 = window
+        if not (x1 > x0 and y1 > y0):
+            raise ExportError(f"figure window must be (x0, y0, x1, y1) with x1 > x0 and y1 > y0, got {window!r}")
+        ax.set_xlim(x0, x1)
+        ax.set_ylim(y0, y1)
+
+
 def topology(topo: Topology, ax: Axes | None = None, show_angles: bool = False, shade: bool = True,
-             labels: bool = False) -> Figure:
+             labels: bool = False, window: tuple[float, float, float, float] | None = None) -> Figure:
     """Draw a block topology.
 
     Parameters
@@ -103,6 +130,8 @@ def topology(topo: Topology, ax: Axes | None = None, show_angles: bool = False, 
         Fill each block with a light colour.
     labels : bool
         Write block ids (bold, at the block centre), vertex ids and curve ids.
+    window : (x0, y0, x1, y1), optional
+        Show only this part of the domain (e.g. :func:`elements_window`); default the whole.
 
     Returns
     -------
@@ -120,6 +149,7 @@ def topology(topo: Topology, ax: Axes | None = None, show_angles: bool = False, 
     ax = _axes(ax)
     domain(topo.domain, ax)
     _draw_topology(topo, ax, shade)
+    _window(ax, window)
     P = oriented_sides(topo)
     if show_angles:
         ang = corner_angles(topo)
@@ -150,20 +180,26 @@ def _polygon_area(pts: np.ndarray) -> float:
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
 
 
-def overlay(before: Topology, after: Topology, ax: Axes | None = None) -> Figure:
-    """Draw two topologies on one axes: ``before`` dashed grey, ``after`` in colour.
+def overlay(before: Topology, after: Topology, ax: Axes | None = None,
+            window: tuple[float, float, float, float] | None = None) -> Figure:
+    """Draw two topologies on one axes: ``before`` dashed grey, ``after`` in colour
+    (``window`` as in :func:`topology`).
 
     Examples
     --------
     >>> from mbtopo.topology.examples import two_block_shape
     >>> t = two_block_shape(p=5)
-    >>> len(overlay(t, t).axes[0].lines) > 2 * t.n_curves
+    >>> ax = overlay(t, t, window=(0.0, -0.5, 1.0, 0.5)).axes[0]
+    >>> sum(len(c.get_segments()) for c in ax.collections if hasattr(c, "get_segments")) == 2 * t.n_curves
     True
+    >>> tuple(map(float, ax.get_xlim()))
+    (0.0, 1.0)
     """
     ax = _axes(ax)
     domain(after.domain, ax)
     _draw_topology(before, ax, shade=False, style="--", alpha=0.8, monochrome="#8c8c8c")
     _draw_topology(after, ax, shade=True)
+    _window(ax, window)
     return ax.figure  # type: ignore[return-value]
 
 

@@ -26,8 +26,8 @@ def test_run_from_a_topology_file(tmp_path):
                          '[grid]\nmax_cells = 1500\nwall_spacing = 1e-3\n[export]\nformats = ["blockmesh", "su2"]\n')
     s = run_case(f, tmp_path / "out", progress=False, echo=lambda *a: None)
     out = tmp_path / "out"
-    for name in ("domain.png", "topology.json", "topology.png", "processed.json", "processed.png", "grid.npz",
-                 "summary.json"):
+    for name in ("domain.png", "topology.json", "topology.png", "topology_near.png", "processed.json",
+                 "processed.png", "processed_near.png", "grid.npz", "summary.json"):
         assert (out / name).is_file(), name
     assert (out / s["exports"]["su2"]).is_file() and (out / s["exports"]["blockmesh"]).is_file()
     assert s["after"]["total"] < s["before"]["total"] and 0 < s["n_cells"] <= 1500
@@ -92,3 +92,21 @@ def test_auto_topology_from_geometry_alone(tmp_path):
     topo = load(tmp_path / "out" / "topology.json")
     assert topo.n_blocks == s["n_blocks"] > 0
     topo.validate()
+
+
+def test_near_figures_only_where_the_far_field_dwarfs_the_elements() -> None:
+    """The close-up of the elements is written for a box far field (o8: a square of side 10
+    round a unit chord), not for a domain the elements fill (two_block_shape: none)."""
+    from mbtopo.pipeline import _near_window
+
+    w = _near_window(examples.o8_naca0012(p=5, n=30).domain)
+    assert w is not None and w[0] < 0.0 < 1.0 < w[2] and w[1] < 0.0 < w[3]
+    assert _near_window(examples.two_block_shape(p=5).domain) is None
+
+
+def test_a_bad_figure_window_is_refused() -> None:
+    from mbtopo import plot
+    from mbtopo.errors import ExportError
+
+    with pytest.raises(ExportError, match=r"figure window must be \(x0, y0, x1, y1\) with x1 > x0"):
+        plot.topology(examples.two_block_shape(p=5), window=(1.0, 0.0, 0.0, 1.0))

@@ -23,7 +23,11 @@ def test_topology_figures(name: str, suffix: str, tmp_path: Path) -> None:
 
 
 def test_domain_overlay_and_axes_reuse(tmp_path: Path) -> None:
+    from matplotlib.collections import PolyCollection
     from matplotlib.figure import Figure
+
+    def shaded(ax) -> int:  # type: ignore[no-untyped-def]
+        return sum(len(c.get_paths()) for c in ax.collections if isinstance(c, PolyCollection))
 
     t = examples.two_block_shape(p=6)
     moved = t.with_points(t.kernel_arrays()["points"])
@@ -31,8 +35,8 @@ def test_domain_overlay_and_axes_reuse(tmp_path: Path) -> None:
     ax1, ax2 = fig.subplots(1, 2)
     assert plot.domain(t.domain, ax1) is fig
     assert plot.overlay(t, moved, ax2) is fig
-    assert len(plot.topology(t, shade=False).axes[0].patches) == 0
-    assert len(plot.topology(t).axes[0].patches) == t.n_blocks
+    assert shaded(plot.topology(t, shade=False).axes[0]) == 0
+    assert shaded(plot.topology(t).axes[0]) == t.n_blocks
     assert plot.save(fig, tmp_path / "pair.png").stat().st_size > 5000
 
 
