@@ -260,6 +260,10 @@ def curve_distributions(topo: Topology, counts: np.ndarray, wall_spacing: float 
                 locked[c] |= two[c]
     target = np.where(locked, wall_spacing if wall_spacing is not None else np.nan, np.nan)
     # Rule 3: exterior ends without a continuation.
+    ends_at: dict[int, list[int]] = {}  # vertex -> the curves ending there (in curve order, once per end)
+    for c2 in range(nc):
+        for v2 in topo.curve_ends(c2):
+            ends_at.setdefault(int(v2), []).append(c2)
     for c in range(nc):
         lp = topo.curve_loop(c)
         if lp is None:
@@ -267,17 +271,26 @@ def curve_distributions(topo: Topology, counts: np.ndarray, wall_spacing: float 
         for e, v in enumerate(topo.curve_ends(c)):
             if (c, e) in cont or locked[c, e]:  # locked: rule 1c at a two-wall block corner
                 continue
-            hs = [lengths[c2] / counts[c2] for c2 in range(nc)
-                  for v2 in topo.curve_ends(c2) if v2 == v
-                  and (topo.curve_loop(c2) or (-1,))[0] == lp[0]]
+            hs = [lengths[c2] / counts[c2] for c2 in ends_at[int(v)]
+                  if (topo.curve_loop(c2) or (-1,))[0] == lp[0]]
             target[c, e] = float(np.exp(np.mean(np.log(hs))))
+
+    # cluster() of each (cells, end spacings) once: the passes below rebuild every curve, and
+    # most curves' ends do not change from one pass to the next
+    made: dict[tuple[int, float | None, float | None], np.ndarray] = {}
+
+    def cluster_once(n: int, d0: float | None, d1: float | None) -> np.ndarray:
+        key = (n, d0, d1)
+        if key not in made:
+            made[key] = cluster(n, d0, d1)
+        return made[key].copy()
 
     def build(c: int) -> np.ndarray:
         n = int(counts[c])
         cap = min(0.45, _MAX_END_FACTOR / n)  # an end spacing above uniform is not clustering
         d = [None if np.isnan(target[c, e]) else min(target[c, e] / lengths[c], cap) for e in (0, 1)]
         try:
-            return cluster(n, d[0], d[1])
+            return cluster_once(n, d[0], d[1])
         except GridError as exc:
             # Too few cells for both ends (two intervals must add up to the length): keep the
             # wall-normal end and free the matched one, then give up naming the curve.
