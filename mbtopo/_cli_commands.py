@@ -357,6 +357,9 @@ def _process_args(p: argparse.ArgumentParser) -> None:
                    help="lbfgs: refreshes of the lagged scales (default 10)")
     p.add_argument("--inner-iterations", type=int, default=400, metavar="N",
                    help="lbfgs: iterations between refreshes (default 400; 1 x 100 is a quick run)")
+    p.add_argument("--slide", action="store_true",
+                   help="let wall and far-field vertices slide along their loops (slide_boundary=True; "
+                        "default: the paper's fixed boundary)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
@@ -385,7 +388,7 @@ def _process(args: argparse.Namespace) -> int:
 
         res = optimise(topo, w, method=args.method, seed=args.seed, trials_per_curve=args.trials_per_curve,
                        progress=shown, outer_iterations=args.outer_iterations,
-                       inner_iterations=args.inner_iterations)
+                       inner_iterations=args.inner_iterations, slide_boundary=args.slide)
     out = res.topology.save(args.out)
     print(res.table())
     print(out)

@@ -38,7 +38,7 @@ _SCHEMA: dict[str, dict[str, tuple[type | tuple[type, ...], Any]]] = {
     "topology": {"source": (str, None), "p": (int, None), "builder_args": (dict, {})},
     "process": {"enabled": (bool, True), "method": (str, "lbfgs"), "kv": ((int, float), 0.001),
                 "ks": ((int, float), 1.0), "ke": ((int, float), 0.001), "trials_per_curve": (int, 15_000),
-                "seed": (int, 0), "expansion": (str, "paper")},
+                "seed": (int, 0), "expansion": (str, "paper"), "slide_boundary": (bool, False)},
     "grid": {"enabled": (bool, True), "max_cells": (int, 20_000), "wall_spacing": ((int, float), 1e-5),
              "smooth": (bool, True)},
     "export": {"formats": (list, []), "plots": (bool, True)},
@@ -316,7 +316,7 @@ def run_case(spec: dict[str, Any] | str | os.PathLike[str], out: str | os.PathLi
                 return True
 
             res = optimise(topo, w, pr["method"], seed=pr["seed"], trials_per_curve=pr["trials_per_curve"],
-                           progress=cb)
+                           progress=cb, slide_boundary=pr["slide_boundary"])
         topo1 = res.topology
         summary.update(before={"total": res.initial.total, "cv": res.initial.cv, "cs": res.initial.cs, "ce": res.initial.ce},
                        after={"total": res.final.total, "cv": res.final.cv, "cs": res.final.cs, "ce": res.final.ce},

@@ -55,6 +55,8 @@ def test_a_blockmesh_export_blockmesh_would_reject_is_skipped_with_the_reason(tm
     ('[topology]\nsource = "example:o8_naca0012"\ncolour = 1\n', "unknown key topology.colour"),
     ('[topology]\nsource = "example:o8_naca0012"\n[process]\nkv = "big"\n', "process.kv = 'big' has the wrong type"),
     ('[topology]\nsource = "example:o8_naca0012"\n[process]\nmethod = "magic"\n', "process.method = 'magic'"),
+    ('[topology]\nsource = "example:o8_naca0012"\n[process]\nslide_boundary = 1\n',
+     "process.slide_boundary = 1 has the wrong type"),
     ('[topology]\nsource = "example:o8_naca0012"\n[export]\nformats = ["fluent"]\n', "export.formats has 'fluent'"),
     ('[topo]\n', "unknown table [topo]"),
     ('[topology]\np = 10\n', "missing key topology.source"),
@@ -110,3 +112,19 @@ def test_a_bad_figure_window_is_refused() -> None:
 
     with pytest.raises(ExportError, match=r"figure window must be \(x0, y0, x1, y1\) with x1 > x0"):
         plot.topology(examples.two_block_shape(p=5), window=(1.0, 0.0, 0.0, 1.0))
+
+
+def test_case_file_slide_boundary(tmp_path):
+    """process.slide_boundary = true lets the loop vertices slide (false, the default, keeps them)."""
+    import numpy as np
+
+    base = ('[topology]\nsource = "example:c3_naca0012"\np = 12\n[grid]\nenabled = false\n'
+            '[export]\nplots = false\n[process]\nmethod = "lbfgs"\n')
+    run_case(_write(tmp_path, base), tmp_path / "f", progress=False, echo=lambda *a: None)
+    src, fixed = load(tmp_path / "f" / "topology.json"), load(tmp_path / "f" / "processed.json")
+    run_case(_write(tmp_path, base + "slide_boundary = true\n"), tmp_path / "s", progress=False,
+             echo=lambda *a: None)
+    slid = load(tmp_path / "s" / "processed.json")
+    on_loops = src.vertex_fixed
+    assert np.array_equal(fixed.vertices[on_loops], src.vertices[on_loops])
+    assert not np.array_equal(slid.vertices[on_loops], src.vertices[on_loops]) and slid.errors() == []

@@ -57,8 +57,24 @@ class Result:
     cpu_seconds: float
     diagnostics: dict[str, float]
 
+    def _at_regular_vertices(self) -> np.ndarray | None:
+        """Per C_v corner: at a vertex that is not singular (a free vertex of valence 4, or a
+        fixed one with the regular number of blocks for the domain's angle there,
+        :func:`mbtopo.topology.generate.report.boundary_singular_vertices`). None without a
+        topology to tell."""
+        from ..topology.generate.report import boundary_singular_vertices, singular_vertices
+        from ..topology.model import Topology
+
+        t = self.topology
+        if not isinstance(t, Topology) or self.initial.corner_block.size != self.final.corner_block.size:
+            return None
+        singular = singular_vertices(t) | boundary_singular_vertices(t)
+        return ~singular[t.blocks[self.final.corner_block, self.final.corner_index]]
+
     def table(self) -> str:
-        """A before/after table of the cost terms and corner-angle statistics.
+        """A before/after table of the cost terms and corner-angle statistics (the least and
+        largest corner of all, then of those at regular vertices: the singular ones, where
+        three or five blocks meet, cannot all be right angles).
 
         Examples
         --------
@@ -74,6 +90,11 @@ class Result:
         for label, fn in (("corner angle min (deg)", np.min), ("corner angle max (deg)", np.max)):
             a, b = self.initial.corner_degrees, self.final.corner_degrees
             if a.size:
+                lines.append(f"{label:<22s}{float(fn(a)):>14.2f}{float(fn(b)):>14.2f}")
+        regular = self._at_regular_vertices()
+        if regular is not None and regular.any():
+            for label, fn in (("min, regular vertices", np.min), ("max, regular vertices", np.max)):
+                a, b = self.initial.corner_degrees[regular], self.final.corner_degrees[regular]
                 lines.append(f"{label:<22s}{float(fn(a)):>14.2f}{float(fn(b)):>14.2f}")
         for label, cb in (("before", self.initial), ("after", self.final)):
             if cb.corner_theta.size:
