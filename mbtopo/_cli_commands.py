@@ -74,12 +74,14 @@ def _check_args(p: argparse.ArgumentParser) -> None:
 
 def _check_grid(args: argparse.Namespace) -> int:
     """``mbtopo check grid.npz``: validity (every corner Jacobian > 0, interfaces coincident to
-    1e-12 of the grid's extent) and the quality table of :func:`mbtopo.grid.quality`."""
+    1e-12 of the grid's extent) and the quality table of :func:`mbtopo.grid.quality`, with the
+    block, cell and place of the worst value of each cell and face metric
+    (:func:`mbtopo.grid.quality.worst_cells`)."""
     import numpy as np
 
     from .errors import ExportError
     from .grid import MultiBlockGrid, quality
-    from .grid.quality import corner_jacobians
+    from .grid.quality import corner_jacobians, worst_cells
 
     try:
         g = MultiBlockGrid.load(args.file)
@@ -87,6 +89,7 @@ def _check_grid(args: argparse.Namespace) -> int:
         print(f"mbtopo check: error: {exc}", file=sys.stderr)
         return 2
     q = quality(g)
+    worst = worst_cells(g)
     folded = [(b, int((corner_jacobians(x)[0] <= 0).any(axis=-1).sum())) for b, x in enumerate(g.blocks)]
     folded = [(b, n) for b, n in folded if n]
     extent = float(np.ptp(g.nodes(), axis=0).max()) if g.n_nodes else 0.0
@@ -99,7 +102,7 @@ def _check_grid(args: argparse.Namespace) -> int:
         save_figure(plot_quality(g), args.histograms)
     if args.json:
         print(json.dumps({"file": str(args.file), "valid": valid, "folded_cells_by_block": dict(folded),
-                          "interface_mismatch": mismatch, **q}))
+                          "interface_mismatch": mismatch, **q, "worst": worst}))
         return 0 if valid else 1
     print(f"{args.file}: {'valid' if valid else 'INVALID'}: {g.n_blocks} blocks, {g.n_nodes} nodes, "
           f"{g.n_cells} cells, {len(g.interfaces)} interfaces, {len(g.patches)} boundary patches")
@@ -109,8 +112,11 @@ def _check_grid(args: argparse.Namespace) -> int:
     if not matched:
         print(f"  interfaces do not match: coincident nodes up to {mismatch:.3g} apart")
     for k, v in q.items():
-        if not k.startswith("n_"):
-            print(f"  {k:30s} {v:.6g}")
+        if k.startswith("n_"):
+            continue
+        w = worst.get(k)
+        at = f"   block {w['block']} cell ({w['cell'][0]}, {w['cell'][1]}) near ({w['xy'][0]:.6g}, {w['xy'][1]:.6g})" if w else ""
+        print(f"  {k:30s} {v:<12.6g}{at}".rstrip())
     return 0 if valid else 1
 
 

@@ -58,9 +58,13 @@ def test_check_command_reports_grid_quality(topo_file: Path, tmp_path: Path,
     assert rep["valid"] is True and rep["folded_cells_by_block"] == {} and rep["interface_mismatch"] == 0.0
     assert {k: rep[k] for k in q} == q
     assert (tmp_path / "h.png").stat().st_size > 0
+    w = rep["worst"]
+    assert {k: w[k]["value"] for k in w} == {k: q[k] for k in w}
     assert main(["check", str(out)]) == 0
     text = capsys.readouterr().out
     assert "valid: 3 blocks" in text and "max_non_orthogonality_deg" in text
+    b, (i, j) = w["max_skewness"]["block"], w["max_skewness"]["cell"]
+    assert f"block {b} cell ({i}, {j}) near (" in next(ln for ln in text.splitlines() if "max_skewness" in ln)
 
 
 def test_check_command_names_folded_cells_and_unreadable_grids(tmp_path: Path,

@@ -95,3 +95,27 @@ def test_wall_normal_height_of_a_sheared_block() -> None:
         q = quality(g)
         assert q["min_wall_height"] == pytest.approx(h, rel=1e-12)
         assert q["min_wall_normal_height"] == pytest.approx(h * np.sin(ang), rel=1e-12)
+
+
+def test_worst_cells_are_where_the_worst_values_are() -> None:
+    """worst_cells gives quality()'s worst values, and each at a cell that has it: the cell
+    metrics recomputed on that cell's block, the face metrics on a face of that cell (its
+    centre within the cell's box)."""
+    from mbtopo.grid import generate
+    from mbtopo.grid.quality import cell_metrics, worst_cells
+    from mbtopo.topology.examples import c3_naca0012
+
+    g = generate(c3_naca0012(p=10, n=40, lean_deg=17.0), wall_spacing=1e-4, max_cells=3000)
+    q, w = quality(g), worst_cells(g)
+    assert set(w) == {"min_scaled_jacobian", "min_angle_deg", "max_angle_deg", "max_edge_aspect_ratio",
+                      "max_expansion_ratio", "max_non_orthogonality_deg", "max_skewness", "max_aspect_ratio"}
+    assert {k: v["value"] for k, v in w.items()} == {k: q[k] for k in w}
+    for key, metric in (("min_scaled_jacobian", "scaled_jacobian"), ("min_angle_deg", "min_angle"),
+                        ("max_angle_deg", "max_angle"), ("max_edge_aspect_ratio", "edge_aspect")):
+        i, j = w[key]["cell"]
+        assert cell_metrics(g.blocks[w[key]["block"]])[metric][i, j] == w[key]["value"]
+    for key in ("max_non_orthogonality_deg", "max_skewness", "max_aspect_ratio"):
+        (i, j), x = w[key]["cell"], g.blocks[w[key]["block"]]
+        corners = np.stack([x[i, j], x[i + 1, j], x[i + 1, j + 1], x[i, j + 1]])
+        lo, hi = corners.min(0), corners.max(0)
+        assert np.all(lo - 1e-12 <= w[key]["xy"]) and np.all(np.asarray(w[key]["xy"]) <= hi + 1e-12)

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from .multiblock import MultiBlockGrid, side_slice
 
 __all__ = ["quality", "corner_jacobians", "cell_corner_jacobians", "cell_metrics", "face_metrics",
-           "first_layer_heights", "interface_smoothness", "node_orthogonality", "node_orthogonality_deviation"]
+           "first_layer_heights", "interface_smoothness", "node_orthogonality", "node_orthogonality_deviation",
+           "worst_cells"]
 
 
 def corner_jacobians(block: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -202,7 +205,78 @@ def face_metrics(grid: MultiBlockGrid) -> dict[str, np.ndarray]:
     with np.errstate(divide="ignore", invalid="ignore"):
         ar = np.maximum(sx, sy) / np.minimum(sx, sy)
     return {"non_orthogonality": nonortho, "skewness": np.concatenate([sk_int, sk_bnd]),
-            "aspect_ratio": ar, "area": area}
+            "aspect_ratio": ar, "area": area,
+            # where: the face centres and owner cells in the order of "skewness" (internal faces,
+            # those of "non_orthogonality", first), the cell centroids in the order of "aspect_ratio"
+            "face_centre": np.concatenate([cf[own_he], cf[bnd]]), "face_owner": np.concatenate([o, ob]),
+            "cell_centre": cc}
+
+
+def _cell_of(grid: MultiBlockGrid, k: int) -> tuple[int, int, int]:
+    """Block and (i, j) of global cell ``k`` (the order of :meth:`MultiBlockGrid.cells`)."""
+    for b, x in enumerate(grid.blocks):
+        n = (x.shape[0] - 1) * (x.shape[1] - 1)
+        if k < n:
+            return b, k // (x.shape[1] - 1), k % (x.shape[1] - 1)
+        k -= n
+    raise IndexError(k)
+
+
+def worst_cells(grid: MultiBlockGrid) -> dict[str, dict[str, Any]]:
+    """Where the worst value of each cell and face metric of :func:`quality` is.
+
+    Returns
+    -------
+    dict
+        Per metric (``min_scaled_jacobian``, ``min_angle_deg``, ``max_angle_deg``,
+        ``max_edge_aspect_ratio``, ``max_expansion_ratio``, ``max_non_orthogonality_deg``,
+        ``max_skewness``, ``max_aspect_ratio``): ``value`` (as :func:`quality` gives it),
+        ``block``, ``cell`` (its (i, j) in the block; for the expansion ratio the cell after
+        the growing edge, along the grid line) and ``xy`` (the cell's centroid, or the face's
+        centre for the face metrics).
+
+    Examples
+    --------
+    >>> b = np.stack(np.meshgrid([0.0, 1, 3, 7], [0.0, 1], indexing="ij"), axis=-1)
+    >>> w = worst_cells(MultiBlockGrid([b], [np.arange(8).reshape(4, 2)], [], []))
+    >>> w["max_expansion_ratio"]["value"], w["max_expansion_ratio"]["cell"], w["max_edge_aspect_ratio"]["xy"]
+    (2.0, [1, 0], [5.0, 0.5])
+    """
+    best: dict[str, dict[str, Any]] = {}
+
+    def offer(key: str, value: float, block: int, i: int, j: int, xy: np.ndarray, low: bool) -> None:
+        old = best.get(key)
+        if np.isfinite(value) and (old is None or (value < old["value"] if low else value > old["value"])):
+            best[key] = {"value": float(value), "block": int(block), "cell": [int(i), int(j)],
+                         "xy": [float(xy[0]), float(xy[1])]}
+
+    for b, x in enumerate(grid.blocks):
+        m = cell_metrics(x)
+        centre = 0.25 * (x[:-1, :-1] + x[1:, :-1] + x[1:, 1:] + x[:-1, 1:])
+        for key, name, low in (("scaled_jacobian", "min_scaled_jacobian", True), ("min_angle", "min_angle_deg", True),
+                               ("max_angle", "max_angle_deg", False), ("edge_aspect", "max_edge_aspect_ratio", False)):
+            v = m[key]
+            if v.size:
+                i, j = np.unravel_index(int(np.nanargmin(v) if low else np.nanargmax(v)), v.shape)
+                offer(name, v[i, j], b, i, j, centre[i, j], low)
+        for key, di in (("expansion_i", (1, 0)), ("expansion_j", (0, 1))):
+            v = m[key]  # edge k + 1 over edge k along i (or j): node rows, so clip to a cell
+            if v.size:
+                i, j = np.unravel_index(int(np.nanargmax(v)), v.shape)
+                ci, cj = min(i + di[0], centre.shape[0] - 1), min(j + di[1], centre.shape[1] - 1)
+                offer("max_expansion_ratio", v[i, j], b, ci, cj, centre[ci, cj], False)
+    fm = face_metrics(grid)
+    for key, name, faces in (("non_orthogonality", "max_non_orthogonality_deg", True),
+                             ("skewness", "max_skewness", True), ("aspect_ratio", "max_aspect_ratio", False)):
+        v = fm[key]
+        if not v.size or not np.isfinite(v).any():
+            continue
+        k = int(np.nanargmax(v))
+        cell = int(fm["face_owner"][k]) if faces else k
+        xy = fm["face_centre"][k] if faces else fm["cell_centre"][k]
+        b, i, j = _cell_of(grid, cell)
+        offer(name, v[k], b, i, j, xy, False)
+    return best
 
 
 def _inner(block: np.ndarray, side: int) -> np.ndarray:
