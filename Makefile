@@ -11,7 +11,7 @@ STAMP  := $(VENV)/.mbtopo-installed
 CGAL_HEADER := /usr/include/CGAL/Segment_Delaunay_graph_2.h
 PYTEST_ARGS ?=
 
-.PHONY: all demo test cpp-test bench dev system-deps test-system-deps clean
+.PHONY: all demo test cpp-test bench dev profile-core system-deps test-system-deps clean
 
 all: test
 
@@ -67,6 +67,15 @@ test: cpp-test test-system-deps
 
 bench: $(STAMP)
 	$(VPY) benchmarks/run_all.py
+
+# The C++ module with symbols and frame pointers, for perf (the editable install's is stripped):
+# build/profile/_core*.so, used by benchmarks/with_profile_core.py (docs/development.md).
+profile-core: $(STAMP)
+	$(VENV)/bin/cmake -S . -B build/profile -G Ninja -DCMAKE_MAKE_PROGRAM=$(abspath $(VENV))/bin/ninja \
+	  -DMBTOPO_BUILD_PYTHON=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O3 -g -DNDEBUG -fno-omit-frame-pointer" \
+	  -DPython_EXECUTABLE=$(abspath $(VPY)) -Dpybind11_DIR="$$($(VPY) -m pybind11 --cmakedir)" >/dev/null
+	$(VENV)/bin/cmake --build build/profile --target _core
 
 clean:
 	rm -rf build $(VENV) out .pytest_cache
