@@ -259,9 +259,10 @@ def test_30p30n_automatic_polymesh_mesh_ok(tmp_path: Path, ws: float) -> None:
 
 @needs_foam
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured (716 blocks since session 7, 20 000 cells; blockMesh interpolates, "
-                   "mbtopo's smoother does not run): at ws = 1e-4 skewness 4.80 (1 face), Failed 1 mesh checks; at "
-                   "ws = 1e-5 max aspect ratio 3731 (11 cells) and skewness 4.83 (1 face), Failed 2. With 697 "
+@pytest.mark.xfail(strict=True, reason="measured (702 blocks since session 9, 20 000 cells; blockMesh interpolates, "
+                   "mbtopo's smoother does not run; session 10): at ws = 1e-4 skewness 4.61 (1 face), Failed 1 mesh "
+                   "checks; at ws = 1e-5 max aspect ratio 3731 (7 cells) and skewness 5.42 (6 faces), Failed 2. With "
+                   "716 blocks (sessions 7-8): 4.80 (1 face) at 1e-4; 3731 (11 cells) and 4.83 at 1e-5. With 697 "
                    "blocks: 5.35 (2 faces, near (0.4257, -0.053) and (1.370, -0.329)) at 1e-4; 3024 (7 cells) and "
                    "5.35 at 1e-5 (4.80 on the first face alone before spacing rule 5)")
 def test_30p30n_automatic_blockmesh_mesh_ok(tmp_path: Path) -> None:
