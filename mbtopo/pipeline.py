@@ -341,7 +341,8 @@ def run_case(spec: dict[str, Any] | str | os.PathLike[str], out: str | os.PathLi
         grid.save(folder / "grid.npz")
         q = quality(grid)
         summary.update(n_cells=int(q["n_cells"]), min_jacobian=q["min_jacobian"],
-                       max_non_orthogonality_deg=q["max_non_orthogonality_deg"])
+                       max_non_orthogonality_deg=q["max_non_orthogonality_deg"], max_skewness=q["max_skewness"],
+                       max_aspect_ratio=q["max_aspect_ratio"])
     timing["grid"] = time.perf_counter() - t2
     for fmt in spec["export"]["formats"]:
         if fmt == "blockmesh":
@@ -373,7 +374,12 @@ def run_case(spec: dict[str, Any] | str | os.PathLike[str], out: str | os.PathLi
     if "after" in summary:
         rows += [("C_t before", f"{summary['before']['total']:.6g}"), ("C_t after", f"{summary['after']['total']:.6g}")]
     if "n_cells" in summary:
-        rows += [("cells", summary["n_cells"]), ("min Jacobian", f"{summary['min_jacobian']:.3g}")]
+        # OpenFOAM's checkMesh fails skewness above 4 and aspect ratio above 1000; `mbtopo check
+        # grid.npz` says where the worst cells are
+        rows += [("cells", summary["n_cells"]), ("min Jacobian", f"{summary['min_jacobian']:.3g}"),
+                 ("max skewness", f"{summary['max_skewness']:.3g}"),
+                 ("max non-orth.", f"{summary['max_non_orthogonality_deg']:.1f} deg"),
+                 ("max aspect", f"{summary['max_aspect_ratio']:.3g}")]
     rows += [(f"export {k}", v) for k, v in exports.items()] + [("seconds", f"{summary['seconds']:.2f}"),
                                                                 ("folder", str(folder))]
     echo("\n".join(f"{k:<16s}{v}" for k, v in rows))

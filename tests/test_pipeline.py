@@ -31,6 +31,11 @@ def test_run_from_a_topology_file(tmp_path):
         assert (out / name).is_file(), name
     assert (out / s["exports"]["su2"]).is_file() and (out / s["exports"]["blockmesh"]).is_file()
     assert s["after"]["total"] < s["before"]["total"] and 0 < s["n_cells"] <= 1500
+    from mbtopo.grid import MultiBlockGrid, quality
+
+    q = quality(MultiBlockGrid.load(out / "grid.npz"))
+    assert [s[k] for k in ("max_skewness", "max_aspect_ratio", "max_non_orthogonality_deg")] == \
+        [q[k] for k in ("max_skewness", "max_aspect_ratio", "max_non_orthogonality_deg")]
     assert json.loads((out / "summary.json").read_text())["n_blocks"] == 8
 
 
