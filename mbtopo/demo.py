@@ -110,6 +110,7 @@ def run_demo(out: str | os.PathLike[str] = "out", *, chords: float = 20.0, p: in
     atomic_write_text(folder / "summary.json", json.dumps(summary, indent=2, default=str) + "\n")
     sub = case.parent
     echo(f"figures: {folder}/30p30n_medial.png, {sub}/topology.png, {sub}/processed.png (and *_near.png, the elements close up)")
-    echo(f"OpenFOAM case: {sub}/openfoam (polyMesh, run checkMesh there)")
+    echo(f"OpenFOAM case: {sub}/openfoam (polyMesh, run checkMesh there); where the grid's worst cells are: "
+         f"mbtopo check {sub}/grid.npz")
     echo(f"ParaView: {sub}/grid.vtm; everything in {time.perf_counter() - t0:.0f} s")
     return summary
