@@ -460,7 +460,7 @@ def _topology_args(p: argparse.ArgumentParser) -> None:
     _geometry_args(p, "GEOMETRY")
     p.add_argument("--out", required=True, metavar="FILE", help="topology JSON to write")
     p.add_argument("--report", default=None, metavar="FILE", help="also write a JSON report (blocks, valences, angles)")
-    p.add_argument("-p", type=int, default=20, help="points per curve (default 20)")
+    p.add_argument("-p", "--p", type=int, default=20, dest="p", help="points per curve (default 20; --p as in mbtopo process)")
     p.add_argument("--no-wake", action="store_true", help="no wake cuts from sharp trailing edges")
     p.add_argument("--o-layer", action="store_true", help="one body-fitted layer of blocks round each element")
     p.add_argument("--min-gap-blocks", type=int, default=1, help="minimum triangle layers across gaps (default 1)")

@@ -155,6 +155,11 @@ def test_cli_topology(tmp_path: Path) -> None:
     assert data["valid"] is True and data["n_blocks"] > 0
     r2 = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert r2.returncode != 0 and "already exists" in r2.stderr
+    # --p, the spelling of mbtopo process, is the same option
+    long = [a if a != "-p" else "--p" for a in cmd] + ["--force"]
+    r3 = subprocess.run(long, capture_output=True, text=True, timeout=120)
+    assert r3.returncode == 0, r3.stderr
+    assert json.loads(out.read_text())["p"] == 4
 
 
 def test_naca0012_box5_valid_at_every_p():
