@@ -66,7 +66,9 @@ class Result:
         from ..topology.model import Topology
 
         t = self.topology
-        if not isinstance(t, Topology) or self.initial.corner_block.size != self.final.corner_block.size:
+        a, b = self.initial, self.final
+        if not isinstance(t, Topology) or not (np.array_equal(a.corner_block, b.corner_block)
+                                               and np.array_equal(a.corner_index, b.corner_index)):
             return None
         singular = singular_vertices(t) | boundary_singular_vertices(t)
         return ~singular[t.blocks[self.final.corner_block, self.final.corner_index]]
