@@ -106,6 +106,15 @@ def elements_window(dom: Domain, margin: float = 0.15) -> tuple[float, float, fl
     return float(x0 - pad), float(y0 - pad), float(x1 + pad), float(y1 + pad)
 
 
+def _window_size(window: tuple[float, float, float, float] | None) -> tuple[float, float]:
+    """A figure size for a window: 10 inches wide, as tall as its aspect asks (3 to 10 inches)."""
+    if window is None:
+        return (7.0, 6.0)
+    x0, y0, x1, y1 = window
+    aspect = (y1 - y0) / (x1 - x0) if x1 > x0 else 1.0
+    return (10.0, float(min(10.0, max(3.0, 10.0 * aspect + 0.6))))
+
+
 def _window(ax: Axes, window: tuple[float, float, float, float] | None) -> None:
     if window is not None:
         x0, y0, x1, y1 = window
@@ -146,7 +155,7 @@ def topology(topo: Topology, ax: Axes | None = None, show_angles: bool = False, 
     >>> len(fig.axes[0].texts) > 8
     True
     """
-    ax = _axes(ax)
+    ax = _axes(ax, _window_size(window))
     domain(topo.domain, ax)
     _draw_topology(topo, ax, shade)
     _window(ax, window)
@@ -195,7 +204,7 @@ def overlay(before: Topology, after: Topology, ax: Axes | None = None,
     >>> tuple(map(float, ax.get_xlim()))
     (0.0, 1.0)
     """
-    ax = _axes(ax)
+    ax = _axes(ax, _window_size(window))
     domain(after.domain, ax)
     _draw_topology(before, ax, shade=False, style="--", alpha=0.8, monochrome="#8c8c8c")
     _draw_topology(after, ax, shade=True)
