@@ -217,15 +217,17 @@ def test_irregular_relaxation_never_lowers_the_least_corner_sine_of_a_ring() -> 
     out = xy.copy()
     assert ring.relax(out, 1e-12) > 0
     after = [ring._corners(out[ring.cells[r]])[1].min() for r in ring.rings]
-    # each vertex's own move raises its ring's least sine; a later neighbour's may not lower it
-    # below the start either, as both are guarded by the same ring minimum
+    # each move raises the least sine of its own ring's cells and changes no other cell, so the
+    # least sine over all the rings' cells cannot fall
     assert min(after) >= min(before)
 
 
 def test_irregular_relaxation_rejects_bad_rings() -> None:
+    from mbtopo.errors import InternalError
+
     xy = np.zeros((4, 2))
     cells = np.array([[0, 1, 2, 3]], dtype=np.int64)
-    with pytest.raises(Exception, match="relax_irregular: ring cell out of range"):
+    with pytest.raises(InternalError, match="relax_irregular: ring cell out of range"):
         _core.relax_irregular(xy, cells, np.array([0]), np.array([0, 1]), np.array([5]), 0.1)
-    with pytest.raises(Exception, match="ring_ptr must run from 0 to len"):
+    with pytest.raises(InternalError, match="ring_ptr must run from 0 to len"):
         _core.relax_irregular(xy, cells, np.array([0]), np.array([0, 2]), np.array([0]), 0.1)
