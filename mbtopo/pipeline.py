@@ -281,6 +281,7 @@ def run_case(spec: dict[str, Any] | str | os.PathLike[str], out: str | os.PathLi
     """
     from . import constants, io, plot
     from .grid import generate, quality
+    from .grid.quality import worst_cells
     from .process import Weights, optimise
 
     spec = load_case(spec) if not isinstance(spec, dict) else spec
@@ -340,9 +341,12 @@ def run_case(spec: dict[str, Any] | str | os.PathLike[str], out: str | os.PathLi
             bar.update(1)
         grid.save(folder / "grid.npz")
         q = quality(grid)
+        worst = worst_cells(grid)
         summary.update(n_cells=int(q["n_cells"]), min_jacobian=q["min_jacobian"],
                        max_non_orthogonality_deg=q["max_non_orthogonality_deg"], max_skewness=q["max_skewness"],
-                       max_aspect_ratio=q["max_aspect_ratio"])
+                       max_aspect_ratio=q["max_aspect_ratio"],
+                       worst={k: worst[k] for k in ("max_skewness", "max_non_orthogonality_deg", "max_aspect_ratio")
+                              if k in worst})
     timing["grid"] = time.perf_counter() - t2
     for fmt in spec["export"]["formats"]:
         if fmt == "blockmesh":
@@ -376,10 +380,14 @@ def run_case(spec: dict[str, Any] | str | os.PathLike[str], out: str | os.PathLi
     if "n_cells" in summary:
         # OpenFOAM's checkMesh fails skewness above 4 and aspect ratio above 1000; `mbtopo check
         # grid.npz` says where the worst cells are
+        def at(key: str) -> str:
+            w = summary["worst"].get(key)
+            return f"  (block {w['block']} near ({w['xy'][0]:.4g}, {w['xy'][1]:.4g}))" if w else ""
+
         rows += [("cells", summary["n_cells"]), ("min Jacobian", f"{summary['min_jacobian']:.3g}"),
-                 ("max skewness", f"{summary['max_skewness']:.3g}"),
-                 ("max non-orth.", f"{summary['max_non_orthogonality_deg']:.1f} deg"),
-                 ("max aspect", f"{summary['max_aspect_ratio']:.3g}")]
+                 ("max skewness", f"{summary['max_skewness']:.3g}{at('max_skewness')}"),
+                 ("max non-orth.", f"{summary['max_non_orthogonality_deg']:.1f} deg{at('max_non_orthogonality_deg')}"),
+                 ("max aspect", f"{summary['max_aspect_ratio']:.3g}{at('max_aspect_ratio')}")]
     rows += [(f"export {k}", v) for k, v in exports.items()] + [("seconds", f"{summary['seconds']:.2f}"),
                                                                 ("folder", str(folder))]
     echo("\n".join(f"{k:<16s}{v}" for k, v in rows))

@@ -36,6 +36,7 @@ def test_run_from_a_topology_file(tmp_path):
     q = quality(MultiBlockGrid.load(out / "grid.npz"))
     assert [s[k] for k in ("max_skewness", "max_aspect_ratio", "max_non_orthogonality_deg")] == \
         [q[k] for k in ("max_skewness", "max_aspect_ratio", "max_non_orthogonality_deg")]
+    assert {k: w["value"] for k, w in s["worst"].items()} == {k: q[k] for k in s["worst"]} and len(s["worst"]) == 3
     assert json.loads((out / "summary.json").read_text())["n_blocks"] == 8
 
 
