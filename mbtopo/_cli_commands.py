@@ -80,16 +80,15 @@ def _check_grid(args: argparse.Namespace) -> int:
     import numpy as np
 
     from .errors import ExportError
-    from .grid import MultiBlockGrid, quality
-    from .grid.quality import corner_jacobians, worst_cells
+    from .grid import MultiBlockGrid
+    from .grid.quality import corner_jacobians, quality_and_worst_cells
 
     try:
         g = MultiBlockGrid.load(args.file)
     except ExportError as exc:  # unreadable: exit 2, as for a topology file
         print(f"mbtopo check: error: {exc}", file=sys.stderr)
         return 2
-    q = quality(g)
-    worst = worst_cells(g)
+    q, worst = quality_and_worst_cells(g)
     folded = [(b, int((corner_jacobians(x)[0] <= 0).any(axis=-1).sum())) for b, x in enumerate(g.blocks)]
     folded = [(b, n) for b, n in folded if n]
     extent = float(np.ptp(g.nodes(), axis=0).max()) if g.n_nodes else 0.0

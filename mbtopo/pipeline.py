@@ -280,8 +280,8 @@ def run_case(spec: dict[str, Any] | str | os.PathLike[str], out: str | os.PathLi
     (2, True, 'grid.vtm')
     """
     from . import constants, io, plot
-    from .grid import generate, quality
-    from .grid.quality import worst_cells
+    from .grid import generate
+    from .grid.quality import quality_and_worst_cells
     from .process import Weights, optimise
 
     spec = load_case(spec) if not isinstance(spec, dict) else spec
@@ -340,8 +340,7 @@ def run_case(spec: dict[str, Any] | str | os.PathLike[str], out: str | os.PathLi
             grid = generate(topo1, wall_spacing=float(gr["wall_spacing"]), max_cells=gr["max_cells"], smooth=gr["smooth"])
             bar.update(1)
         grid.save(folder / "grid.npz")
-        q = quality(grid)
-        worst = worst_cells(grid)
+        q, worst = quality_and_worst_cells(grid)
         summary.update(n_cells=int(q["n_cells"]), min_jacobian=q["min_jacobian"],
                        max_non_orthogonality_deg=q["max_non_orthogonality_deg"], max_skewness=q["max_skewness"],
                        max_aspect_ratio=q["max_aspect_ratio"],

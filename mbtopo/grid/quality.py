@@ -10,7 +10,7 @@ from .multiblock import MultiBlockGrid, side_slice
 
 __all__ = ["quality", "corner_jacobians", "cell_corner_jacobians", "cell_metrics", "face_metrics",
            "first_layer_heights", "interface_smoothness", "node_orthogonality", "node_orthogonality_deviation",
-           "worst_cells"]
+           "worst_cells", "quality_and_worst_cells"]
 
 
 def corner_jacobians(block: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -242,6 +242,17 @@ def worst_cells(grid: MultiBlockGrid) -> dict[str, dict[str, Any]]:
     >>> w["max_expansion_ratio"]["value"], w["max_expansion_ratio"]["cell"], w["max_edge_aspect_ratio"]["xy"]
     (2.0, [1, 0], [5.0, 0.5])
     """
+    return _worst_cells(grid, *_metrics(grid))
+
+
+def _metrics(grid: MultiBlockGrid) -> tuple[list[dict[str, np.ndarray]], dict[str, np.ndarray]]:
+    """:func:`cell_metrics` of every block and :func:`face_metrics`, which :func:`quality` and
+    :func:`worst_cells` both read."""
+    return [cell_metrics(b) for b in grid.blocks], face_metrics(grid)
+
+
+def _worst_cells(grid: MultiBlockGrid, cm: list[dict[str, np.ndarray]],
+                 fm: dict[str, np.ndarray]) -> dict[str, dict[str, Any]]:
     best: dict[str, dict[str, Any]] = {}
 
     def offer(key: str, value: float, block: int, i: int, j: int, xy: np.ndarray, low: bool) -> None:
@@ -250,8 +261,7 @@ def worst_cells(grid: MultiBlockGrid) -> dict[str, dict[str, Any]]:
             best[key] = {"value": float(value), "block": int(block), "cell": [int(i), int(j)],
                          "xy": [float(xy[0]), float(xy[1])]}
 
-    for b, x in enumerate(grid.blocks):
-        m = cell_metrics(x)
+    for b, (x, m) in enumerate(zip(grid.blocks, cm)):
         centre = 0.25 * (x[:-1, :-1] + x[1:, :-1] + x[1:, 1:] + x[:-1, 1:])
         for key, name, low in (("scaled_jacobian", "min_scaled_jacobian", True), ("min_angle", "min_angle_deg", True),
                                ("max_angle", "max_angle_deg", False), ("edge_aspect", "max_edge_aspect_ratio", False)):
@@ -265,7 +275,6 @@ def worst_cells(grid: MultiBlockGrid) -> dict[str, dict[str, Any]]:
                 i, j = np.unravel_index(int(np.nanargmax(v)), v.shape)
                 ci, cj = min(i + di[0], centre.shape[0] - 1), min(j + di[1], centre.shape[1] - 1)
                 offer("max_expansion_ratio", v[i, j], b, ci, cj, centre[ci, cj], False)
-    fm = face_metrics(grid)
     for key, name, faces in (("non_orthogonality", "max_non_orthogonality_deg", True),
                              ("skewness", "max_skewness", True), ("aspect_ratio", "max_aspect_ratio", False)):
         v = fm[key]
@@ -393,14 +402,30 @@ def quality(grid: MultiBlockGrid) -> dict[str, float]:
     >>> q["min_jacobian"], q["max_orthogonality_deg"], q["max_non_orthogonality_deg"]
     (1.0, 0.0, 0.0)
     """
-    cm = [cell_metrics(b) for b in grid.blocks]
+    return _quality(grid, *_metrics(grid))
 
+
+def quality_and_worst_cells(grid: MultiBlockGrid) -> tuple[dict[str, float], dict[str, dict[str, Any]]]:
+    """:func:`quality` and :func:`worst_cells` together, the cell and face metrics computed once.
+
+    Examples
+    --------
+    >>> b = np.stack(np.meshgrid([0.0, 1, 3], [0.0, 1], indexing="ij"), axis=-1)
+    >>> g = MultiBlockGrid([b], [np.arange(6).reshape(3, 2)], [], [])
+    >>> q, w = quality_and_worst_cells(g)
+    >>> q["max_expansion_ratio"], w["max_expansion_ratio"], w == worst_cells(g)
+    (2.0, {'value': 2.0, 'block': 0, 'cell': [1, 0], 'xy': [2.0, 0.5]}, True)
+    """
+    cm, fm = _metrics(grid)
+    return _quality(grid, cm, fm), _worst_cells(grid, cm, fm)
+
+
+def _quality(grid: MultiBlockGrid, cm: list[dict[str, np.ndarray]], fm: dict[str, np.ndarray]) -> dict[str, float]:
     def agg(key: str, fn: object) -> float:
         vals = [m[key] for m in cm if m[key].size]
         return float(fn(np.concatenate([v.ravel() for v in vals]))) if vals else float("nan")  # type: ignore[operator]
 
     orth = max(float(np.abs(node_orthogonality(b) - 90.0).max()) for b in grid.blocks)
-    fm = face_metrics(grid)
     kink, ratio = interface_smoothness(grid)
     no = fm["non_orthogonality"]
     wall = first_layer_heights(grid)
